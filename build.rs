@@ -1,0 +1,63 @@
+//! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
+//! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
+//! file:line message.
+
+use std::path::{Path, PathBuf};
+
+fn main() {
+    let glsl = Path::new("glsl");
+    println!("cargo:rerun-if-changed=glsl");
+    let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let compiler = shaderc::Compiler::new().expect("shaderc compiler could not be created");
+
+    let mut failures = Vec::new();
+    let mut entries: Vec<_> = std::fs::read_dir(glsl)
+        .expect("glsl/ folder is missing")
+        .map(|e| e.expect("unreadable entry in glsl/").path())
+        .collect();
+    entries.sort();
+    for path in entries {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let kind = match path.extension().and_then(|e| e.to_str()) {
+            Some("vert") => shaderc::ShaderKind::Vertex,
+            Some("frag") => shaderc::ShaderKind::Fragment,
+            Some("comp") => shaderc::ShaderKind::Compute,
+            _ => continue, // includes and other files are compiled as part of a stage
+        };
+        let source = std::fs::read_to_string(&path).expect("unreadable shader");
+        let mut options = shaderc::CompileOptions::new().expect("shaderc options");
+        options.set_target_env(
+            shaderc::TargetEnv::Vulkan,
+            shaderc::EnvVersion::Vulkan1_2 as u32,
+        );
+        options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+        options.set_warnings_as_errors();
+        options.set_include_callback(|name, _kind, _from, _depth| {
+            let file = glsl.join(name);
+            let content =
+                std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+            Ok(shaderc::ResolvedInclude {
+                resolved_name: file.display().to_string(),
+                content,
+            })
+        });
+        let name = path.display().to_string();
+        match compiler.compile_into_spirv(&source, kind, &name, "main", Some(&options)) {
+            Ok(artifact) => {
+                let file = out.join(format!(
+                    "{}.spv",
+                    path.file_name().unwrap().to_string_lossy()
+                ));
+                std::fs::write(&file, artifact.as_binary_u8()).expect("cannot write SPIR-V");
+            }
+            Err(e) => failures.push(e.to_string()),
+        }
+    }
+    if !failures.is_empty() {
+        // glslang's messages already read "file:line: error: ...": print them as they are.
+        for f in &failures {
+            eprintln!("{f}");
+        }
+        std::process::exit(1);
+    }
+}

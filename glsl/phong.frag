@@ -1,0 +1,13 @@
+#version 450
+#include "scene.glsl"
+#include "lighting.glsl"
+
+layout(location = 0) in vec3 in_eye_position;
+layout(location = 1) in vec3 in_eye_normal;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 N = normalize(in_eye_normal);  // interpolation shortens normals: renormalise
+    vec3 V = normalize(-in_eye_position);
+    out_color = vec4(illuminate(in_eye_position, N, V, draws[pc.draw_index].material), 1.0);
+}

@@ -1,0 +1,217 @@
+//! `render`: a scene file to PNG images, one per shading mode asked for.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{bail, Context as _, Result};
+use clap::Parser;
+
+use vkshade::eye::EyeScene;
+use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::output;
+use vkshade::scene::{self, Scene};
+use vkshade::shading::ShadingMode;
+
+const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Render a scene with the classic local illumination model on Vulkan",
+    after_help = "Examples:\n  \
+        render                                  the built-in default scene -> out/default.png\n  \
+        render scene.toml -o lit.png            one image in the scene's shading mode\n  \
+        render scene.toml --mode all            flat, Gouraud and Phong, plus a side-by-side sheet\n  \
+        render scene.toml --validate            under the Vulkan validation layer\n\n\
+        Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
+)]
+struct Args {
+    /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
+    scene: Option<PathBuf>,
+    /// Output PNG. With --mode all, the mode name is added before the extension.
+    /// Default: out/<scene name>.png
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Shading mode: flat, gouraud, phong, or all (default: the scene's).
+    #[arg(long)]
+    mode: Option<String>,
+    /// Override the image width in pixels.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Override the image height in pixels.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
+    #[arg(long)]
+    validate: bool,
+    /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
+    #[arg(long)]
+    device: Option<String>,
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+fn run(args: &Args) -> Result<()> {
+    let t = Instant::now();
+    let (mut scene, name) = match &args.scene {
+        Some(path) => {
+            let name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or("render".into());
+            (scene::load(path)?, name)
+        }
+        None => {
+            let here = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+            (
+                scene::parse(
+                    DEFAULT_SCENE,
+                    Path::new("assets/scenes/default.toml"),
+                    &here,
+                )?,
+                "default".into(),
+            )
+        }
+    };
+    apply_overrides(&mut scene, args)?;
+    let modes = match args.mode.as_deref() {
+        None => vec![scene.mode],
+        Some("all") => ShadingMode::ALL.to_vec(),
+        Some(m) => vec![ShadingMode::from_name(m)
+            .with_context(|| format!("--mode {m:?}: use flat, gouraud, phong or all"))?],
+    };
+    let base = output_base(args, &name)?;
+    let outputs: Vec<PathBuf> = match modes.as_slice() {
+        [_] => vec![base.clone()],
+        _ => modes.iter().map(|m| with_suffix(&base, m.name())).collect(),
+    };
+    println!(
+        "scene     {:>9.1} ms  {} objects, {} triangles, {} lights, {}×{}",
+        ms(t),
+        scene.objects.len(),
+        scene.triangle_count(),
+        scene.lights.len(),
+        scene.width,
+        scene.height
+    );
+
+    let t = Instant::now();
+    let eye = EyeScene::new(&scene);
+    println!("eye space {:>9.1} ms", ms(t));
+
+    let t = Instant::now();
+    let options = ContextOptions {
+        validate: args.validate,
+        device_name: args.device.clone(),
+    }
+    .validate_from_env();
+    let ctx = Context::new(&options)?;
+    println!(
+        "vulkan    {:>9.1} ms  {}{}",
+        ms(t),
+        ctx.device_name(),
+        if ctx.is_validating() {
+            ", validation on"
+        } else {
+            ""
+        }
+    );
+
+    let t = Instant::now();
+    let mut renderer = Renderer::new(&ctx, &eye, &modes)?;
+    println!(
+        "upload    {:>9.1} ms  buffers and {} pipeline(s)",
+        ms(t),
+        modes.len()
+    );
+
+    let mut frames = Vec::new();
+    for (&mode, path) in modes.iter().zip(&outputs) {
+        let t = Instant::now();
+        let frame = renderer.render(mode)?;
+        let total = ms(t);
+        let timings = frame.timings;
+        let t = Instant::now();
+        output::write_png(path, &output::to_rgb8(&frame))?;
+        println!(
+            "{:<9} {:>9.1} ms  (gpu {}, submit→fence {:.1} ms, readback {:.1} ms), png {:.1} ms -> {}",
+            mode.name(),
+            total,
+            timings.gpu_draw_ms.map_or("n/a".into(), |g| format!("{g:.1} ms")),
+            timings.submit_to_fence_ms,
+            timings.readback_ms,
+            ms(t),
+            path.display()
+        );
+        frames.push(frame);
+    }
+    if modes.len() > 1 {
+        let path = with_suffix(&base, "sheet");
+        let refs: Vec<_> = frames.iter().collect();
+        output::write_png(&path, &output::sheet(&refs))?;
+        println!("sheet     -> {}", path.display());
+    }
+    drop(renderer);
+    let report = ctx.validation_report();
+    if !report.is_clean() {
+        for m in &report.messages {
+            eprintln!("{m}");
+        }
+        bail!(
+            "validation layer reported {} error(s) and {} warning(s)",
+            report.errors,
+            report.warnings
+        );
+    }
+    Ok(())
+}
+
+fn apply_overrides(scene: &mut Scene, args: &Args) -> Result<()> {
+    for (flag, value, field) in [
+        ("--width", args.width, &mut scene.width),
+        ("--height", args.height, &mut scene.height),
+    ] {
+        if let Some(v) = value {
+            if v == 0 {
+                bail!("{flag} 0: the image needs at least one pixel");
+            }
+            *field = v;
+        }
+    }
+    Ok(())
+}
+
+/// Where the image goes; with several modes each name gets "-<mode>" before the extension.
+fn output_base(args: &Args, name: &str) -> Result<PathBuf> {
+    match &args.output {
+        Some(p) => Ok(p.clone()),
+        None => {
+            std::fs::create_dir_all("out")
+                .context("cannot create the default output folder out/")?;
+            Ok(PathBuf::from("out").join(format!("{name}.png")))
+        }
+    }
+}
+
+fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}-{suffix}.png"))
+}

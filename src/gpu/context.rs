@@ -1,0 +1,359 @@
+//! The Vulkan context: loader, instance, validation messenger, physical device, device, queue.
+//! One `Context` owns them all and destroys them last, in reverse order of creation.
+
+use std::ffi::{c_void, CStr};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Arc, Mutex};
+
+use ash::vk;
+
+use crate::error::{Error, Result, VkContext};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// Environment variable that turns validation on, as `--validate` does.
+pub const VALIDATE_ENV: &str = "VKSHADE_VALIDATE";
+
+#[derive(Debug, Clone, Default)]
+pub struct ContextOptions {
+    /// Enable VK_LAYER_KHRONOS_validation with synchronization validation.
+    pub validate: bool,
+    /// Pick the first device whose name contains this (case-insensitive).
+    pub device_name: Option<String>,
+}
+
+impl ContextOptions {
+    /// Validation is on when asked for or when `VKSHADE_VALIDATE` is set to anything but 0.
+    pub fn validate_from_env(mut self) -> Self {
+        if std::env::var(VALIDATE_ENV).is_ok_and(|v| !v.is_empty() && v != "0") {
+            self.validate = true;
+        }
+        self
+    }
+}
+
+/// What the validation layer said: counts by severity and every message's text.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ValidationReport {
+    pub errors: u32,
+    pub warnings: u32,
+    pub infos: u32,
+    pub messages: Vec<String>,
+}
+
+impl ValidationReport {
+    pub fn is_clean(&self) -> bool {
+        self.errors == 0 && self.warnings == 0
+    }
+}
+
+#[derive(Default)]
+struct ValidationLog {
+    errors: AtomicU32,
+    warnings: AtomicU32,
+    infos: AtomicU32,
+    messages: Mutex<Vec<String>>,
+}
+
+/// Called by the layer on any thread. Never panics: a poisoned lock only loses the text.
+unsafe extern "system" fn on_validation_message(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: `user` is the ValidationLog that the Context keeps alive (in an Arc) for as long as
+    // the instance and messenger exist; `data` is valid for the duration of the call.
+    let log = unsafe { &*(user as *const ValidationLog) };
+    let counter = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        &log.errors
+    } else if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING) {
+        &log.warnings
+    } else {
+        &log.infos
+    };
+    counter.fetch_add(1, Ordering::Relaxed);
+    let text = unsafe { data.as_ref() }
+        .filter(|d| !d.p_message.is_null())
+        .map(|d| {
+            unsafe { CStr::from_ptr(d.p_message) }
+                .to_string_lossy()
+                .into_owned()
+        })
+        .unwrap_or_default();
+    if let Ok(mut messages) = log.messages.lock() {
+        messages.push(format!("[{severity:?}] {text}"));
+    }
+    vk::FALSE
+}
+
+pub struct Context {
+    _entry: ash::Entry,
+    pub(crate) instance: ash::Instance,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    log: Arc<ValidationLog>,
+    pub(crate) physical: vk::PhysicalDevice,
+    pub(crate) properties: vk::PhysicalDeviceProperties,
+    pub(crate) device: ash::Device,
+    pub(crate) queue: vk::Queue,
+    pub(crate) queue_family: u32,
+    /// Bits of a timestamp that are valid on our queue (0: no timestamps).
+    pub(crate) timestamp_valid_bits: u32,
+    validating: bool,
+}
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Self> {
+        // SAFETY: loading the system Vulkan loader; its functions are only called through `entry`.
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| {
+            Error::Setup(format!(
+                "cannot load the Vulkan loader ({e}): install it (Debian/Ubuntu: apt-get install \
+                 libvulkan1 mesa-vulkan-drivers)"
+            ))
+        })?;
+        let log = Arc::new(ValidationLog::default());
+        let validate = options.validate;
+        if validate {
+            require_validation_layer(&entry)?;
+        }
+
+        let app = vk::ApplicationInfo::default()
+            .application_name(c"vkshade")
+            .api_version(vk::API_VERSION_1_2);
+        let layers = [VALIDATION_LAYER.as_ptr()];
+        let extensions = [
+            ash::ext::debug_utils::NAME.as_ptr(),
+            ash::ext::validation_features::NAME.as_ptr(),
+        ];
+        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut features =
+            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
+        let mut chained_messenger = messenger_info(&log);
+        let mut info = vk::InstanceCreateInfo::default().application_info(&app);
+        if validate {
+            // Chained into instance creation so creation and destruction are checked too.
+            info = info
+                .enabled_layer_names(&layers)
+                .enabled_extension_names(&extensions)
+                .push_next(&mut features)
+                .push_next(&mut chained_messenger);
+        }
+        // SAFETY: every pointer in `info` refers to locals that outlive this call.
+        let instance = unsafe { entry.create_instance(&info, None) }.vk("vkCreateInstance")?;
+
+        let debug = if validate {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            // SAFETY: the instance is live; the messenger is destroyed before it in Drop.
+            let messenger =
+                unsafe { loader.create_debug_utils_messenger(&messenger_info(&log), None) };
+            match messenger {
+                Ok(m) => Some((loader, m)),
+                Err(e) => {
+                    unsafe { instance.destroy_instance(None) };
+                    return Err(Error::Vulkan {
+                        call: "vkCreateDebugUtilsMessengerEXT",
+                        result: e,
+                    });
+                }
+            }
+        } else {
+            None
+        };
+
+        let mut partial = Partial {
+            instance: Some(instance.clone()),
+            debug: debug.clone(),
+        };
+        let (physical, queue_family) = pick_device(&instance, options.device_name.as_deref())?;
+        // SAFETY: `physical` was enumerated from this instance.
+        let properties = unsafe { instance.get_physical_device_properties(physical) };
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
+        let timestamp_valid_bits = families[queue_family as usize].timestamp_valid_bits;
+
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info);
+        // SAFETY: `physical` belongs to `instance`; `device_info` points at live locals.
+        let device =
+            unsafe { instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
+        // SAFETY: queue 0 of `queue_family` was requested above.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        partial.instance = None;
+        partial.debug = None;
+
+        Ok(Context {
+            _entry: entry,
+            instance,
+            debug,
+            log,
+            physical,
+            properties,
+            device,
+            queue,
+            queue_family,
+            timestamp_valid_bits,
+            validating: validate,
+        })
+    }
+
+    pub fn device_name(&self) -> String {
+        device_name(&self.properties)
+    }
+
+    pub fn is_validating(&self) -> bool {
+        self.validating
+    }
+
+    /// Largest width or height of an image this device can render.
+    pub fn max_image_side(&self) -> u32 {
+        self.properties.limits.max_image_dimension2_d
+    }
+
+    /// Everything the validation layer has said so far.
+    pub fn validation_report(&self) -> ValidationReport {
+        ValidationReport {
+            errors: self.log.errors.load(Ordering::Relaxed),
+            warnings: self.log.warnings.load(Ordering::Relaxed),
+            infos: self.log.infos.load(Ordering::Relaxed),
+            messages: self
+                .log
+                .messages
+                .lock()
+                .map(|m| m.clone())
+                .unwrap_or_default(),
+        }
+    }
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        // SAFETY: every object created from the device is owned by a Renderer, which borrows this
+        // Context and so is already gone; wait for the queue, then destroy in reverse order.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_device(None);
+            if let Some((loader, messenger)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// Cleans up the instance if device selection fails part-way through `Context::new`.
+struct Partial {
+    instance: Option<ash::Instance>,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+}
+
+impl Drop for Partial {
+    fn drop(&mut self) {
+        // SAFETY: only reached on an error path, before any device exists.
+        unsafe {
+            if let Some((loader, messenger)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            if let Some(instance) = self.instance.take() {
+                instance.destroy_instance(None);
+            }
+        }
+    }
+}
+
+/// Warnings and errors of every type go to `on_validation_message`, which writes into `log`.
+fn messenger_info(log: &Arc<ValidationLog>) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
+    vk::DebugUtilsMessengerCreateInfoEXT::default()
+        .message_severity(
+            vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
+                | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING,
+        )
+        .message_type(
+            vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+        )
+        .pfn_user_callback(Some(on_validation_message))
+        .user_data(Arc::as_ptr(log) as *mut c_void)
+}
+
+fn require_validation_layer(entry: &ash::Entry) -> Result<()> {
+    // SAFETY: plain query of the loader.
+    let layers = unsafe { entry.enumerate_instance_layer_properties() }
+        .vk("vkEnumerateInstanceLayerProperties")?;
+    let found = layers
+        .iter()
+        .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER));
+    if found {
+        Ok(())
+    } else {
+        Err(Error::Setup(
+            "validation was asked for, but VK_LAYER_KHRONOS_validation is not installed: install it \
+             (Debian/Ubuntu: apt-get install vulkan-validationlayers)"
+                .into(),
+        ))
+    }
+}
+
+fn device_name(p: &vk::PhysicalDeviceProperties) -> String {
+    p.device_name_as_c_str()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|_| "unnamed device".into())
+}
+
+/// A GPU if there is one (discrete before integrated), else the CPU device (lavapipe),
+/// or the first whose name contains `wanted`.
+fn pick_device(
+    instance: &ash::Instance,
+    wanted: Option<&str>,
+) -> Result<(vk::PhysicalDevice, u32)> {
+    // SAFETY: plain queries on a live instance.
+    let devices =
+        unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let mut candidates = Vec::new();
+    for &device in &devices {
+        let props = unsafe { instance.get_physical_device_properties(device) };
+        let families = unsafe { instance.get_physical_device_queue_family_properties(device) };
+        if let Some(family) = families
+            .iter()
+            .position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
+        {
+            candidates.push((device, family as u32, props));
+        }
+    }
+    if candidates.is_empty() {
+        return Err(Error::Setup(
+            "no Vulkan device with a graphics queue: install a driver (Debian/Ubuntu: apt-get install \
+             mesa-vulkan-drivers, which provides the CPU driver lavapipe)"
+                .into(),
+        ));
+    }
+    let rank = |t: vk::PhysicalDeviceType| match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    };
+    let chosen = match wanted {
+        Some(name) => {
+            let lower = name.to_lowercase();
+            candidates
+                .iter()
+                .find(|(_, _, p)| device_name(p).to_lowercase().contains(&lower))
+                .ok_or_else(|| {
+                    let names: Vec<_> = candidates.iter().map(|(_, _, p)| device_name(p)).collect();
+                    Error::Setup(format!(
+                        "no Vulkan device named like {name:?}; found: {}",
+                        names.join(", ")
+                    ))
+                })?
+        }
+        None => candidates
+            .iter()
+            .min_by_key(|(_, _, p)| rank(p.device_type))
+            .expect("candidates is not empty: checked above"),
+    };
+    Ok((chosen.0, chosen.1))
+}

@@ -1,0 +1,10 @@
+//! Everything that touches Vulkan. Nothing outside this module names a `vk::` type.
+
+mod context;
+mod memory;
+mod pipeline;
+mod renderer;
+mod upload;
+
+pub use context::{Context, ContextOptions, ValidationReport, VALIDATE_ENV};
+pub use renderer::Renderer;

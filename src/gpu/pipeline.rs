@@ -1,0 +1,121 @@
+//! Graphics pipeline creation: one parameter struct, one function, for every shading mode.
+
+use std::io::Cursor;
+
+use ash::vk;
+
+use crate::error::{Error, Result, VkContext};
+
+/// What differs between the pipelines of the shading modes.
+pub struct PipelineParams<'a> {
+    pub vertex_spirv: &'a [u8],
+    pub fragment_spirv: &'a [u8],
+    /// Read position and normal as vertex attributes (flat mode pulls them from storage buffers).
+    pub vertex_input: bool,
+    pub layout: vk::PipelineLayout,
+    pub render_pass: vk::RenderPass,
+}
+
+fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
+    let words = ash::util::read_spv(&mut Cursor::new(spirv))
+        .map_err(|e| Error::Invalid(format!("bad SPIR-V: {e}")))?;
+    let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    // SAFETY: `words` is SPIR-V produced by build.rs; the module is destroyed right after use.
+    unsafe { device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")
+}
+
+pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::Pipeline> {
+    let vertex = shader_module(device, p.vertex_spirv)?;
+    let fragment = match shader_module(device, p.fragment_spirv) {
+        Ok(f) => f,
+        Err(e) => {
+            unsafe { device.destroy_shader_module(vertex, None) };
+            return Err(e);
+        }
+    };
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vertex)
+            .name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::FRAGMENT)
+            .module(fragment)
+            .name(c"main"),
+    ];
+    let bindings = [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<super::upload::GpuVertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+    let attributes = [
+        vk::VertexInputAttributeDescription {
+            location: 0,
+            binding: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 0,
+        },
+        vk::VertexInputAttributeDescription {
+            location: 1,
+            binding: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 12,
+        },
+    ];
+    let vertex_input = if p.vertex_input {
+        vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes)
+    } else {
+        vk::PipelineVertexInputStateCreateInfo::default()
+    };
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default()
+        .viewport_count(1)
+        .scissor_count(1);
+    // No culling: open meshes show their inner side, lit with the same one-sided model.
+    let raster = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(vk::PolygonMode::FILL)
+        .cull_mode(vk::CullModeFlags::NONE)
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .line_width(1.0);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(true)
+        .depth_write_enable(true)
+        .depth_compare_op(vk::CompareOp::LESS);
+    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
+        .color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&raster)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(p.layout)
+        .render_pass(p.render_pass)
+        .subpass(0);
+    // SAFETY: every handle in `info` is live; shader modules may be destroyed once created.
+    let result =
+        unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) };
+    unsafe {
+        device.destroy_shader_module(vertex, None);
+        device.destroy_shader_module(fragment, None);
+    }
+    match result {
+        Ok(pipelines) => Ok(pipelines[0]),
+        Err((_, e)) => Err(Error::Vulkan {
+            call: "vkCreateGraphicsPipelines",
+            result: e,
+        }),
+    }
+}

@@ -1,0 +1,661 @@
+//! The offscreen renderer: uploads one eye-space scene, builds a pipeline per asked-for shading
+//! mode, and renders frames into a float color target that it reads back.
+//!
+//! Every handle starts null and is filled in by `new`; `Drop` destroys the non-null ones, so a
+//! failure half-way through construction cleans up what was made.
+
+use std::mem::ManuallyDrop;
+use std::time::{Duration, Instant};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::MemoryLocation;
+
+use super::context::Context;
+use super::memory::{self, Buffer, Image};
+use super::pipeline::{create_pipeline, PipelineParams};
+use super::upload::{self, DrawRange, GpuPush, Packed};
+use crate::error::{Error, Result, VkContext};
+use crate::eye::EyeScene;
+use crate::frame::{Frame, FrameTimings};
+use crate::shaders;
+use crate::shading::ShadingMode;
+
+const COLOR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+const BYTES_PER_PIXEL: u64 = 16;
+/// A frame that takes longer than this is treated as a lost device rather than waited on forever.
+const FENCE_TIMEOUT: Duration = Duration::from_secs(300);
+
+pub struct Renderer<'c> {
+    ctx: &'c Context,
+    allocator: ManuallyDrop<Allocator>,
+    extent: vk::Extent2D,
+    clear_color: [f32; 4],
+    render_pass: vk::RenderPass,
+    framebuffer: vk::Framebuffer,
+    color: Option<Image>,
+    depth: Option<Image>,
+    readback: Option<Buffer>,
+    /// Frame uniforms, lights, draws, vertices, indices (in that order).
+    buffers: Vec<Buffer>,
+    ranges: Vec<DrawRange>,
+    set_layout: vk::DescriptorSetLayout,
+    descriptor_pool: vk::DescriptorPool,
+    descriptor_set: vk::DescriptorSet,
+    pipeline_layout: vk::PipelineLayout,
+    pipelines: Vec<(ShadingMode, vk::Pipeline)>,
+    command_pool: vk::CommandPool,
+    command_buffer: vk::CommandBuffer,
+    fence: vk::Fence,
+    query_pool: vk::QueryPool,
+}
+
+// Slots in `buffers`, which are also the descriptor binding numbers (frame, lights, draws,
+// vertices, indices).
+const FRAME_BUFFER: usize = 0;
+const VERTEX_BUFFER: usize = 3;
+const INDEX_BUFFER: usize = 4;
+
+impl<'c> Renderer<'c> {
+    /// Upload `scene` and build pipelines for `modes` only.
+    pub fn new(ctx: &'c Context, scene: &EyeScene, modes: &[ShadingMode]) -> Result<Self> {
+        let max = ctx.max_image_side();
+        if scene.width > max || scene.height > max {
+            return Err(Error::Invalid(format!(
+                "image {}×{} is larger than this device allows ({max} per side): lower image.width/height",
+                scene.width, scene.height
+            )));
+        }
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: ctx.instance.clone(),
+            device: ctx.device.clone(),
+            physical_device: ctx.physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })?;
+        let bg = scene.background.as_vec3();
+        let mut r = Renderer {
+            ctx,
+            allocator: ManuallyDrop::new(allocator),
+            extent: vk::Extent2D {
+                width: scene.width,
+                height: scene.height,
+            },
+            // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
+            clear_color: [bg.x, bg.y, bg.z, 0.0],
+            render_pass: vk::RenderPass::null(),
+            framebuffer: vk::Framebuffer::null(),
+            color: None,
+            depth: None,
+            readback: None,
+            buffers: Vec::new(),
+            ranges: Vec::new(),
+            set_layout: vk::DescriptorSetLayout::null(),
+            descriptor_pool: vk::DescriptorPool::null(),
+            descriptor_set: vk::DescriptorSet::null(),
+            pipeline_layout: vk::PipelineLayout::null(),
+            pipelines: Vec::new(),
+            command_pool: vk::CommandPool::null(),
+            command_buffer: vk::CommandBuffer::null(),
+            fence: vk::Fence::null(),
+            query_pool: vk::QueryPool::null(),
+        };
+        r.create_targets()?;
+        r.upload(&upload::pack(scene))?;
+        r.create_descriptors()?;
+        for &mode in modes {
+            if !r.pipelines.iter().any(|(m, _)| *m == mode) {
+                let (vertex_spirv, fragment_spirv) = shaders::stages(mode);
+                let pipeline = create_pipeline(
+                    &ctx.device,
+                    &PipelineParams {
+                        vertex_spirv,
+                        fragment_spirv,
+                        vertex_input: mode != ShadingMode::Flat,
+                        layout: r.pipeline_layout,
+                        render_pass: r.render_pass,
+                    },
+                )?;
+                r.pipelines.push((mode, pipeline));
+            }
+        }
+        r.create_commands()?;
+        Ok(r)
+    }
+
+    fn device(&self) -> &ash::Device {
+        &self.ctx.device
+    }
+
+    fn create_targets(&mut self) -> Result<()> {
+        let attachments = [
+            vk::AttachmentDescription::default()
+                .format(COLOR_FORMAT)
+                .samples(vk::SampleCountFlags::TYPE_1)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
+                .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .initial_layout(vk::ImageLayout::UNDEFINED)
+                .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL),
+            vk::AttachmentDescription::default()
+                .format(DEPTH_FORMAT)
+                .samples(vk::SampleCountFlags::TYPE_1)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
+                .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .initial_layout(vk::ImageLayout::UNDEFINED)
+                .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
+        ];
+        let color_ref = [vk::AttachmentReference {
+            attachment: 0,
+            layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        }];
+        let depth_ref = vk::AttachmentReference {
+            attachment: 1,
+            layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+        };
+        let subpasses = [vk::SubpassDescription::default()
+            .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
+            .color_attachments(&color_ref)
+            .depth_stencil_attachment(&depth_ref)];
+        let fragment_tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS
+            | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
+        let attachment_writes = vk::AccessFlags::COLOR_ATTACHMENT_WRITE
+            | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE;
+        let dependencies = [
+            // The previous frame's attachment writes and copy-out finish before this frame clears.
+            vk::SubpassDependency {
+                src_subpass: vk::SUBPASS_EXTERNAL,
+                dst_subpass: 0,
+                src_stage_mask: vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
+                    | fragment_tests
+                    | vk::PipelineStageFlags::TRANSFER,
+                dst_stage_mask: vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | fragment_tests,
+                src_access_mask: attachment_writes,
+                dst_access_mask: attachment_writes | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ,
+                dependency_flags: vk::DependencyFlags::empty(),
+            },
+            // Color writes finish before the copy to the readback buffer reads the image.
+            vk::SubpassDependency {
+                src_subpass: 0,
+                dst_subpass: vk::SUBPASS_EXTERNAL,
+                src_stage_mask: vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+                dst_stage_mask: vk::PipelineStageFlags::TRANSFER,
+                src_access_mask: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
+                dst_access_mask: vk::AccessFlags::TRANSFER_READ,
+                dependency_flags: vk::DependencyFlags::empty(),
+            },
+        ];
+        let info = vk::RenderPassCreateInfo::default()
+            .attachments(&attachments)
+            .subpasses(&subpasses)
+            .dependencies(&dependencies);
+        // SAFETY: a live device; destroyed in Drop.
+        self.render_pass =
+            unsafe { self.device().create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
+
+        let device = self.ctx.device.clone();
+        let color = memory::create_image(
+            &device,
+            &mut self.allocator,
+            "color target",
+            self.extent,
+            COLOR_FORMAT,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            vk::ImageAspectFlags::COLOR,
+        )?;
+        let color_view = color.view;
+        self.color = Some(color);
+        let depth = memory::create_image(
+            &device,
+            &mut self.allocator,
+            "depth target",
+            self.extent,
+            DEPTH_FORMAT,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+        )?;
+        let depth_view = depth.view;
+        self.depth = Some(depth);
+        let views = [color_view, depth_view];
+        let info = vk::FramebufferCreateInfo::default()
+            .render_pass(self.render_pass)
+            .attachments(&views)
+            .width(self.extent.width)
+            .height(self.extent.height)
+            .layers(1);
+        // SAFETY: the views and render pass are live and compatible.
+        self.framebuffer =
+            unsafe { device.create_framebuffer(&info, None) }.vk("vkCreateFramebuffer")?;
+        let size = self.extent.width as u64 * self.extent.height as u64 * BYTES_PER_PIXEL;
+        self.readback = Some(memory::create_buffer(
+            &device,
+            &mut self.allocator,
+            "readback",
+            size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?);
+        Ok(())
+    }
+
+    fn upload(&mut self, packed: &Packed) -> Result<()> {
+        let device = self.ctx.device.clone();
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let items: [(&str, &[u8], vk::BufferUsageFlags); 5] = [
+            (
+                "frame",
+                bytemuck::bytes_of(&packed.frame),
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            ),
+            ("lights", bytemuck::cast_slice(&packed.lights), storage),
+            ("draws", bytemuck::cast_slice(&packed.draws), storage),
+            (
+                "vertices",
+                bytemuck::cast_slice(&packed.vertices),
+                storage | vk::BufferUsageFlags::VERTEX_BUFFER,
+            ),
+            (
+                "indices",
+                bytemuck::cast_slice(&packed.indices),
+                storage | vk::BufferUsageFlags::INDEX_BUFFER,
+            ),
+        ];
+        for (name, bytes, usage) in items {
+            let buffer = memory::upload_buffer(&device, &mut self.allocator, name, bytes, usage)?;
+            self.buffers.push(buffer);
+        }
+        self.ranges = packed.ranges.clone();
+        Ok(())
+    }
+
+    fn create_descriptors(&mut self) -> Result<()> {
+        let device = self.ctx.device.clone();
+        let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(b)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(stages)
+        };
+        let ssbo = vk::DescriptorType::STORAGE_BUFFER;
+        let bindings = [
+            binding(0, vk::DescriptorType::UNIFORM_BUFFER, shaded),
+            binding(1, ssbo, shaded),
+            binding(2, ssbo, shaded),
+            binding(3, ssbo, vk::ShaderStageFlags::VERTEX),
+            binding(4, ssbo, vk::ShaderStageFlags::VERTEX),
+        ];
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // SAFETY: plain object creation on a live device; all destroyed in Drop.
+        self.set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
+            .vk("vkCreateDescriptorSetLayout")?;
+        let sizes = [
+            vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                descriptor_count: 1,
+            },
+            vk::DescriptorPoolSize {
+                ty: ssbo,
+                descriptor_count: 4,
+            },
+        ];
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(1)
+            .pool_sizes(&sizes);
+        self.descriptor_pool =
+            unsafe { device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
+        let layouts = [self.set_layout];
+        let info = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(self.descriptor_pool)
+            .set_layouts(&layouts);
+        self.descriptor_set =
+            unsafe { device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
+        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = self
+            .buffers
+            .iter()
+            .map(|b| {
+                [vk::DescriptorBufferInfo {
+                    buffer: b.buffer,
+                    offset: 0,
+                    range: vk::WHOLE_SIZE,
+                }]
+            })
+            .collect();
+        let writes: Vec<_> = infos
+            .iter()
+            .enumerate()
+            .map(|(i, info)| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(self.descriptor_set)
+                    .dst_binding(i as u32)
+                    .descriptor_type(if i == FRAME_BUFFER {
+                        vk::DescriptorType::UNIFORM_BUFFER
+                    } else {
+                        ssbo
+                    })
+                    .buffer_info(info)
+            })
+            .collect();
+        // SAFETY: the set and buffers are live; buffer order matches the binding numbers.
+        unsafe { device.update_descriptor_sets(&writes, &[]) };
+        let push = [vk::PushConstantRange {
+            stage_flags: shaded,
+            offset: 0,
+            size: std::mem::size_of::<GpuPush>() as u32,
+        }];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&layouts)
+            .push_constant_ranges(&push);
+        self.pipeline_layout =
+            unsafe { device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+        Ok(())
+    }
+
+    fn create_commands(&mut self) -> Result<()> {
+        let device = self.ctx.device.clone();
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(self.ctx.queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: plain object creation on a live device; all destroyed in Drop.
+        self.command_pool =
+            unsafe { device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(self.command_pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        self.command_buffer =
+            unsafe { device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
+        self.fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
+            .vk("vkCreateFence")?;
+        if self.ctx.timestamp_valid_bits > 0 {
+            let info = vk::QueryPoolCreateInfo::default()
+                .query_type(vk::QueryType::TIMESTAMP)
+                .query_count(2);
+            self.query_pool =
+                unsafe { device.create_query_pool(&info, None) }.vk("vkCreateQueryPool")?;
+        }
+        Ok(())
+    }
+
+    /// Render the scene in `mode` (one of the modes given to `new`) and read the image back.
+    pub fn render(&mut self, mode: ShadingMode) -> Result<Frame> {
+        let pipeline = self
+            .pipelines
+            .iter()
+            .find(|(m, _)| *m == mode)
+            .map(|(_, p)| *p)
+            .ok_or_else(|| {
+                Error::Invalid(format!("no pipeline was built for {} mode", mode.name()))
+            })?;
+        self.record(pipeline, mode)?;
+        let device = self.ctx.device.clone();
+        let command_buffers = [self.command_buffer];
+        let submit = [vk::SubmitInfo::default().command_buffers(&command_buffers)];
+        let start = Instant::now();
+        // SAFETY: the command buffer is fully recorded and not in use (we waited on the fence last time).
+        unsafe { device.queue_submit(self.ctx.queue, &submit, self.fence) }.vk("vkQueueSubmit")?;
+        let waited =
+            unsafe { device.wait_for_fences(&[self.fence], true, FENCE_TIMEOUT.as_nanos() as u64) };
+        match waited {
+            Ok(()) => {}
+            Err(vk::Result::TIMEOUT) => {
+                return Err(Error::Invalid(format!(
+                    "the GPU did not finish a frame within {} s: the device may be lost",
+                    FENCE_TIMEOUT.as_secs()
+                )))
+            }
+            Err(e) => {
+                return Err(Error::Vulkan {
+                    call: "vkWaitForFences",
+                    result: e,
+                })
+            }
+        }
+        let submit_to_fence_ms = start.elapsed().as_secs_f64() * 1e3;
+        unsafe { device.reset_fences(&[self.fence]) }.vk("vkResetFences")?;
+        let gpu_draw_ms = self.gpu_draw_ms()?;
+
+        let start = Instant::now();
+        let bytes = self
+            .readback
+            .as_ref()
+            .and_then(|b| b.allocation.mapped_slice())
+            .ok_or_else(|| Error::Invalid("readback buffer is not host-visible".into()))?;
+        let used =
+            (self.extent.width as u64 * self.extent.height as u64 * BYTES_PER_PIXEL) as usize;
+        // pod_collect_to_vec copies without assuming the mapped pointer is 16-byte aligned.
+        let pixels: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes[..used]);
+        let readback_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(Frame {
+            width: self.extent.width,
+            height: self.extent.height,
+            pixels,
+            timings: FrameTimings {
+                gpu_draw_ms,
+                submit_to_fence_ms,
+                readback_ms,
+            },
+        })
+    }
+
+    fn gpu_draw_ms(&self) -> Result<Option<f64>> {
+        if self.query_pool == vk::QueryPool::null() {
+            return Ok(None);
+        }
+        let mut ticks = [0u64; 2];
+        // SAFETY: both queries were written by the command buffer that the fence just covered.
+        unsafe {
+            self.device().get_query_pool_results(
+                self.query_pool,
+                0,
+                &mut ticks,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+            )
+        }
+        .vk("vkGetQueryPoolResults")?;
+        let bits = self.ctx.timestamp_valid_bits;
+        let mask = if bits >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << bits) - 1
+        };
+        let elapsed = ticks[1].wrapping_sub(ticks[0]) & mask;
+        Ok(Some(
+            elapsed as f64 * self.ctx.properties.limits.timestamp_period as f64 * 1e-6,
+        ))
+    }
+
+    fn record(&self, pipeline: vk::Pipeline, mode: ShadingMode) -> Result<()> {
+        let device = self.device();
+        let cb = self.command_buffer;
+        let (Some(color), Some(readback)) = (&self.color, &self.readback) else {
+            return Err(Error::Invalid("render targets were not created".into()));
+        };
+        let clear = [
+            vk::ClearValue {
+                color: vk::ClearColorValue {
+                    float32: self.clear_color,
+                },
+            },
+            vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            },
+        ];
+        let area = vk::Rect2D {
+            offset: vk::Offset2D { x: 0, y: 0 },
+            extent: self.extent,
+        };
+        let pass = vk::RenderPassBeginInfo::default()
+            .render_pass(self.render_pass)
+            .framebuffer(self.framebuffer)
+            .render_area(area)
+            .clear_values(&clear);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: self.extent.width as f32,
+            height: self.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let timed = self.query_pool != vk::QueryPool::null();
+        // SAFETY: all handles are live and owned by this renderer; the command buffer is idle.
+        unsafe {
+            device
+                .begin_command_buffer(
+                    cb,
+                    &vk::CommandBufferBeginInfo::default()
+                        .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+                )
+                .vk("vkBeginCommandBuffer")?;
+            if timed {
+                device.cmd_reset_query_pool(cb, self.query_pool, 0, 2);
+                device.cmd_write_timestamp(
+                    cb,
+                    vk::PipelineStageFlags::TOP_OF_PIPE,
+                    self.query_pool,
+                    0,
+                );
+            }
+            device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
+            device.cmd_set_viewport(cb, 0, &[viewport]);
+            device.cmd_set_scissor(cb, 0, &[area]);
+            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            device.cmd_bind_descriptor_sets(
+                cb,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.pipeline_layout,
+                0,
+                &[self.descriptor_set],
+                &[],
+            );
+            let indexed = mode != ShadingMode::Flat;
+            if indexed {
+                device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
+                device.cmd_bind_index_buffer(
+                    cb,
+                    self.buffers[INDEX_BUFFER].buffer,
+                    0,
+                    vk::IndexType::UINT32,
+                );
+            }
+            for (i, range) in self.ranges.iter().enumerate() {
+                let push = GpuPush {
+                    draw_index: i as u32,
+                    first_index: range.first_index,
+                    vertex_offset: range.vertex_offset,
+                };
+                device.cmd_push_constants(
+                    cb,
+                    self.pipeline_layout,
+                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
+                if indexed {
+                    device.cmd_draw_indexed(
+                        cb,
+                        range.index_count,
+                        1,
+                        range.first_index,
+                        range.vertex_offset,
+                        0,
+                    );
+                } else {
+                    device.cmd_draw(cb, range.index_count, 1, 0, 0);
+                }
+            }
+            device.cmd_end_render_pass(cb);
+            if timed {
+                device.cmd_write_timestamp(
+                    cb,
+                    vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                    self.query_pool,
+                    1,
+                );
+            }
+            let region = vk::BufferImageCopy {
+                buffer_offset: 0,
+                buffer_row_length: 0, // tightly packed rows
+                buffer_image_height: 0,
+                image_subresource: vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                },
+                image_offset: vk::Offset3D::default(),
+                image_extent: vk::Extent3D {
+                    width: self.extent.width,
+                    height: self.extent.height,
+                    depth: 1,
+                },
+            };
+            device.cmd_copy_image_to_buffer(
+                cb,
+                color.image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                readback.buffer,
+                &[region],
+            );
+            let to_host = vk::BufferMemoryBarrier::default()
+                .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+                .dst_access_mask(vk::AccessFlags::HOST_READ)
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .buffer(readback.buffer)
+                .offset(0)
+                .size(vk::WHOLE_SIZE);
+            device.cmd_pipeline_barrier(
+                cb,
+                vk::PipelineStageFlags::TRANSFER,
+                vk::PipelineStageFlags::HOST,
+                vk::DependencyFlags::empty(),
+                &[],
+                &[to_host],
+                &[],
+            );
+            device.end_command_buffer(cb).vk("vkEndCommandBuffer")?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Renderer<'_> {
+    fn drop(&mut self) {
+        let device = self.ctx.device.clone();
+        // SAFETY: wait until the GPU is done with everything, then destroy what was created
+        // (null handles are skipped by Vulkan's destroy functions).
+        unsafe {
+            let _ = device.device_wait_idle();
+            device.destroy_query_pool(self.query_pool, None);
+            device.destroy_fence(self.fence, None);
+            device.destroy_command_pool(self.command_pool, None);
+            for (_, p) in self.pipelines.drain(..) {
+                device.destroy_pipeline(p, None);
+            }
+            device.destroy_pipeline_layout(self.pipeline_layout, None);
+            device.destroy_descriptor_pool(self.descriptor_pool, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+            device.destroy_framebuffer(self.framebuffer, None);
+            device.destroy_render_pass(self.render_pass, None);
+        }
+        for b in self.buffers.drain(..).chain(self.readback.take()) {
+            memory::destroy_buffer(&device, &mut self.allocator, b);
+        }
+        for i in self.color.take().into_iter().chain(self.depth.take()) {
+            memory::destroy_image(&device, &mut self.allocator, i);
+        }
+        // SAFETY: every allocation was freed above; the allocator is not used again.
+        unsafe { ManuallyDrop::drop(&mut self.allocator) };
+    }
+}

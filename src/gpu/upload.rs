@@ -1,0 +1,191 @@
+//! The eye-space scene packed into the byte layouts of glsl/scene.glsl, in f32.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat3, DMat4, DVec3};
+
+use crate::eye::EyeScene;
+use crate::scene::{LightKind, Material};
+use crate::shading::{FlatMethod, SpecularModel};
+
+/// `uniform Frame` (std140).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuFrame {
+    pub projection: [[f32; 4]; 4],
+    pub global_ambient: [f32; 4],
+    /// x: light count, y: specular model, z: flat method.
+    pub params: [u32; 4],
+}
+
+/// `struct Light` (std430).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuLight {
+    pub position: [f32; 4],
+    pub direction: [f32; 4],
+    pub ambient: [f32; 4],
+    pub diffuse: [f32; 4],
+    pub specular: [f32; 4],
+    pub attenuation: [f32; 4],
+}
+
+/// `struct Material` (std430).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub ka: [f32; 4],
+    pub kd: [f32; 4],
+    pub ks: [f32; 4],
+    pub ke: [f32; 4],
+}
+
+/// `struct Draw` (std430).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuDraw {
+    pub model_view: [[f32; 4]; 4],
+    pub normal_matrix: [[f32; 4]; 4],
+    pub material: GpuMaterial,
+}
+
+/// Interleaved vertex: position then normal (also read as `float vertex_data[]` by flat.vert).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+/// Push constants (glsl `PushConstants`).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GpuPush {
+    pub draw_index: u32,
+    pub first_index: u32,
+    pub vertex_offset: i32,
+}
+
+/// Where one draw's triangles sit in the shared vertex and index buffers.
+#[derive(Debug, Clone, Copy)]
+pub struct DrawRange {
+    pub first_index: u32,
+    pub index_count: u32,
+    pub vertex_offset: i32,
+}
+
+pub const LIGHT_POINT: f32 = 0.0;
+pub const LIGHT_DIRECTIONAL: f32 = 1.0;
+pub const LIGHT_SPOT: f32 = 2.0;
+
+/// Everything the pipelines read, as bytes-ready arrays.
+pub struct Packed {
+    pub frame: GpuFrame,
+    pub lights: Vec<GpuLight>,
+    pub draws: Vec<GpuDraw>,
+    pub vertices: Vec<GpuVertex>,
+    pub indices: Vec<u32>,
+    pub ranges: Vec<DrawRange>,
+}
+
+fn v4(v: DVec3, w: f32) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, w]
+}
+
+fn m4(m: &DMat4) -> [[f32; 4]; 4] {
+    m.as_mat4().to_cols_array_2d()
+}
+
+fn m3(m: &DMat3) -> [[f32; 4]; 4] {
+    m4(&DMat4::from_mat3(*m))
+}
+
+fn material(m: &Material) -> GpuMaterial {
+    GpuMaterial {
+        ka: v4(m.ka, m.shininess as f32),
+        kd: v4(m.kd, 0.0),
+        ks: v4(m.ks, 0.0),
+        ke: v4(m.ke, 0.0),
+    }
+}
+
+pub fn pack(scene: &EyeScene) -> Packed {
+    let frame = GpuFrame {
+        projection: m4(&scene.projection),
+        global_ambient: v4(scene.global_ambient, 0.0),
+        params: [
+            scene.lights.len() as u32,
+            match scene.specular {
+                SpecularModel::Phong => 0,
+                SpecularModel::Blinn => 1,
+            },
+            match scene.flat_method {
+                FlatMethod::Centroid => 0,
+                FlatMethod::VertexAverage => 1,
+            },
+            0,
+        ],
+    };
+    let lights = scene
+        .lights
+        .iter()
+        .map(|l| {
+            let (position, direction, exponent) = match l.kind {
+                LightKind::Point { position } => (v4(position, LIGHT_POINT), [0.0; 4], 0.0),
+                LightKind::Directional { direction } => {
+                    ([0.0, 0.0, 0.0, LIGHT_DIRECTIONAL], v4(direction, 0.0), 0.0)
+                }
+                LightKind::Spot {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                } => (
+                    v4(position, LIGHT_SPOT),
+                    v4(direction, cutoff_deg.to_radians().cos() as f32),
+                    exponent as f32,
+                ),
+            };
+            let k = l.attenuation;
+            GpuLight {
+                position,
+                direction,
+                ambient: v4(l.ambient, exponent),
+                diffuse: v4(l.diffuse, 0.0),
+                specular: v4(l.specular, 0.0),
+                attenuation: [k.a as f32, k.b as f32, k.c as f32, 0.0],
+            }
+        })
+        .collect();
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    let mut ranges = Vec::new();
+    let mut draws = Vec::new();
+    for d in &scene.draws {
+        ranges.push(DrawRange {
+            first_index: indices.len() as u32,
+            index_count: d.mesh.indices.len() as u32,
+            vertex_offset: vertices.len() as i32,
+        });
+        vertices.extend(
+            d.mesh
+                .positions
+                .iter()
+                .zip(&d.mesh.normals)
+                .map(|(&position, &normal)| GpuVertex { position, normal }),
+        );
+        indices.extend_from_slice(&d.mesh.indices);
+        draws.push(GpuDraw {
+            model_view: m4(&d.model_view),
+            normal_matrix: m3(&d.normal_matrix),
+            material: material(&d.material),
+        });
+    }
+    Packed {
+        frame,
+        lights,
+        draws,
+        vertices,
+        indices,
+        ranges,
+    }
+}

@@ -1,0 +1,14 @@
+//! vkshade: the classic local illumination model rendered with raw Vulkan, measured against an
+//! f64 reference.
+
+pub mod error;
+pub mod mesh;
+pub mod scene;
+pub mod shading;
+
+pub use error::{Error, Result};
+pub mod eye;
+pub mod frame;
+pub mod gpu;
+pub mod output;
+pub mod shaders;

@@ -1,0 +1,459 @@
+//! Wavefront OBJ loading (through tobj) with MTL materials for the classic model.
+
+use std::cell::RefCell;
+use std::fs::File;
+use std::io::{BufReader, Cursor};
+use std::path::Path;
+
+use glam::DVec3;
+
+use super::{vertex_normals, Mesh};
+use crate::error::{Error, Result};
+use crate::scene::Material;
+
+/// One object, group or material run of an OBJ file, triangulated.
+#[derive(Debug, Clone)]
+pub struct ObjPart {
+    pub name: String,
+    pub mesh: Mesh,
+    /// The part's MTL material; `None` when it names none or its library did not load.
+    pub material: Option<Material>,
+}
+
+/// A loaded OBJ file: its parts and anything that was wrong but not fatal.
+#[derive(Debug, Clone)]
+pub struct LoadedObj {
+    pub parts: Vec<ObjPart>,
+    pub warnings: Vec<String>,
+}
+
+/// Load an OBJ file: each object with at least one triangle becomes a part, polygons are
+/// triangulated, points and lines dropped. File normals are used (normalised) when every
+/// vertex has a usable one, otherwise normals are generated with [`vertex_normals`].
+///
+/// Materials come from the `mtllib` files, read for Ka, Kd, Ks, Ke and Ns (fields a material
+/// leaves out take [`Material::default`]'s value). Texture maps are not used. A material
+/// library that is missing or broken is a warning, never a failure.
+pub fn load_obj(path: &Path) -> Result<LoadedObj> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_owned(),
+        source,
+    })?;
+    let fail = |message: String| Error::Mesh {
+        path: path.to_owned(),
+        message,
+    };
+
+    // tobj's loader callback is `Fn`, hence the RefCell to collect its warnings.
+    let warnings = RefCell::new(Vec::new());
+    let load_mtl = |name: &Path| {
+        let full = path.parent().map_or(name.to_owned(), |dir| dir.join(name));
+        let result = File::open(&full)
+            .map_err(|e| e.to_string())
+            .and_then(|f| tobj::load_mtl_buf(&mut BufReader::new(f)).map_err(|e| e.to_string()));
+        result.map_err(|reason| {
+            warnings.borrow_mut().push(format!(
+                "{}: material library {} not loaded ({reason}); its materials are not used",
+                path.display(),
+                full.display()
+            ));
+            tobj::LoadError::OpenFileFailed
+        })
+    };
+    // single_index, triangulate, ignore_points and ignore_lines: one index buffer of triangles.
+    let options = tobj::GPU_LOAD_OPTIONS;
+    let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(&text), &options, load_mtl)
+        .map_err(|e| fail(describe(e, &text)))?;
+    let mut warnings = warnings.into_inner();
+
+    // Failed libraries were warned about above; whatever did load is still used.
+    let materials: Vec<Material> = materials
+        .unwrap_or_default()
+        .iter()
+        .map(|m| material(m, path, &mut warnings))
+        .collect();
+
+    let mut parts = Vec::new();
+    for model in models {
+        let m = model.mesh;
+        if m.indices.len() < 3 {
+            continue;
+        }
+        let positions: Vec<[f32; 3]> = m
+            .positions
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        if positions.iter().flatten().any(|c| !c.is_finite()) {
+            let line = find_line(&text, non_finite_vertex);
+            return Err(fail(at_line(line, "vertex coordinate is not finite")));
+        }
+        let normals = match unit_normals(&m.normals, positions.len()) {
+            Some(normals) => normals,
+            None => {
+                if !m.normals.is_empty() {
+                    warnings.push(format!(
+                        "{}: part `{}`: file normals are incomplete, zero or not finite; \
+                         regenerated from the faces",
+                        path.display(),
+                        model.name
+                    ));
+                }
+                vertex_normals(&positions, &m.indices)
+            }
+        };
+        parts.push(ObjPart {
+            name: model.name,
+            material: m.material_id.and_then(|id| materials.get(id).copied()),
+            mesh: Mesh {
+                positions,
+                normals,
+                indices: m.indices,
+            },
+        });
+    }
+    if parts.is_empty() {
+        return Err(fail("has no triangle faces".to_owned()));
+    }
+    Ok(LoadedObj { parts, warnings })
+}
+
+/// The file's normals, normalised, if there is one per vertex and none is zero or non-finite.
+fn unit_normals(raw: &[f32], count: usize) -> Option<Vec<[f32; 3]>> {
+    if raw.len() != 3 * count {
+        return None;
+    }
+    raw.chunks_exact(3)
+        .map(|c| {
+            let v = [c[0], c[1], c[2]].map(f64::from);
+            let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            (len.is_finite() && len > 0.0).then(|| v.map(|x| (x / len) as f32))
+        })
+        .collect()
+}
+
+/// An MTL material as the classic model's coefficients. A non-finite or negative value makes
+/// the whole material fall back to the default, with a warning, so no NaN reaches shading.
+fn material(m: &tobj::Material, path: &Path, warnings: &mut Vec<String>) -> Material {
+    let d = Material::default();
+    let rgb = |c: Option<[f32; 3]>, default: DVec3| {
+        c.map_or(default, |c| DVec3::from_array(c.map(f64::from)))
+    };
+    let out = Material {
+        ka: rgb(m.ambient, d.ka),
+        kd: rgb(m.diffuse, d.kd),
+        ks: rgb(m.specular, d.ks),
+        ke: rgb(m.emissive, d.ke),
+        shininess: m.shininess.map_or(d.shininess, f64::from),
+    };
+    let values = [out.ka, out.kd, out.ks, out.ke, DVec3::splat(out.shininess)];
+    if values
+        .iter()
+        .all(|v| v.is_finite() && v.min_element() >= 0.0)
+    {
+        return out;
+    }
+    warnings.push(format!(
+        "{}: material `{}` has a negative or non-finite value; the default material is used",
+        path.display(),
+        m.name
+    ));
+    d
+}
+
+/// A readable message for a tobj error, with the offending line where it can be found.
+fn describe(e: tobj::LoadError, text: &str) -> String {
+    use tobj::LoadError as E;
+    let message = match e {
+        E::PositionParseError => "a vertex (`v` line) coordinate is not a number",
+        E::ScalingByZeroError => "a vertex (`v` line) has w = 0",
+        E::ColorParseError => "a vertex (`v` line) has the wrong number of values",
+        E::NormalParseError => "a normal (`vn` line) is not three numbers",
+        E::TexcoordParseError => "a texture coordinate (`vt` line) is not two numbers",
+        E::FaceParseError => "a face (`f` line) has an index that is not a number",
+        E::MaterialParseError => "a `usemtl` line names no material",
+        E::InvalidPolygon => "a face has fewer than three vertices",
+        E::FaceVertexOutOfBounds => "face refers to a vertex that does not exist",
+        E::FaceTexCoordOutOfBounds => "face refers to a texture coordinate that does not exist",
+        E::FaceNormalOutOfBounds => "face refers to a normal that does not exist",
+        E::FaceColorOutOfBounds => "face refers to a vertex color that does not exist",
+        other => return format!("cannot be parsed ({other})"),
+    };
+    let line = match e {
+        E::FaceVertexOutOfBounds => {
+            let total = text.lines().filter(|l| is_vertex(l)).count() as i64;
+            find_line(text, |line, before| face_out_of_range(line, before, total))
+        }
+        _ => None,
+    };
+    at_line(line, message)
+}
+
+fn at_line(line: Option<usize>, message: &str) -> String {
+    match line {
+        Some(line) => format!("line {line}: {message}"),
+        None => message.to_owned(),
+    }
+}
+
+fn is_vertex(line: &str) -> bool {
+    line.split_whitespace().next() == Some("v")
+}
+
+/// The 1-based number of the first line for which `bad` is true, given the `v` lines before it.
+fn find_line(text: &str, mut bad: impl FnMut(&str, i64) -> bool) -> Option<usize> {
+    let mut vertices_before = 0;
+    for (i, line) in text.lines().enumerate() {
+        if bad(line, vertices_before) {
+            return Some(i + 1);
+        }
+        if is_vertex(line) {
+            vertices_before += 1;
+        }
+    }
+    None
+}
+
+/// A `v` line whose x, y or z (divided by w, as tobj does) is not finite.
+fn non_finite_vertex(line: &str, _: i64) -> bool {
+    let mut words = line.split_whitespace();
+    if words.next() != Some("v") {
+        return false;
+    }
+    let values: Vec<f32> = words.filter_map(|w| w.parse().ok()).collect();
+    let w = if values.len() == 4 { values[3] } else { 1.0 };
+    values.iter().take(3).any(|c| !(c / w).is_finite())
+}
+
+/// An `f` line naming a vertex index outside the file's `total` vertices (indices are 1-based;
+/// negative ones count back from the vertices read so far).
+fn face_out_of_range(line: &str, vertices_before: i64, total: i64) -> bool {
+    let mut words = line.split_whitespace();
+    if words.next() != Some("f") {
+        return false;
+    }
+    words
+        .filter_map(|w| w.split('/').next()?.parse::<i64>().ok())
+        .any(|x| {
+            let index = if x < 0 { vertices_before + x } else { x - 1 };
+            index < 0 || index >= total
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    /// A fresh folder per test, so tests running in parallel do not share files.
+    fn folder(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("vkshade-obj-{}-{test}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("create temp folder");
+        dir
+    }
+
+    fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::write(&path, text).expect("write temp file");
+        path
+    }
+
+    /// Load `text` as an OBJ file of its own.
+    fn load_text(test: &str, text: &str) -> Result<LoadedObj> {
+        load_obj(&write(&folder(test), "mesh.obj", text))
+    }
+
+    fn mesh_message(result: Result<LoadedObj>) -> String {
+        match result {
+            Err(Error::Mesh { message, .. }) => message,
+            other => panic!("expected Error::Mesh, got {other:?}"),
+        }
+    }
+
+    fn assert_unit(normals: &[[f32; 3]]) {
+        for n in normals {
+            let len = n.iter().map(|c| c * c).sum::<f32>().sqrt();
+            assert!((len - 1.0).abs() < 1e-5, "normal {n:?} is not unit");
+        }
+    }
+
+    const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+    #[test]
+    fn quad_is_triangulated() {
+        let obj = load_text("quad", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
+        assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+        let [part] = &obj.parts[..] else {
+            panic!("expected one part, got {}", obj.parts.len())
+        };
+        assert_eq!(part.mesh.triangle_count(), 2);
+        assert_eq!(part.mesh.positions.len(), 4);
+        assert!(part.mesh.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]));
+        assert_eq!(part.material, None);
+    }
+
+    #[test]
+    fn missing_mtllib_is_a_warning() {
+        let text = format!("mtllib nowhere.mtl\nusemtl red\n{TRIANGLE}f 1 2 3\n");
+        let obj = load_text("missing-mtl", &text).unwrap();
+        assert_eq!(obj.parts.len(), 1);
+        assert_eq!(obj.parts[0].material, None);
+        assert_eq!(obj.warnings.len(), 1);
+        assert!(
+            obj.warnings[0].contains("nowhere.mtl"),
+            "{}",
+            obj.warnings[0]
+        );
+    }
+
+    #[test]
+    fn mtl_coefficients_are_read() {
+        let dir = folder("mtl");
+        let mtl = "newmtl shiny\nKa 0.1 0.2 0.3\nKd 0.4 0.5 0.6\nKs 0.7 0.8 0.9\nNs 64\n\
+                   Ke 1 0.5 0.25\nmap_Kd missing.png\n\nnewmtl partial\nKd 1 0 0\n";
+        write(&dir, "m.mtl", mtl);
+        let obj = format!(
+            "mtllib m.mtl\n{TRIANGLE}o a\nusemtl shiny\nf 1 2 3\no b\nusemtl partial\nf 1 2 3\n"
+        );
+        let obj = load_obj(&write(&dir, "m.obj", &obj)).unwrap();
+        assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+        let names: Vec<&str> = obj.parts.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        let shiny = obj.parts[0].material.unwrap();
+        let close = |a: DVec3, b: [f64; 3]| (a - DVec3::from_array(b)).abs().max_element() < 1e-6;
+        assert!(close(shiny.ka, [0.1, 0.2, 0.3]));
+        assert!(close(shiny.kd, [0.4, 0.5, 0.6]));
+        assert!(close(shiny.ks, [0.7, 0.8, 0.9]));
+        assert!(close(shiny.ke, [1.0, 0.5, 0.25]));
+        assert_eq!(shiny.shininess, 64.0);
+        let partial = obj.parts[1].material.unwrap();
+        let d = Material::default();
+        assert_eq!(partial.kd, DVec3::X);
+        assert_eq!((partial.ka, partial.ks, partial.ke), (d.ka, d.ks, d.ke));
+        assert_eq!(partial.shininess, d.shininess);
+    }
+
+    #[test]
+    fn non_finite_vertex_names_its_line() {
+        for bad in ["v nan 0 0", "v 0 1e39 0", "v 0 0 inf"] {
+            let text = format!("# header\nv 0 0 0\n{bad}\nv 0 1 0\nf 1 2 3\n");
+            let message = mesh_message(load_text("nan", &text));
+            assert_eq!(message, "line 3: vertex coordinate is not finite");
+        }
+    }
+
+    #[test]
+    fn no_triangles_is_an_error() {
+        for text in ["", "# nothing\n", "v 0 0 0\nv 1 0 0\nl 1 2\np 1\n"] {
+            assert_eq!(
+                mesh_message(load_text("empty", text)),
+                "has no triangle faces"
+            );
+        }
+    }
+
+    #[test]
+    fn index_out_of_range_is_an_error() {
+        for face in ["f 1 2 4", "f 0 1 2", "f -1 -2 -4"] {
+            let text = format!("{TRIANGLE}{face}\n");
+            let message = mesh_message(load_text("range", &text));
+            assert_eq!(
+                message,
+                "line 4: face refers to a vertex that does not exist"
+            );
+        }
+    }
+
+    #[test]
+    fn unreadable_file_is_a_read_error() {
+        let missing = folder("unreadable").join("absent.obj");
+        assert!(matches!(load_obj(&missing), Err(Error::Read { .. })));
+    }
+
+    #[test]
+    fn file_normals_are_normalised_or_regenerated() {
+        let text = format!("{TRIANGLE}vn 0 0 2\nf 1//1 2//1 3//1\n");
+        let obj = load_text("normals", &text).unwrap();
+        assert!(obj.warnings.is_empty());
+        assert!(obj.parts[0]
+            .mesh
+            .normals
+            .iter()
+            .all(|n| *n == [0.0, 0.0, 1.0]));
+
+        // A zero normal, facing away from the winding, is replaced by the generated one.
+        let text = format!("{TRIANGLE}vn 0 0 0\nf 1//1 2//1 3//1\n");
+        let obj = load_text("normals", &text).unwrap();
+        assert_eq!(obj.warnings.len(), 1, "{:?}", obj.warnings);
+        assert!(obj.parts[0]
+            .mesh
+            .normals
+            .iter()
+            .all(|n| *n == [0.0, 0.0, 1.0]));
+    }
+
+    /// The shared real-world models, or `None` (with a note) where that folder is absent.
+    fn models() -> Option<PathBuf> {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+        if dir.is_dir() {
+            Some(dir)
+        } else {
+            eprintln!("SKIPPED: ../shared/models not found");
+            None
+        }
+    }
+
+    fn triangles(obj: &LoadedObj) -> usize {
+        obj.parts.iter().map(|p| p.mesh.triangle_count()).sum()
+    }
+
+    #[test]
+    fn teapot_loads_with_generated_normals() {
+        let Some(dir) = models() else { return };
+        let obj = load_obj(&dir.join("teapot.obj")).unwrap();
+        assert_eq!(triangles(&obj), 6320);
+        obj.parts.iter().for_each(|p| assert_unit(&p.mesh.normals));
+    }
+
+    #[test]
+    fn suzanne_quads_and_normals() {
+        let Some(dir) = models() else { return };
+        let obj = load_obj(&dir.join("suzanne.obj")).unwrap();
+        let n = triangles(&obj);
+        assert!(n == 968 || n == 1000, "{n} triangles");
+        obj.parts.iter().for_each(|p| assert_unit(&p.mesh.normals));
+    }
+
+    #[test]
+    fn beetle_missing_mtl_is_a_warning() {
+        let Some(dir) = models() else { return };
+        let obj = load_obj(&dir.join("beetle.obj")).unwrap();
+        assert!(triangles(&obj) > 0);
+        assert!(
+            obj.warnings.iter().any(|w| w.contains("VWBugMesh002.mtl")),
+            "{:?}",
+            obj.warnings
+        );
+        obj.parts.iter().for_each(|p| assert_unit(&p.mesh.normals));
+    }
+
+    #[test]
+    fn cornell_box_parts_have_their_materials() {
+        let Some(dir) = models() else { return };
+        let obj = load_obj(&dir.join("cornell-box/cornell_box.obj")).unwrap();
+        assert!(obj.parts.len() > 1);
+        let part = |name: &str| {
+            let p = obj.parts.iter().find(|p| p.name == name);
+            p.and_then(|p| p.material)
+                .unwrap_or_else(|| panic!("no material on {name}"))
+        };
+        assert_eq!(part("red_wall").kd, DVec3::X);
+        assert_eq!(part("green_wall").kd, DVec3::Y);
+        // White sets no Ns; front_wall has no faces, so it is no part.
+        assert_eq!(part("floor").shininess, Material::default().shininess);
+        assert!(obj.parts.iter().all(|p| p.name != "front_wall"));
+        assert_eq!(part("floor").ke, DVec3::ONE);
+        assert_eq!(part("light").ka, DVec3::splat(20.0));
+        obj.parts.iter().for_each(|p| assert_unit(&p.mesh.normals));
+    }
+}

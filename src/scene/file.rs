@@ -1,0 +1,590 @@
+//! The TOML scene file: its serde shape, and validation into a [`Scene`].
+//!
+//! Every field is documented in README.md. Unknown fields are rejected, and every bad value is
+//! reported with the file, the field and what to do about it.
+
+use std::path::{Path, PathBuf};
+
+use glam::{DMat4, DQuat, DVec3, EulerRot};
+use serde::Deserialize;
+
+use super::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
+use crate::error::{Error, Result};
+use crate::mesh::{self, Shape};
+use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    #[serde(default)]
+    image: ImageFile,
+    camera: CameraFile,
+    #[serde(default)]
+    shading: ShadingFile,
+    #[serde(default)]
+    objects: Vec<ObjectFile>,
+    #[serde(default)]
+    lights: Vec<LightFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct ImageFile {
+    width: i64,
+    height: i64,
+    background: [f64; 3],
+}
+
+impl Default for ImageFile {
+    fn default() -> Self {
+        ImageFile {
+            width: 640,
+            height: 480,
+            background: [0.0; 3],
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    eye: [f64; 3],
+    target: [f64; 3],
+    #[serde(default = "default_up")]
+    up: [f64; 3],
+    #[serde(default = "default_fov")]
+    fov_y_deg: f64,
+    #[serde(default = "default_near")]
+    near: f64,
+    #[serde(default = "default_far")]
+    far: f64,
+}
+
+fn default_up() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f64 {
+    45.0
+}
+fn default_near() -> f64 {
+    0.1
+}
+fn default_far() -> f64 {
+    100.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct ShadingFile {
+    mode: ShadingMode,
+    specular: SpecularModel,
+    flat_method: FlatMethod,
+    global_ambient: [f64; 3],
+}
+
+impl Default for ShadingFile {
+    fn default() -> Self {
+        ShadingFile {
+            mode: ShadingMode::Phong,
+            specular: SpecularModel::Phong,
+            flat_method: FlatMethod::Centroid,
+            global_ambient: [0.1; 3],
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectFile {
+    name: Option<String>,
+    /// An OBJ file, relative to the scene file.
+    mesh: Option<PathBuf>,
+    shape: Option<ShapeFile>,
+    #[serde(default)]
+    translate: [f64; 3],
+    #[serde(default)]
+    rotate_deg: [f64; 3],
+    #[serde(default)]
+    scale: Scale,
+    material: Option<MaterialFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Scale {
+    Uniform(f64),
+    PerAxis([f64; 3]),
+}
+
+impl Default for Scale {
+    fn default() -> Self {
+        Scale::Uniform(1.0)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "lowercase")]
+enum ShapeFile {
+    Sphere {
+        #[serde(default = "default_segments")]
+        segments: i64,
+        rings: Option<i64>,
+    },
+    Torus {
+        #[serde(default = "default_major")]
+        major_radius: f64,
+        #[serde(default = "default_minor")]
+        minor_radius: f64,
+        #[serde(default = "default_segments")]
+        segments: i64,
+        sides: Option<i64>,
+    },
+    Plane {
+        #[serde(default = "default_plane_size")]
+        size: f64,
+        #[serde(default = "default_divisions")]
+        divisions: i64,
+    },
+    Cube {
+        #[serde(default = "default_cube_size")]
+        size: f64,
+    },
+}
+
+fn default_segments() -> i64 {
+    64
+}
+fn default_major() -> f64 {
+    1.0
+}
+fn default_minor() -> f64 {
+    0.35
+}
+fn default_plane_size() -> f64 {
+    10.0
+}
+fn default_divisions() -> i64 {
+    1
+}
+fn default_cube_size() -> f64 {
+    1.0
+}
+
+/// Every field optional: what is given overrides the mesh's MTL material or the default.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialFile {
+    ka: Option<[f64; 3]>,
+    kd: Option<[f64; 3]>,
+    ks: Option<[f64; 3]>,
+    ke: Option<[f64; 3]>,
+    shininess: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightFile {
+    kind: LightKindFile,
+    position: Option<[f64; 3]>,
+    direction: Option<[f64; 3]>,
+    #[serde(default)]
+    ambient: [f64; 3],
+    #[serde(default = "default_white")]
+    diffuse: [f64; 3],
+    #[serde(default = "default_white")]
+    specular: [f64; 3],
+    #[serde(default = "default_attenuation")]
+    attenuation: [f64; 3],
+    cutoff_deg: Option<f64>,
+    exponent: Option<f64>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum LightKindFile {
+    Point,
+    Directional,
+    Spot,
+}
+
+fn default_white() -> [f64; 3] {
+    [1.0; 3]
+}
+fn default_attenuation() -> [f64; 3] {
+    [1.0, 0.0, 0.0]
+}
+
+/// Largest image side accepted at load; the device may allow less (checked when rendering).
+const MAX_IMAGE_SIDE: i64 = 16384;
+
+/// Read, parse and validate a scene file, loading its meshes.
+pub fn load(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    parse(&text, path, base)
+}
+
+/// Parse and validate scene text. `file` names it in errors; mesh paths resolve against `base`.
+pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
+    let raw: SceneFile = toml::from_str(text).map_err(|e| Error::Scene {
+        file: file.to_path_buf(),
+        field: e
+            .span()
+            .map_or("toml".into(), |s| format!("at byte {}", s.start)),
+        message: e.message().to_string(),
+    })?;
+    let v = Validator { file };
+    v.scene(raw, base)
+}
+
+struct Validator<'a> {
+    file: &'a Path,
+}
+
+impl Validator<'_> {
+    fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
+        Error::Scene {
+            file: self.file.to_path_buf(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    fn finite3(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(DVec3::from_array(v))
+        } else {
+            Err(self.err(
+                field,
+                format!("{v:?} is not finite: give three ordinary numbers"),
+            ))
+        }
+    }
+
+    /// A color or reflectance: finite and not negative (it may exceed 1: overflow is clamped).
+    fn color(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+        let c = self.finite3(field, v)?;
+        if c.min_element() < 0.0 {
+            return Err(self.err(
+                field,
+                format!("{v:?} has a negative channel: use values ≥ 0"),
+            ));
+        }
+        Ok(c)
+    }
+
+    fn unit(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+        let d = self.finite3(field, v)?;
+        let len = d.length();
+        if !(len > 1e-12) {
+            return Err(self.err(
+                field,
+                "is zero-length: give the direction as a non-zero vector",
+            ));
+        }
+        Ok(d / len)
+    }
+
+    fn positive(&self, field: &str, x: f64) -> Result<f64> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(field, format!("{x} must be a finite number > 0")))
+        }
+    }
+
+    fn count(&self, field: &str, x: i64, min: i64, max: i64) -> Result<u32> {
+        if (min..=max).contains(&x) {
+            Ok(x as u32)
+        } else {
+            Err(self.err(field, format!("{x} is out of range: use {min} to {max}")))
+        }
+    }
+
+    fn scene(&self, raw: SceneFile, base: &Path) -> Result<Scene> {
+        let width = self.count("image.width", raw.image.width, 1, MAX_IMAGE_SIDE)?;
+        let height = self.count("image.height", raw.image.height, 1, MAX_IMAGE_SIDE)?;
+        let background = self.color("image.background", raw.image.background)?;
+        let camera = self.camera(&raw.camera)?;
+        let global_ambient = self.color("shading.global_ambient", raw.shading.global_ambient)?;
+        let objects = raw
+            .objects
+            .into_iter()
+            .enumerate()
+            .map(|(i, o)| self.object(i, o, base))
+            .collect::<Result<Vec<_>>>()?;
+        let lights = raw
+            .lights
+            .iter()
+            .enumerate()
+            .map(|(i, l)| self.light(i, l))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Scene {
+            width,
+            height,
+            background,
+            camera,
+            mode: raw.shading.mode,
+            specular: raw.shading.specular,
+            flat_method: raw.shading.flat_method,
+            global_ambient,
+            objects,
+            lights,
+        })
+    }
+
+    fn camera(&self, c: &CameraFile) -> Result<Camera> {
+        let eye = self.finite3("camera.eye", c.eye)?;
+        let target = self.finite3("camera.target", c.target)?;
+        let up = self.unit("camera.up", c.up)?;
+        let forward = target - eye;
+        if !(forward.length() > 1e-12) {
+            return Err(self.err(
+                "camera.target",
+                "equals camera.eye: the camera must look somewhere",
+            ));
+        }
+        if forward.normalize().cross(up).length() < 1e-9 {
+            return Err(self.err(
+                "camera.up",
+                "is parallel to the view direction: pick another up",
+            ));
+        }
+        if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
+            return Err(self.err(
+                "camera.fov_y_deg",
+                format!("{} is outside (0, 180): use e.g. 45", c.fov_y_deg),
+            ));
+        }
+        let near = self.positive("camera.near", c.near)?;
+        let far = self.positive("camera.far", c.far)?;
+        if far <= near {
+            return Err(self.err(
+                "camera.far",
+                format!("{far} must be greater than camera.near ({near})"),
+            ));
+        }
+        Ok(Camera {
+            eye,
+            target,
+            up,
+            fov_y_deg: c.fov_y_deg,
+            near,
+            far,
+        })
+    }
+
+    fn object(&self, i: usize, o: ObjectFile, base: &Path) -> Result<Object> {
+        let f = |name: &str| format!("objects[{i}].{name}");
+        let mut parts = match (&o.mesh, &o.shape) {
+            (Some(p), None) => {
+                let path = base.join(p);
+                let loaded = mesh::load_obj(&path)?;
+                for w in &loaded.warnings {
+                    log::warn!("{w}");
+                }
+                loaded
+                    .parts
+                    .into_iter()
+                    .map(|p| Part {
+                        name: p.name,
+                        mesh: p.mesh,
+                        material: p.material.unwrap_or_default(),
+                    })
+                    .collect()
+            }
+            (None, Some(s)) => vec![Part {
+                name: "shape".into(),
+                mesh: self.shape(&f("shape"), s)?.mesh(),
+                material: Material::default(),
+            }],
+            _ => {
+                return Err(self.err(
+                    format!("objects[{i}]"),
+                    "give exactly one of `mesh` (an OBJ path) or `shape`",
+                ))
+            }
+        };
+        if let Some(m) = &o.material {
+            for part in &mut parts {
+                part.material = self.material(&f("material"), m, part.material)?;
+            }
+        }
+        let translate = self.finite3(&f("translate"), o.translate)?;
+        let rotate = self.finite3(&f("rotate_deg"), o.rotate_deg)?;
+        let scale = match o.scale {
+            Scale::Uniform(s) => DVec3::splat(s),
+            Scale::PerAxis(s) => self.finite3(&f("scale"), s)?,
+        };
+        if !(scale.is_finite() && scale.abs().min_element() > 0.0) {
+            return Err(self.err(
+                f("scale"),
+                format!("{scale} must be finite and non-zero on every axis"),
+            ));
+        }
+        let rotation = DQuat::from_euler(
+            EulerRot::XYZ,
+            rotate.x.to_radians(),
+            rotate.y.to_radians(),
+            rotate.z.to_radians(),
+        );
+        let transform = DMat4::from_scale_rotation_translation(scale, rotation, translate);
+        let name = o.name.unwrap_or_else(|| match &o.mesh {
+            Some(p) => p.display().to_string(),
+            None => format!("object {i}"),
+        });
+        Ok(Object {
+            name,
+            parts,
+            transform,
+        })
+    }
+
+    fn shape(&self, field: &str, s: &ShapeFile) -> Result<Shape> {
+        Ok(match *s {
+            ShapeFile::Sphere { segments, rings } => {
+                let segments = self.count(&format!("{field}.segments"), segments, 3, 1 << 16)?;
+                let rings = rings.map_or(Ok((segments / 2).max(2)), |r| {
+                    self.count(&format!("{field}.rings"), r, 2, 1 << 16)
+                })?;
+                Shape::Sphere { segments, rings }
+            }
+            ShapeFile::Torus {
+                major_radius,
+                minor_radius,
+                segments,
+                sides,
+            } => {
+                let major_radius = self.positive(&format!("{field}.major_radius"), major_radius)?;
+                let minor_radius = self.positive(&format!("{field}.minor_radius"), minor_radius)?;
+                let segments = self.count(&format!("{field}.segments"), segments, 3, 1 << 16)?;
+                let sides = sides.map_or(Ok((segments / 2).max(3)), |s| {
+                    self.count(&format!("{field}.sides"), s, 3, 1 << 16)
+                })?;
+                Shape::Torus {
+                    major_radius,
+                    minor_radius,
+                    segments,
+                    sides,
+                }
+            }
+            ShapeFile::Plane { size, divisions } => Shape::Plane {
+                size: self.positive(&format!("{field}.size"), size)?,
+                divisions: self.count(&format!("{field}.divisions"), divisions, 1, 4096)?,
+            },
+            ShapeFile::Cube { size } => Shape::Cube {
+                size: self.positive(&format!("{field}.size"), size)?,
+            },
+        })
+    }
+
+    fn material(&self, field: &str, m: &MaterialFile, base: Material) -> Result<Material> {
+        let pick = |name: &str, v: Option<[f64; 3]>, old: DVec3| match v {
+            Some(v) => self.color(&format!("{field}.{name}"), v),
+            None => Ok(old),
+        };
+        let shininess = match m.shininess {
+            Some(e) if e.is_finite() && e >= 0.0 => e,
+            Some(e) => {
+                return Err(self.err(
+                    format!("{field}.shininess"),
+                    format!("{e} must be finite and ≥ 0"),
+                ))
+            }
+            None => base.shininess,
+        };
+        Ok(Material {
+            ka: pick("ka", m.ka, base.ka)?,
+            kd: pick("kd", m.kd, base.kd)?,
+            ks: pick("ks", m.ks, base.ks)?,
+            ke: pick("ke", m.ke, base.ke)?,
+            shininess,
+        })
+    }
+
+    fn light(&self, i: usize, l: &LightFile) -> Result<Light> {
+        let f = |name: &str| format!("lights[{i}].{name}");
+        let need = |name: &str, v: Option<[f64; 3]>| {
+            v.ok_or_else(|| {
+                self.err(
+                    f(name),
+                    format!("is required for a {:?} light", l.kind).to_lowercase(),
+                )
+            })
+        };
+        let forbid = |name: &str, given: bool| {
+            if given {
+                Err(self.err(
+                    f(name),
+                    format!("does not apply to a {:?} light: remove it", l.kind).to_lowercase(),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let kind = match l.kind {
+            LightKindFile::Point => {
+                forbid("direction", l.direction.is_some())?;
+                forbid("cutoff_deg", l.cutoff_deg.is_some())?;
+                forbid("exponent", l.exponent.is_some())?;
+                LightKind::Point {
+                    position: self.finite3(&f("position"), need("position", l.position)?)?,
+                }
+            }
+            LightKindFile::Directional => {
+                forbid("position", l.position.is_some())?;
+                forbid("cutoff_deg", l.cutoff_deg.is_some())?;
+                forbid("exponent", l.exponent.is_some())?;
+                LightKind::Directional {
+                    direction: self.unit(&f("direction"), need("direction", l.direction)?)?,
+                }
+            }
+            LightKindFile::Spot => {
+                let cutoff_deg = l.cutoff_deg.unwrap_or(30.0);
+                if !(0.0..=180.0).contains(&cutoff_deg) {
+                    return Err(
+                        self.err(f("cutoff_deg"), format!("{cutoff_deg} is outside [0, 180]"))
+                    );
+                }
+                let exponent = l.exponent.unwrap_or(1.0);
+                if !(exponent.is_finite() && exponent >= 0.0) {
+                    return Err(
+                        self.err(f("exponent"), format!("{exponent} must be finite and ≥ 0"))
+                    );
+                }
+                LightKind::Spot {
+                    position: self.finite3(&f("position"), need("position", l.position)?)?,
+                    direction: self.unit(&f("direction"), need("direction", l.direction)?)?,
+                    cutoff_deg,
+                    exponent,
+                }
+            }
+        };
+        let [a, b, c] = l.attenuation;
+        if !l.attenuation.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(self.err(
+                f("attenuation"),
+                format!(
+                    "{:?} must be three finite numbers ≥ 0 (a, b, c)",
+                    l.attenuation
+                ),
+            ));
+        }
+        if a == 0.0 && b == 0.0 && c == 0.0 {
+            return Err(self.err(
+                f("attenuation"),
+                "a = b = c = 0 divides by zero: use [1, 0, 0] for none",
+            ));
+        }
+        Ok(Light {
+            kind,
+            ambient: self.color(&f("ambient"), l.ambient)?,
+            diffuse: self.color(&f("diffuse"), l.diffuse)?,
+            specular: self.color(&f("specular"), l.specular)?,
+            attenuation: Attenuation { a, b, c },
+        })
+    }
+}

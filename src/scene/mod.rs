@@ -1,0 +1,63 @@
+//! The scene: camera, lights, materials and objects, as plain validated data.
+
+mod camera;
+mod file;
+mod light;
+mod material;
+
+use glam::{DMat4, DVec3};
+
+pub use camera::Camera;
+pub use file::{load, parse};
+pub use light::{Attenuation, Light, LightKind};
+pub use material::Material;
+
+use crate::mesh::Mesh;
+use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+
+/// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub width: u32,
+    pub height: u32,
+    /// Color of pixels no object covers.
+    pub background: DVec3,
+    pub camera: Camera,
+    pub mode: ShadingMode,
+    pub specular: SpecularModel,
+    pub flat_method: FlatMethod,
+    /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
+    pub global_ambient: DVec3,
+    pub objects: Vec<Object>,
+    pub lights: Vec<Light>,
+}
+
+impl Scene {
+    pub fn aspect(&self) -> f64 {
+        self.width as f64 / self.height as f64
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.objects
+            .iter()
+            .flat_map(|o| &o.parts)
+            .map(|p| p.mesh.triangle_count())
+            .sum()
+    }
+}
+
+/// One placed object: one or more meshes (an OBJ may hold several), each with its material.
+#[derive(Debug, Clone)]
+pub struct Object {
+    pub name: String,
+    pub parts: Vec<Part>,
+    /// Object to world.
+    pub transform: DMat4,
+}
+
+#[derive(Debug, Clone)]
+pub struct Part {
+    pub name: String,
+    pub mesh: Mesh,
+    pub material: Material,
+}

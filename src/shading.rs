@@ -1,0 +1,53 @@
+//! Shading modes and the scene-wide choices that select how the lighting model is evaluated.
+
+use serde::Deserialize;
+
+/// Where the lighting model is evaluated. Each mode is its own graphics pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShadingMode {
+    /// One color per triangle.
+    Flat,
+    /// Lighting per vertex, colors interpolated.
+    Gouraud,
+    /// Normals and positions interpolated, lighting per fragment.
+    Phong,
+}
+
+impl ShadingMode {
+    pub const ALL: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadingMode::Flat => "flat",
+            ShadingMode::Gouraud => "gouraud",
+            ShadingMode::Phong => "phong",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// The specular term S.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpecularModel {
+    /// S = max(R·V, 0)^e
+    #[default]
+    Phong,
+    /// S = max(N·H, 0)^e with H = (L + V)/|L + V|
+    Blinn,
+}
+
+/// How flat shading picks its one color per triangle (the seeds give both).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FlatMethod {
+    /// Illuminate the triangle's centroid with its face normal.
+    #[default]
+    Centroid,
+    /// Average the illumination of the three vertices (with their vertex normals).
+    VertexAverage,
+}
