@@ -11,4 +11,5 @@ pub mod eye;
 pub mod frame;
 pub mod gpu;
 pub mod output;
+pub mod reference;
 pub mod shaders;

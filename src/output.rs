@@ -37,6 +37,28 @@ pub fn sheet(frames: &[&Frame]) -> RgbImage {
     out
 }
 
+/// Per-pixel error of `a` against `b` as a heat map: black is equal, then blue, green, yellow
+/// and red at `full_scale` (the largest channel difference) or more.
+pub fn heat_map(a: &Frame, b: &Frame, full_scale: f32) -> RgbImage {
+    RgbImage::from_fn(a.width, a.height, |x, y| {
+        let (p, q) = (a.pixel(x, y), b.pixel(x, y));
+        let err = (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max);
+        let t = (err / full_scale).clamp(0.0, 1.0);
+        let ramp = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ];
+        let s = t * 4.0;
+        let i = (s as usize).min(3);
+        let f = s - i as f32;
+        let c: [f32; 3] = std::array::from_fn(|k| ramp[i][k] * (1.0 - f) + ramp[i + 1][k] * f);
+        image::Rgb(c.map(to_u8))
+    })
+}
+
 /// Encode as PNG with fast compression (encoding must not dominate a frame).
 pub fn encode_png(image: &RgbImage) -> std::result::Result<Vec<u8>, image::ImageError> {
     let mut bytes = Vec::new();

@@ -211,6 +211,22 @@ impl Context {
         self.properties.limits.max_image_dimension2_d
     }
 
+    /// Makes one deliberately invalid call (a zero-sized buffer), so tests can prove that the
+    /// layer's messages reach `validation_report`. Not for other use.
+    #[doc(hidden)]
+    pub fn provoke_validation_error(&self) {
+        let info = vk::BufferCreateInfo::default()
+            .size(0)
+            .usage(vk::BufferUsageFlags::UNIFORM_BUFFER);
+        // SAFETY: invalid on purpose (VUID-VkBufferCreateInfo-size-00912) but harmless: drivers
+        // accept it, and the handle is destroyed at once.
+        unsafe {
+            if let Ok(buffer) = self.device.create_buffer(&info, None) {
+                self.device.destroy_buffer(buffer, None);
+            }
+        }
+    }
+
     /// Everything the validation layer has said so far.
     pub fn validation_report(&self) -> ValidationReport {
         ValidationReport {

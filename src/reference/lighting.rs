@@ -1,0 +1,88 @@
+//! The classic local illumination model in f64: the reference implementation. Mirrors
+//! glsl/lighting.glsl line by line; keep the two in step.
+//!
+//! I = ke + ka·Ia + Σ_i f_att,i · spot_i · (ka·Ia,i + kd·Id,i·max(N·L,0) + ks·Is,i·S)
+//! evaluated in eye space, per RGB channel, clamped to [0, 1].
+
+use glam::DVec3;
+
+use crate::scene::{Light, LightKind, Material};
+use crate::shading::SpecularModel;
+
+/// What the model needs besides the surface point: the lights (in eye space) and the choices.
+#[derive(Debug, Clone, Copy)]
+pub struct Lighting<'a> {
+    pub global_ambient: DVec3,
+    pub lights: &'a [Light],
+    pub specular: SpecularModel,
+}
+
+/// x^e with the conventions the model needs: e = 0 gives 1 (a constant term, also for x = 0),
+/// and x ≤ 0 gives 0 otherwise.
+pub fn specular_power(x: f64, e: f64) -> f64 {
+    if e == 0.0 {
+        return 1.0;
+    }
+    if x > 0.0 {
+        x.powf(e)
+    } else {
+        0.0
+    }
+}
+
+impl Lighting<'_> {
+    /// `p`: eye-space point, `n`: unit normal, `v`: unit vector from `p` to the eye.
+    pub fn illuminate(&self, p: DVec3, n: DVec3, v: DVec3, m: &Material) -> DVec3 {
+        let mut color = m.ke + m.ka * self.global_ambient;
+        for light in self.lights {
+            let l;
+            let mut f_att = 1.0;
+            let mut spot = 1.0;
+            match light.kind {
+                LightKind::Directional { direction } => l = -direction,
+                LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                    let to_light = position - p;
+                    let d = to_light.length();
+                    // A light exactly at P has no direction; treat it as head-on rather than divide by 0.
+                    l = if d > 0.0 { to_light / d } else { n };
+                    let k = light.attenuation;
+                    f_att = 1.0 / (k.a + k.b * d + k.c * d * d);
+                    if let LightKind::Spot {
+                        direction,
+                        cutoff_deg,
+                        exponent,
+                        ..
+                    } = light.kind
+                    {
+                        let cos_angle = (-l).dot(direction);
+                        spot = if cos_angle >= cutoff_deg.to_radians().cos() {
+                            specular_power(cos_angle, exponent)
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+            }
+            let n_dot_l = n.dot(l);
+            let mut s = 0.0;
+            if n_dot_l > 0.0 {
+                s = match self.specular {
+                    SpecularModel::Blinn => {
+                        let h = (l + v).normalize();
+                        specular_power(n.dot(h), m.shininess)
+                    }
+                    SpecularModel::Phong => {
+                        let r = 2.0 * n_dot_l * n - l;
+                        specular_power(r.dot(v), m.shininess)
+                    }
+                };
+            }
+            color += f_att
+                * spot
+                * (m.ka * light.ambient
+                    + m.kd * light.diffuse * n_dot_l.max(0.0)
+                    + m.ks * light.specular * s);
+        }
+        color.clamp(DVec3::ZERO, DVec3::ONE)
+    }
+}
