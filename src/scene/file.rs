@@ -110,7 +110,7 @@ struct ObjectFile {
 }
 
 #[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[serde(untagged, expecting = "scale must be a number or [x, y, z]")]
 enum Scale {
     Uniform(f64),
     PerAxis([f64; 3]),
@@ -229,15 +229,45 @@ pub fn load(path: &Path) -> Result<Scene> {
 
 /// Parse and validate scene text. `file` names it in errors; mesh paths resolve against `base`.
 pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
-    let raw: SceneFile = toml::from_str(text).map_err(|e| Error::Scene {
-        file: file.to_path_buf(),
-        field: e
-            .span()
-            .map_or("toml".into(), |s| format!("at byte {}", s.start)),
-        message: e.message().to_string(),
-    })?;
+    let raw: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
     let v = Validator { file };
     v.scene(raw, base)
+}
+
+/// A TOML or serde error as `line L, column C`, with the offending line quoted when the error
+/// lies within one line (e.g. a wrong type: toml's message does not name the key).
+fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
+    let message = e.message().trim().replace('\n', "; ");
+    let Some(span) = e.span() else {
+        return Error::Scene {
+            file: file.to_path_buf(),
+            field: "toml".into(),
+            message,
+        };
+    };
+    let mut start = span.start.min(text.len());
+    while !text.is_char_boundary(start) {
+        start -= 1;
+    }
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    let line = text[..start].matches('\n').count() + 1;
+    let column = text[line_start..start].chars().count() + 1;
+    let source = text[line_start..line_end].trim();
+    let source = match source.char_indices().nth(100) {
+        Some((i, _)) => format!("{}…", &source[..i]),
+        None => source.to_string(),
+    };
+    let message = if span.end <= line_end && !source.is_empty() {
+        format!("{message} (in `{source}`)")
+    } else {
+        message
+    };
+    Error::Scene {
+        file: file.to_path_buf(),
+        field: format!("line {line}, column {column}"),
+        message,
+    }
 }
 
 struct Validator<'a> {
@@ -344,7 +374,7 @@ impl Validator<'_> {
         if !(forward.length() > 1e-12) {
             return Err(self.err(
                 "camera.target",
-                "equals camera.eye: the camera must look somewhere",
+                "equals camera.eye: move the target away from the eye",
             ));
         }
         if forward.normalize().cross(up).length() < 1e-9 {
@@ -382,7 +412,16 @@ impl Validator<'_> {
         let mut parts = match (&o.mesh, &o.shape) {
             (Some(p), None) => {
                 let path = base.join(p);
-                let loaded = mesh::load_obj(&path)?;
+                let loaded = mesh::load_obj(&path).map_err(|e| match e {
+                    Error::Read { path, source } => self.err(
+                        f("mesh"),
+                        format!(
+                            "cannot read {}: {source}: the path is relative to the scene file's folder",
+                            path.display()
+                        ),
+                    ),
+                    other => self.err(f("mesh"), other.to_string()),
+                })?;
                 for w in &loaded.warnings {
                     log::warn!("{w}");
                 }
@@ -511,7 +550,8 @@ impl Validator<'_> {
             v.ok_or_else(|| {
                 self.err(
                     f(name),
-                    format!("is required for a {:?} light", l.kind).to_lowercase(),
+                    format!("is required for a {:?} light", l.kind).to_lowercase()
+                        + &format!(": add {name} = [x, y, z]"),
                 )
             })
         };
@@ -545,9 +585,10 @@ impl Validator<'_> {
             LightKindFile::Spot => {
                 let cutoff_deg = l.cutoff_deg.unwrap_or(30.0);
                 if !(0.0..=180.0).contains(&cutoff_deg) {
-                    return Err(
-                        self.err(f("cutoff_deg"), format!("{cutoff_deg} is outside [0, 180]"))
-                    );
+                    return Err(self.err(
+                        f("cutoff_deg"),
+                        format!("{cutoff_deg} is outside [0, 180]: use e.g. 30"),
+                    ));
                 }
                 let exponent = l.exponent.unwrap_or(1.0);
                 if !(exponent.is_finite() && exponent >= 0.0) {

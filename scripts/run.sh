@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian/Ubuntu machine:
+#   scripts/run.sh render [render options]   renders the default scene (or the one you name)
+#   scripts/run.sh test                      runs the whole test suite under the validation layer
+#   scripts/run.sh setup                     only installs and configures
+# Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer and
+# Debian's static shaderc), then builds with cargo.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+
+packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers libshaderc-dev g++)
+
+install_missing() {
+  command -v dpkg-query >/dev/null || return 0 # not Debian/Ubuntu: the README lists what to install
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "installing: ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+}
+
+need_cargo() {
+  [ -f "$HOME/.cargo/env" ] && . "$HOME/.cargo/env"
+  if ! command -v cargo >/dev/null; then
+    echo "error: no Rust toolchain: install Rust 1.85 or newer with rustup, then rerun $0" >&2
+    exit 1
+  fi
+}
+
+install_missing
+need_cargo
+scripts/shaderc-config.sh
+
+cmd=${1:-render}
+[ $# -gt 0 ] && shift
+case "$cmd" in
+  render) exec cargo run --release --quiet --bin render -- "$@" ;;
+  test) exec cargo test "$@" ;;
+  setup) ;;
+  *) echo "usage: $0 render [options] | test [cargo test options] | setup" >&2; exit 2 ;;
+esac
