@@ -161,12 +161,11 @@ specular = [1.0, 1.0, 1.0]
             );
             // f32 on the GPU: agreement to ~1e-6 relative, far below one 8-bit step.
             let tolerance = 2e-5 + 1e-4 * want;
-            for c in 0..3 {
+            for channel in &got[..3] {
                 assert!(
-                    (got[c] as f64 - want).abs() < tolerance,
-                    "problem {} {term}: GPU {} vs hand {want}",
+                    (*channel as f64 - want).abs() < tolerance,
+                    "problem {} {term}: GPU {channel} vs hand {want}",
                     p.name,
-                    got[c]
                 );
             }
         }

@@ -33,8 +33,8 @@ struct Args {
     /// Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Shading mode: flat, gouraud, phong, or all (default: the scene's).
-    #[arg(long)]
+    /// Shading mode (default: the scene's); all renders the three and a side-by-side sheet.
+    #[arg(long, value_parser = ["flat", "gouraud", "phong", "all"])]
     mode: Option<String>,
     /// Override the image width in pixels.
     #[arg(long)]
@@ -104,6 +104,18 @@ fn run(args: &Args) -> Result<()> {
             .with_context(|| format!("--mode {m:?}: use flat, gouraud, phong or all"))?],
     };
     let base = output_base(args, &name)?;
+    // Fail before any work if the output cannot be written there.
+    let folder = match base.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !folder.is_dir() {
+        bail!(
+            "{}: output folder {} does not exist: create it first",
+            base.display(),
+            folder.display()
+        );
+    }
     let outputs: Vec<PathBuf> = match modes.as_slice() {
         [_] => vec![base.clone()],
         _ => modes.iter().map(|m| with_suffix(&base, m.name())).collect(),
@@ -149,42 +161,47 @@ fn run(args: &Args) -> Result<()> {
     );
 
     let mut frames = Vec::new();
-    for (&mode, path) in modes.iter().zip(&outputs) {
+    for &mode in &modes {
         let t = Instant::now();
         let frame = renderer.render(mode)?;
-        let total = ms(t);
         let timings = frame.timings;
-        let t = Instant::now();
-        output::write_png(path, &output::to_rgb8(&frame))?;
         println!(
-            "{:<9} {:>9.1} ms  (gpu {}, submit→fence {:.1} ms, readback {:.1} ms), png {:.1} ms -> {}",
+            "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
             mode.name(),
-            total,
-            timings.gpu_draw_ms.map_or("n/a".into(), |g| format!("{g:.1} ms")),
+            ms(t),
+            timings
+                .gpu_draw_ms
+                .map_or("n/a".into(), |g| format!("{g:.1} ms")),
             timings.submit_to_fence_ms,
             timings.readback_ms,
-            ms(t),
-            path.display()
         );
         frames.push(frame);
     }
-    if modes.len() > 1 {
-        let path = with_suffix(&base, "sheet");
-        let refs: Vec<_> = frames.iter().collect();
-        output::write_png(&path, &output::sheet(&refs))?;
-        println!("sheet     -> {}", path.display());
-    }
     drop(renderer);
+    // Check validation before writing, so a run that fails leaves no images behind.
     let report = ctx.validation_report();
     if !report.is_clean() {
         for m in &report.messages {
             eprintln!("{m}");
         }
         bail!(
-            "validation layer reported {} error(s) and {} warning(s)",
+            "validation layer reported {} error(s) and {} warning(s); nothing was written",
             report.errors,
             report.warnings
         );
+    }
+
+    for (frame, path) in frames.iter().zip(&outputs) {
+        let t = Instant::now();
+        output::write_png(path, &output::to_rgb8(frame))?;
+        println!("png       {:>9.1} ms  -> {}", ms(t), path.display());
+    }
+    if modes.len() > 1 {
+        let t = Instant::now();
+        let path = with_suffix(&base, "sheet");
+        let refs: Vec<_> = frames.iter().collect();
+        output::write_png(&path, &output::sheet(&refs))?;
+        println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
     }
     Ok(())
 }

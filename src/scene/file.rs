@@ -214,6 +214,13 @@ fn default_attenuation() -> [f64; 3] {
     [1.0, 0.0, 0.0]
 }
 
+/// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
+/// first keeps huge (1e300) and tiny (1e-300) vectors from overflowing or underflowing `length`.
+fn unit_vector(d: DVec3) -> Option<DVec3> {
+    let largest = d.abs().max_element();
+    (largest > 0.0).then(|| (d / largest).normalize())
+}
+
 /// Largest image side accepted at load; the device may allow less (checked when rendering).
 const MAX_IMAGE_SIDE: i64 = 16384;
 
@@ -238,12 +245,16 @@ pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
 /// lies within one line (e.g. a wrong type: toml's message does not name the key).
 fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
     let message = e.message().trim().replace('\n', "; ");
-    let Some(span) = e.span() else {
-        return Error::Scene {
-            file: file.to_path_buf(),
-            field: "toml".into(),
-            message,
-        };
+    let span = match e.span() {
+        // A top-level field is missing: there is no line to point at.
+        Some(s) if !(s.start == 0 && s.end == 0 && message.starts_with("missing field")) => s,
+        _ => {
+            return Error::Scene {
+                file: file.to_path_buf(),
+                field: "top level".into(),
+                message,
+            }
+        }
     };
     let mut start = span.start.min(text.len());
     while !text.is_char_boundary(start) {
@@ -258,7 +269,7 @@ fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
         Some((i, _)) => format!("{}…", &source[..i]),
         None => source.to_string(),
     };
-    let message = if span.end <= line_end && !source.is_empty() {
+    let message = if span.start < span.end && span.end <= line_end && !source.is_empty() {
         format!("{message} (in `{source}`)")
     } else {
         message
@@ -308,14 +319,12 @@ impl Validator<'_> {
 
     fn unit(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
         let d = self.finite3(field, v)?;
-        let len = d.length();
-        if !(len > 1e-12) {
-            return Err(self.err(
+        unit_vector(d).ok_or_else(|| {
+            self.err(
                 field,
                 "is zero-length: give the direction as a non-zero vector",
-            ));
-        }
-        Ok(d / len)
+            )
+        })
     }
 
     fn positive(&self, field: &str, x: f64) -> Result<f64> {
@@ -370,14 +379,20 @@ impl Validator<'_> {
         let eye = self.finite3("camera.eye", c.eye)?;
         let target = self.finite3("camera.target", c.target)?;
         let up = self.unit("camera.up", c.up)?;
-        let forward = target - eye;
-        if !(forward.length() > 1e-12) {
+        let offset = target - eye;
+        if !offset.is_finite() {
+            return Err(self.err(
+                "camera.target",
+                "is too far from camera.eye to subtract in f64: bring them closer",
+            ));
+        }
+        let Some(forward) = unit_vector(offset) else {
             return Err(self.err(
                 "camera.target",
                 "equals camera.eye: move the target away from the eye",
             ));
-        }
-        if forward.normalize().cross(up).length() < 1e-9 {
+        };
+        if forward.cross(up).length() < 1e-9 {
             return Err(self.err(
                 "camera.up",
                 "is parallel to the view direction: pick another up",

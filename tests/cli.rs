@@ -1,0 +1,326 @@
+//! The `render` binary end to end: exit codes, messages, and the files it writes (or, on bad
+//! input, leaves alone). Rendering tests need Vulkan (lavapipe will do); the others fail before
+//! any device is opened.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A fresh, empty folder for one test, under the system temp dir.
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vkshade-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create temp dir");
+    dir
+}
+
+/// Run `render` with `args` in `cwd`.
+fn render(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("VKSHADE_VALIDATE")
+        .output()
+        .expect("run the render binary")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Asserts success, printing both streams otherwise.
+#[track_caller]
+fn assert_ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "render failed with {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        stdout(o),
+        stderr(o)
+    );
+}
+
+/// Asserts exit code 1 and an error message with no panic; returns stderr.
+#[track_caller]
+fn assert_fails(o: &Output) -> String {
+    let err = stderr(o);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "expected exit 1\nstdout:\n{}\nstderr:\n{err}",
+        stdout(o)
+    );
+    assert!(!err.contains("panicked"), "render panicked:\n{err}");
+    assert!(err.contains("error: "), "no error line:\n{err}");
+    err
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().expect("temp paths are UTF-8")
+}
+
+fn decode(path: &Path) -> image::RgbImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{} does not decode: {e}", path.display()))
+        .to_rgb8()
+}
+
+fn size(path: &Path) -> (u32, u32) {
+    decode(path).dimensions()
+}
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+const BAD_SCENE: &str = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n\n\
+    [[lights]]\nkind = \"point\"\nposition = [0, 2, 2]\nattenuation = [0, 0, 0]\n";
+
+#[test]
+fn default_scene_renders_under_validation() {
+    let dir = temp_dir("default");
+    let out = dir.join("a.png");
+    let o = render(&dir, &["--validate", "-o", path_str(&out)]);
+    assert_ok(&o);
+    assert!(
+        stdout(&o).contains(path_str(&out)),
+        "stdout does not name {}:\n{}",
+        out.display(),
+        stdout(&o)
+    );
+    let img = decode(&out);
+    assert_eq!(img.dimensions(), (800, 600));
+    let raw = img.as_raw();
+    let mean = raw.iter().map(|&v| v as f64).sum::<f64>() / raw.len() as f64;
+    assert!(mean > 20.0, "image is nearly black: mean {mean:.1}/255");
+    let first = img.get_pixel(0, 0);
+    let differ = img.pixels().filter(|p| *p != first).count();
+    assert!(
+        differ > img.pixels().len() / 10,
+        "image is nearly uniform: only {differ} pixels differ from the corner"
+    );
+    // Written atomically: no temporary file left beside it.
+    assert_eq!(listing(&dir), ["a.png"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn mode_all_writes_each_mode_and_a_sheet() {
+    let dir = temp_dir("all");
+    let out = dir.join("b.png");
+    let o = render(
+        &dir,
+        &[
+            "--mode",
+            "all",
+            "-o",
+            path_str(&out),
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--validate",
+        ],
+    );
+    assert_ok(&o);
+    for mode in ["flat", "gouraud", "phong"] {
+        assert_eq!(
+            size(&dir.join(format!("b-{mode}.png"))),
+            (160, 120),
+            "{mode}"
+        );
+    }
+    assert_eq!(size(&dir.join("b-sheet.png")), (3 * 160 + 2 * 4, 120));
+    assert_eq!(
+        listing(&dir),
+        ["b-flat.png", "b-gouraud.png", "b-phong.png", "b-sheet.png"],
+        "only the suffixed files, and no b.png"
+    );
+    // The three modes shade differently.
+    let flat = decode(&dir.join("b-flat.png"));
+    let phong = decode(&dir.join("b-phong.png"));
+    assert_ne!(
+        flat.as_raw(),
+        phong.as_raw(),
+        "flat and phong are identical"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_scene_fails_and_leaves_output_alone() {
+    let dir = temp_dir("bad-scene");
+    let scene = dir.join("lamp.toml");
+    std::fs::write(&scene, BAD_SCENE).unwrap();
+    let out = dir.join("keep.png");
+    let before = b"not a png, and it must stay exactly like this".to_vec();
+    std::fs::write(&out, &before).unwrap();
+
+    let o = render(&dir, &[path_str(&scene), "-o", path_str(&out)]);
+    let err = assert_fails(&o);
+    assert!(err.contains(path_str(&scene)), "no file name:\n{err}");
+    assert!(err.contains("lights[0].attenuation"), "no field:\n{err}");
+    assert!(err.contains("use [1, 0, 0]"), "no fix:\n{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), before, "output file changed");
+    assert_eq!(listing(&dir), ["keep.png", "lamp.toml"]);
+
+    // The same with --mode all: none of the suffixed files appear.
+    let o = render(
+        &dir,
+        &[path_str(&scene), "--mode", "all", "-o", path_str(&out)],
+    );
+    assert_fails(&o);
+    assert_eq!(std::fs::read(&out).unwrap(), before, "output file changed");
+    assert_eq!(listing(&dir), ["keep.png", "lamp.toml"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn toml_syntax_error_names_file_and_line() {
+    let dir = temp_dir("syntax");
+    let scene = dir.join("broken.toml");
+    std::fs::write(&scene, "[camera\neye = [0, 0, 5]\n").unwrap();
+    let o = render(&dir, &["broken.toml", "-o", "x.png"]);
+    let err = assert_fails(&o);
+    assert!(err.contains("broken.toml: line 1, column"), "{err}");
+    assert_eq!(listing(&dir), ["broken.toml"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn missing_output_folder_fails_and_creates_nothing() {
+    let dir = temp_dir("no-folder");
+    let folder = dir.join("does-not-exist");
+    let out = folder.join("x.png");
+    let o = render(
+        &dir,
+        &["-o", path_str(&out), "--width", "16", "--height", "16"],
+    );
+    let err = assert_fails(&o);
+    assert!(
+        err.contains(&format!("folder {} does not exist", folder.display())),
+        "the folder is not named:\n{err}"
+    );
+    assert!(err.contains("create it first"), "no fix:\n{err}");
+    assert_eq!(
+        err.matches("does not exist").count(),
+        1,
+        "the cause is repeated:\n{err}"
+    );
+    assert!(!folder.exists(), "the folder was created");
+    assert!(
+        listing(&dir).is_empty(),
+        "files appeared: {:?}",
+        listing(&dir)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bogus_mode_names_the_valid_ones() {
+    let dir = temp_dir("bogus-mode");
+    let o = render(&dir, &["--mode", "bogus", "-o", "x.png"]);
+    // A bad command line is exit 2 (clap's usage error), as the README documents.
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for word in ["bogus", "flat", "gouraud", "phong", "all"] {
+        assert!(err.contains(word), "{word:?} missing:\n{err}");
+    }
+    assert!(listing(&dir).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn missing_scene_file_is_named() {
+    let dir = temp_dir("missing-scene");
+    let o = render(&dir, &["nowhere.toml", "-o", "x.png"]);
+    let err = assert_fails(&o);
+    assert!(err.contains("nowhere.toml: cannot read"), "{err}");
+    assert_eq!(
+        err.matches("os error").count(),
+        1,
+        "the cause is repeated:\n{err}"
+    );
+    assert!(listing(&dir).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn zero_width_override_is_rejected() {
+    let dir = temp_dir("zero-width");
+    let o = render(&dir, &["--width", "0", "-o", "x.png"]);
+    let err = assert_fails(&o);
+    assert!(err.contains("--width 0"), "{err}");
+    assert!(listing(&dir).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_command_line_exits_2() {
+    let dir = temp_dir("bad-flag");
+    let o = render(&dir, &["--no-such-flag"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--no-such-flag"), "{}", stderr(&o));
+    let o = render(&dir, &["--width", "wide"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(listing(&dir).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn help_mentions_examples_and_exit_codes() {
+    let dir = temp_dir("help");
+    let o = render(&dir, &["--help"]);
+    assert_ok(&o);
+    let help = stdout(&o);
+    assert!(help.contains("Examples:"), "{help}");
+    assert!(help.contains("--mode all"), "{help}");
+    assert!(help.contains("Exit codes:"), "{help}");
+    assert!(help.contains("0 success"), "{help}");
+    assert!(help.contains("2 bad command line"), "{help}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn default_output_goes_to_out_folder() {
+    let dir = temp_dir("default-out");
+    let o = render(&dir, &["--width", "32", "--height", "24"]);
+    assert_ok(&o);
+    let out = dir.join("out/default.png");
+    assert_eq!(size(&out), (32, 24));
+    assert!(
+        stdout(&o).contains("out/default.png"),
+        "stdout does not name the file:\n{}",
+        stdout(&o)
+    );
+    assert_eq!(listing(&dir.join("out")), ["default.png"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn default_output_is_named_after_the_scene() {
+    let dir = temp_dir("scene-name");
+    let scene = dir.join("lamp.toml");
+    std::fs::write(
+        &scene,
+        "[image]\nwidth = 24\nheight = 16\n\
+         [camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n\
+         [[objects]]\nshape = { kind = \"sphere\", segments = 8 }\n\
+         [[lights]]\nkind = \"point\"\nposition = [0, 2, 4]\n",
+    )
+    .unwrap();
+    let o = render(&dir, &["lamp.toml"]);
+    assert_ok(&o);
+    assert_eq!(size(&dir.join("out/lamp.png")), (24, 16));
+    let _ = std::fs::remove_dir_all(&dir);
+}
