@@ -1,7 +1,7 @@
 #version 450
 // Flat shading: one color per triangle. Drawn without an index buffer: vertex i is corner i % 3
-// of triangle i / 3, and the shader reads the whole triangle from storage buffers, so every
-// corner computes the same color (from the centroid and face normal, or the vertex average).
+// of triangle i / 3, and the shader reads the whole triangle from storage buffers to light it
+// once (at the centroid with the face normal, or as the average of its vertices' colors).
 #include "scene.glsl"
 #include "lighting.glsl"
 
@@ -30,8 +30,11 @@ void main() {
         p[k] = fetch(v[k], 0u);
     }
     mat3 normal_matrix = mat3(draw.normal_matrix);
-    vec3 color;
-    if (frame.params.z == FLAT_VERTEX_AVERAGE) {
+    vec3 color = vec3(0.0);
+    if (corner != 0u) {
+        // A flat output takes the provoking vertex's value (corner 0 of a triangle list, the
+        // Vulkan default), so the other two corners need not light anything.
+    } else if (frame.params.z == FLAT_VERTEX_AVERAGE) {
         color = vec3(0.0);
         for (uint k = 0u; k < 3u; ++k) {
             vec3 P = (draw.model_view * vec4(p[k], 1.0)).xyz;

@@ -2,6 +2,7 @@
 # One entry point for a fresh Debian/Ubuntu machine:
 #   scripts/run.sh render [render options]   renders the default scene (or the one you name)
 #   scripts/run.sh test                      runs the whole test suite under the validation layer
+#   scripts/run.sh bench [--quick|--report]   error against run time (see BENCHMARKS.md)
 #   scripts/run.sh setup                     only installs and configures
 # Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer and
 # Debian's static shaderc), then builds with cargo.
@@ -42,6 +43,7 @@ cmd=${1:-render}
 case "$cmd" in
   render) exec cargo run --release --quiet --bin render -- "$@" ;;
   test) exec cargo test "$@" ;;
+  bench) exec cargo run --release --quiet --bin bench -- "$@" ;;
   setup) ;;
-  *) echo "usage: $0 render [options] | test [cargo test options] | setup" >&2; exit 2 ;;
+  *) echo "usage: $0 render [options] | test [cargo test options] | bench [options] | setup" >&2; exit 2 ;;
 esac

@@ -5,7 +5,7 @@
 
 use glam::{DMat3, DMat4, DVec3};
 
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, Shape};
 use crate::scene::{Light, LightKind, Material, Scene};
 use crate::shading::{FlatMethod, SpecularModel};
 
@@ -13,6 +13,8 @@ use crate::shading::{FlatMethod, SpecularModel};
 #[derive(Debug, Clone, Copy)]
 pub struct EyeDraw<'a> {
     pub mesh: &'a Mesh,
+    /// The exact surface the mesh approximates, where there is one (procedural shapes).
+    pub shape: Option<Shape>,
     pub material: Material,
     /// Object to eye space.
     pub model_view: DMat4,
@@ -50,6 +52,7 @@ impl<'a> EyeScene<'a> {
                 let normal_matrix = normal_matrix(&model_view);
                 o.parts.iter().map(move |p| EyeDraw {
                     mesh: &p.mesh,
+                    shape: p.shape,
                     material: p.material,
                     model_view,
                     normal_matrix,

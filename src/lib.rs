@@ -7,9 +7,12 @@ pub mod scene;
 pub mod shading;
 
 pub use error::{Error, Result};
+pub mod bench;
 pub mod eye;
 pub mod frame;
 pub mod gpu;
+pub mod metrics;
 pub mod output;
+pub mod plot;
 pub mod reference;
 pub mod shaders;

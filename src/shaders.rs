@@ -16,3 +16,8 @@ pub fn stages(mode: ShadingMode) -> (&'static [u8], &'static [u8]) {
         ShadingMode::Phong => (spirv!("phong.vert"), spirv!("phong.frag")),
     }
 }
+
+/// The floor pipeline's stages: geometry only, one constant color (the benchmark's baseline).
+pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
+    (spirv!("floor.vert"), spirv!("floor.frag"))
+}

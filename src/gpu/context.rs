@@ -202,6 +202,25 @@ impl Context {
         device_name(&self.properties)
     }
 
+    /// The driver's name and version string (e.g. "llvmpipe", "Mesa 22.3.6 (LLVM 15.0.6)").
+    pub fn driver_info(&self) -> (String, String) {
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut props = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+        // SAFETY: a plain query on a live physical device of this Vulkan 1.2 instance.
+        unsafe {
+            self.instance
+                .get_physical_device_properties2(self.physical, &mut props)
+        };
+        let text = |s: Result<&std::ffi::CStr, _>| {
+            s.map(|c| c.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        };
+        (
+            text(driver.driver_name_as_c_str()),
+            text(driver.driver_info_as_c_str()),
+        )
+    }
+
     pub fn is_validating(&self) -> bool {
         self.validating
     }

@@ -7,11 +7,19 @@ use ash::vk;
 use crate::error::{Error, Result, VkContext};
 
 /// What differs between the pipelines of the shading modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VertexInput {
+    /// Nothing: the shader pulls vertices from storage buffers (flat mode).
+    None,
+    Position,
+    PositionNormal,
+}
+
 pub struct PipelineParams<'a> {
     pub vertex_spirv: &'a [u8],
     pub fragment_spirv: &'a [u8],
-    /// Read position and normal as vertex attributes (flat mode pulls them from storage buffers).
-    pub vertex_input: bool,
+    /// Which vertex attributes the vertex shader reads from the vertex buffer.
+    pub vertex_input: VertexInput,
     pub layout: vk::PipelineLayout,
     pub render_pass: vk::RenderPass,
 }
@@ -62,10 +70,15 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
             offset: 12,
         },
     ];
-    let vertex_input = if p.vertex_input {
+    let attribute_count = match p.vertex_input {
+        VertexInput::None => 0,
+        VertexInput::Position => 1,
+        VertexInput::PositionNormal => 2,
+    };
+    let vertex_input = if attribute_count > 0 {
         vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
-            .vertex_attribute_descriptions(&attributes)
+            .vertex_attribute_descriptions(&attributes[..attribute_count])
     } else {
         vk::PipelineVertexInputStateCreateInfo::default()
     };

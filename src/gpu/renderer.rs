@@ -13,7 +13,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::memory::{self, Buffer, Image};
-use super::pipeline::{create_pipeline, PipelineParams};
+use super::pipeline::{create_pipeline, PipelineParams, VertexInput};
 use super::upload::{self, DrawRange, GpuPush, Packed};
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
@@ -26,6 +26,43 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 const BYTES_PER_PIXEL: u64 = 16;
 /// A frame that takes longer than this is treated as a lost device rather than waited on forever.
 const FENCE_TIMEOUT: Duration = Duration::from_secs(300);
+
+/// What a pipeline draws: a shading mode, or the unlit floor the benchmark measures against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Program {
+    Shade(ShadingMode),
+    Floor,
+}
+
+impl Program {
+    pub fn name(self) -> &'static str {
+        match self {
+            Program::Shade(m) => m.name(),
+            Program::Floor => "floor",
+        }
+    }
+
+    fn stages(self) -> (&'static [u8], &'static [u8]) {
+        match self {
+            Program::Shade(m) => shaders::stages(m),
+            Program::Floor => shaders::floor_stages(),
+        }
+    }
+
+    fn vertex_input(self) -> VertexInput {
+        match self {
+            Program::Shade(ShadingMode::Flat) => VertexInput::None,
+            Program::Shade(_) => VertexInput::PositionNormal,
+            Program::Floor => VertexInput::Position,
+        }
+    }
+}
+
+impl From<ShadingMode> for Program {
+    fn from(mode: ShadingMode) -> Self {
+        Program::Shade(mode)
+    }
+}
 
 pub struct Renderer<'c> {
     ctx: &'c Context,
@@ -44,7 +81,7 @@ pub struct Renderer<'c> {
     descriptor_pool: vk::DescriptorPool,
     descriptor_set: vk::DescriptorSet,
     pipeline_layout: vk::PipelineLayout,
-    pipelines: Vec<(ShadingMode, vk::Pipeline)>,
+    pipelines: Vec<(Program, vk::Pipeline)>,
     command_pool: vk::CommandPool,
     command_buffer: vk::CommandBuffer,
     fence: vk::Fence,
@@ -60,6 +97,12 @@ const INDEX_BUFFER: usize = 4;
 impl<'c> Renderer<'c> {
     /// Upload `scene` and build pipelines for `modes` only.
     pub fn new(ctx: &'c Context, scene: &EyeScene, modes: &[ShadingMode]) -> Result<Self> {
+        let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
+        Self::with_programs(ctx, scene, &programs)
+    }
+
+    /// Upload `scene` and build a pipeline for each of `programs`.
+    pub fn with_programs(ctx: &'c Context, scene: &EyeScene, programs: &[Program]) -> Result<Self> {
         let max = ctx.max_image_side();
         if scene.width > max || scene.height > max {
             return Err(Error::Invalid(format!(
@@ -105,20 +148,20 @@ impl<'c> Renderer<'c> {
         r.create_targets()?;
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
-        for &mode in modes {
-            if !r.pipelines.iter().any(|(m, _)| *m == mode) {
-                let (vertex_spirv, fragment_spirv) = shaders::stages(mode);
+        for &program in programs {
+            if !r.pipelines.iter().any(|(p, _)| *p == program) {
+                let (vertex_spirv, fragment_spirv) = program.stages();
                 let pipeline = create_pipeline(
                     &ctx.device,
                     &PipelineParams {
                         vertex_spirv,
                         fragment_spirv,
-                        vertex_input: mode != ShadingMode::Flat,
+                        vertex_input: program.vertex_input(),
                         layout: r.pipeline_layout,
                         render_pass: r.render_pass,
                     },
                 )?;
-                r.pipelines.push((mode, pipeline));
+                r.pipelines.push((program, pipeline));
             }
         }
         r.create_commands()?;
@@ -385,15 +428,20 @@ impl<'c> Renderer<'c> {
 
     /// Render the scene in `mode` (one of the modes given to `new`) and read the image back.
     pub fn render(&mut self, mode: ShadingMode) -> Result<Frame> {
+        self.render_program(mode.into())
+    }
+
+    /// Render with `program` (one given at creation) and read the image back.
+    pub fn render_program(&mut self, program: Program) -> Result<Frame> {
         let pipeline = self
             .pipelines
             .iter()
-            .find(|(m, _)| *m == mode)
+            .find(|(p, _)| *p == program)
             .map(|(_, p)| *p)
             .ok_or_else(|| {
-                Error::Invalid(format!("no pipeline was built for {} mode", mode.name()))
+                Error::Invalid(format!("no pipeline was built for {}", program.name()))
             })?;
-        self.record(pipeline, mode)?;
+        self.record(pipeline, program)?;
         let device = self.ctx.device.clone();
         let command_buffers = [self.command_buffer];
         let submit = [vk::SubmitInfo::default().command_buffers(&command_buffers)];
@@ -471,7 +519,7 @@ impl<'c> Renderer<'c> {
         ))
     }
 
-    fn record(&self, pipeline: vk::Pipeline, mode: ShadingMode) -> Result<()> {
+    fn record(&self, pipeline: vk::Pipeline, program: Program) -> Result<()> {
         let device = self.device();
         let cb = self.command_buffer;
         let (Some(color), Some(readback)) = (&self.color, &self.readback) else {
@@ -538,7 +586,7 @@ impl<'c> Renderer<'c> {
                 &[self.descriptor_set],
                 &[],
             );
-            let indexed = mode != ShadingMode::Flat;
+            let indexed = program.vertex_input() != VertexInput::None;
             if indexed {
                 device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
                 device.cmd_bind_index_buffer(

@@ -1,7 +1,12 @@
 //! The f64 ground truth, computed on the CPU independently of the GPU path.
 
+mod analytic;
+mod bvh;
 mod lighting;
 mod raycast;
+mod truth;
 
+pub use bvh::Hit;
 pub use lighting::{specular_power, Lighting};
-pub use raycast::{Hit, Reference};
+pub use raycast::Reference;
+pub use truth::{render_truth, Truth, TruthOptions};

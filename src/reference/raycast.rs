@@ -3,22 +3,21 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
+use super::bvh::{Bvh, Hit, Triangle};
 use super::lighting::Lighting;
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
 use crate::shading::{FlatMethod, ShadingMode};
 
-/// One mesh in eye space: vertex positions and unit normals, plus a bounding sphere to skip it fast.
+/// One mesh in eye space: vertex positions and unit normals.
 struct EyeMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
-    center: DVec3,
-    radius: f64,
 }
 
 impl EyeMesh {
     fn new(draw: &EyeDraw) -> Self {
-        let positions: Vec<DVec3> = draw
+        let positions = draw
             .mesh
             .positions
             .iter()
@@ -33,38 +32,15 @@ impl EyeMesh {
             .iter()
             .map(|n| (draw.normal_matrix * DVec3::from_array(n.map(f64::from))).normalize())
             .collect();
-        let (lo, hi) = positions
-            .iter()
-            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(*p), hi.max(*p))
-            });
-        let center = (lo + hi) * 0.5;
-        let radius = positions
-            .iter()
-            .map(|p| p.distance(center))
-            .fold(0.0, f64::max);
-        EyeMesh {
-            positions,
-            normals,
-            center,
-            radius,
-        }
+        EyeMesh { positions, normals }
     }
-}
-
-/// Where a ray met the scene: which draw and triangle, and the barycentric weights of its corners.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hit {
-    pub draw: usize,
-    pub triangle: usize,
-    pub barycentric: [f64; 3],
-    /// Distance along the unit ray from the eye.
-    pub distance: f64,
 }
 
 pub struct Reference<'a> {
     scene: &'a EyeScene<'a>,
     meshes: Vec<EyeMesh>,
+    /// Over the triangles of the draws that ray queries see.
+    bvh: Bvh,
     inverse_projection: DMat4,
     near: f64,
     far: f64,
@@ -72,19 +48,47 @@ pub struct Reference<'a> {
 
 impl<'a> Reference<'a> {
     pub fn new(scene: &'a EyeScene<'a>) -> Self {
+        Self::over(scene, |_| true)
+    }
+
+    /// A reference whose ray queries see only the meshes of the draws (by index) that `include`
+    /// picks (the truth leaves out the draws it intersects exactly); shading works for all.
+    pub(super) fn over(scene: &'a EyeScene<'a>, include: impl Fn(usize) -> bool) -> Self {
         let inverse_projection = scene.projection.inverse();
         // Depth range in eye space, recovered from the projection (z_ndc 0 at near, 1 at far).
         let unproject_z = |z: f64| -inverse_projection.project_point3(DVec3::new(0.0, 0.0, z)).z;
+        let meshes: Vec<EyeMesh> = scene.draws.iter().map(EyeMesh::new).collect();
+        let triangles = scene
+            .draws
+            .iter()
+            .zip(&meshes)
+            .enumerate()
+            .filter(|&(d, _)| include(d))
+            .flat_map(|(d, (draw, mesh))| {
+                (0..draw.mesh.triangle_count()).map(move |t| Triangle {
+                    draw: d,
+                    index: t,
+                    corners: draw.mesh.triangle(t).map(|i| mesh.positions[i]),
+                })
+            })
+            .collect();
         Reference {
             scene,
-            meshes: scene.draws.iter().map(EyeMesh::new).collect(),
+            meshes,
+            bvh: Bvh::new(triangles),
             inverse_projection,
             near: unproject_z(0.0),
             far: unproject_z(1.0),
         }
     }
 
-    fn lighting(&self) -> Lighting<'_> {
+    /// Whether the point at `distance` along the unit eye ray `dir` lies inside the depth range.
+    pub(super) fn in_depth_range(&self, dir: DVec3, distance: f64) -> bool {
+        let depth = distance * -dir.z;
+        depth >= self.near && depth <= self.far
+    }
+
+    pub(super) fn lighting(&self) -> Lighting<'_> {
         Lighting {
             global_ambient: self.scene.global_ambient,
             lights: &self.scene.lights,
@@ -103,38 +107,14 @@ impl<'a> Reference<'a> {
 
     /// The nearest triangle that the ray through (x, y) meets inside the depth range.
     pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
-        let dir = self.ray(x, y);
-        let mut best: Option<Hit> = None;
-        for (d, (mesh, draw)) in self.meshes.iter().zip(&self.scene.draws).enumerate() {
-            // Skip meshes whose bounding sphere the ray misses.
-            let along = mesh.center.dot(dir);
-            if (mesh.center - along * dir).length() > mesh.radius * (1.0 + 1e-9) + 1e-12 {
-                continue;
-            }
-            for t in 0..draw.mesh.triangle_count() {
-                let [i0, i1, i2] = draw.mesh.triangle(t);
-                let Some((dist, b1, b2)) = intersect(
-                    dir,
-                    mesh.positions[i0],
-                    mesh.positions[i1],
-                    mesh.positions[i2],
-                ) else {
-                    continue;
-                };
-                let depth = dist * -dir.z;
-                if depth < self.near || depth > self.far || best.is_some_and(|b| b.distance <= dist)
-                {
-                    continue;
-                }
-                best = Some(Hit {
-                    draw: d,
-                    triangle: t,
-                    barycentric: [1.0 - b1 - b2, b1, b2],
-                    distance: dist,
-                });
-            }
-        }
-        best
+        self.nearest(self.ray(x, y))
+    }
+
+    /// The nearest triangle that the unit eye ray `dir` meets inside the depth range; on equal
+    /// distances the lowest draw, then triangle, wins.
+    pub(super) fn nearest(&self, dir: DVec3) -> Option<Hit> {
+        self.bvh
+            .nearest(DVec3::ZERO, dir, |h| self.in_depth_range(dir, h.distance))
     }
 
     /// The color that `mode` gives at `hit`, unquantised.
@@ -208,26 +188,74 @@ impl<'a> Reference<'a> {
     }
 }
 
-/// Möller–Trumbore for a ray from the origin along unit `dir`: (distance, b1, b2), two-sided.
-fn intersect(dir: DVec3, p0: DVec3, p1: DVec3, p2: DVec3) -> Option<(f64, f64, f64)> {
-    let e1 = p1 - p0;
-    let e2 = p2 - p0;
-    let h = dir.cross(e2);
-    let det = e1.dot(h);
-    if det.abs() < 1e-300 {
-        return None; // the ray is parallel to the triangle, or the triangle has no area
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::reference::bvh::intersect;
+
+    /// The ray caster as it was before the BVH: every draw, every triangle, in order.
+    fn linear_hit(r: &Reference, x: f64, y: f64) -> Option<Hit> {
+        let dir = r.ray(x, y);
+        let mut best: Option<Hit> = None;
+        for (d, (mesh, draw)) in r.meshes.iter().zip(&r.scene.draws).enumerate() {
+            for t in 0..draw.mesh.triangle_count() {
+                let corners = draw.mesh.triangle(t).map(|i| mesh.positions[i]);
+                let Some((dist, b1, b2)) = intersect(DVec3::ZERO, dir, corners) else {
+                    continue;
+                };
+                let depth = dist * -dir.z;
+                if depth < r.near || depth > r.far || best.is_some_and(|b| b.distance <= dist) {
+                    continue;
+                }
+                best = Some(Hit {
+                    draw: d,
+                    triangle: t,
+                    barycentric: [1.0 - b1 - b2, b1, b2],
+                    distance: dist,
+                });
+            }
+        }
+        best
     }
-    let inv = 1.0 / det;
-    let s = -p0;
-    let b1 = s.dot(h) * inv;
-    if !(0.0..=1.0).contains(&b1) {
-        return None;
+
+    #[test]
+    fn bvh_hits_equal_the_linear_scan() {
+        // Overlapping shapes, one cut by the far plane, one crossing the near plane.
+        let text = r#"
+[image]
+width = 64
+height = 48
+[camera]
+eye = [0.0, 1.0, 4.0]
+target = [0.0, 0.0, 0.0]
+near = 1.5
+far = 6.0
+[[objects]]
+shape = { kind = "sphere", segments = 24, rings = 12 }
+[[objects]]
+shape = { kind = "torus", major_radius = 1.2, minor_radius = 0.3 }
+rotate_deg = [60.0, 0.0, 0.0]
+[[objects]]
+shape = { kind = "plane", size = 12.0, divisions = 3 }
+translate = [0.0, -0.8, 0.0]
+[[objects]]
+shape = { kind = "cube", size = 0.8 }
+translate = [1.0, 0.5, 2.0]
+"#;
+        let scene = crate::scene::parse(text, Path::new("t.toml"), Path::new(".")).expect("parses");
+        let eye = EyeScene::new(&scene);
+        let r = Reference::new(&eye);
+        let mut hits = 0;
+        for y in 0..48 {
+            for x in 0..64 {
+                let (fx, fy) = (x as f64 + 0.5, y as f64 + 0.5);
+                let h = r.hit(fx, fy);
+                assert_eq!(h, linear_hit(&r, fx, fy), "pixel {x}, {y}");
+                hits += usize::from(h.is_some());
+            }
+        }
+        assert!(hits > 1000, "{hits}");
     }
-    let q = s.cross(e1);
-    let b2 = dir.dot(q) * inv;
-    if b2 < 0.0 || b1 + b2 > 1.0 {
-        return None;
-    }
-    let dist = e2.dot(q) * inv;
-    (dist > 0.0).then_some((dist, b1, b2))
 }

@@ -447,14 +447,19 @@ impl Validator<'_> {
                         name: p.name,
                         mesh: p.mesh,
                         material: p.material.unwrap_or_default(),
+                        shape: None,
                     })
                     .collect()
             }
-            (None, Some(s)) => vec![Part {
-                name: "shape".into(),
-                mesh: self.shape(&f("shape"), s)?.mesh(),
-                material: Material::default(),
-            }],
+            (None, Some(s)) => {
+                let shape = self.shape(&f("shape"), s)?;
+                vec![Part {
+                    name: "shape".into(),
+                    mesh: shape.mesh(),
+                    material: Material::default(),
+                    shape: Some(shape),
+                }]
+            }
             _ => {
                 return Err(self.err(
                     format!("objects[{i}]"),

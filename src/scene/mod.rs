@@ -12,7 +12,7 @@ pub use file::{load, parse};
 pub use light::{Attenuation, Light, LightKind};
 pub use material::Material;
 
-use crate::mesh::Mesh;
+use crate::mesh::{Mesh, Shape};
 use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
 
 /// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
@@ -60,4 +60,6 @@ pub struct Part {
     pub name: String,
     pub mesh: Mesh,
     pub material: Material,
+    /// The exact surface `mesh` tessellates, for procedural shapes (the reference ray-casts it).
+    pub shape: Option<Shape>,
 }

@@ -1,0 +1,303 @@
+//! The benchmark harness: scenes for the sweep, timing of every program side by side in one
+//! renderer, and the error of each shading mode against the f64 truth.
+
+use std::path::Path;
+use std::time::Instant;
+
+use glam::{DMat4, DVec3};
+
+use crate::error::Result;
+use crate::eye::EyeScene;
+use crate::frame::Frame;
+use crate::gpu::{Context, Program, Renderer};
+use crate::mesh::{self, Mesh, Shape};
+use crate::metrics::{self, ImageErrors, Spread};
+use crate::output;
+use crate::reference::{render_truth, Truth, TruthOptions};
+use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
+use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+
+/// What the sweep renders: an analytic sphere at a tessellation, or a mesh file.
+#[derive(Debug, Clone)]
+pub enum Geometry {
+    Sphere { segments: u32 },
+    Mesh { name: String, mesh: Mesh },
+}
+
+impl Geometry {
+    pub fn name(&self) -> String {
+        match self {
+            Geometry::Sphere { segments } => format!("sphere-{segments}"),
+            Geometry::Mesh { name, .. } => name.clone(),
+        }
+    }
+
+    /// Load an OBJ file as one mesh (all its parts merged), for the sweep.
+    pub fn load(name: &str, path: &Path) -> Result<Geometry> {
+        let loaded = mesh::load_obj(path)?;
+        let mut merged = Mesh::default();
+        for part in loaded.parts {
+            let base = merged.positions.len() as u32;
+            merged.positions.extend(part.mesh.positions);
+            merged.normals.extend(part.mesh.normals);
+            merged
+                .indices
+                .extend(part.mesh.indices.iter().map(|i| i + base));
+        }
+        Ok(Geometry::Mesh {
+            name: name.into(),
+            mesh: merged,
+        })
+    }
+
+    fn part(&self) -> (Mesh, Option<Shape>) {
+        match self {
+            Geometry::Sphere { segments } => {
+                let shape = Shape::Sphere {
+                    segments: *segments,
+                    rings: (*segments / 2).max(2),
+                };
+                (shape.mesh(), Some(shape))
+            }
+            Geometry::Mesh { mesh, .. } => (mesh.clone(), None),
+        }
+    }
+}
+
+/// One benchmark configuration.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub geometry: Geometry,
+    pub lights: usize,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A glossy material with a tight highlight, so that the modes differ.
+pub fn bench_material() -> Material {
+    Material {
+        ka: DVec3::new(0.15, 0.12, 0.1),
+        kd: DVec3::new(0.7, 0.5, 0.35),
+        ks: DVec3::splat(0.6),
+        ke: DVec3::ZERO,
+        shininess: 50.0,
+    }
+}
+
+/// `n` point lights spread over the hemisphere facing the camera (golden-angle spiral), with
+/// intensities scaled so the total stays in range as `n` grows.
+pub fn light_rig(n: usize) -> Vec<Light> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|i| {
+            let t = (i as f64 + 0.5) / n as f64;
+            let z = 0.25 + 0.75 * t; // toward the camera (+z)
+            let r = (1.0 - z * z).sqrt();
+            let a = golden * i as f64 + 0.7;
+            let position = DVec3::new(r * a.cos(), r * a.sin(), z) * 4.0;
+            let hue = DVec3::new(1.0, 0.85 + 0.15 * (a.sin()), 0.8 + 0.2 * a.cos());
+            Light {
+                kind: LightKind::Point { position },
+                ambient: DVec3::ZERO,
+                diffuse: hue * (1.2 / n as f64),
+                specular: hue * (1.0 / (n as f64).sqrt()),
+                attenuation: Attenuation {
+                    a: 1.0,
+                    b: 0.02,
+                    c: 0.005,
+                },
+            }
+        })
+        .collect()
+}
+
+/// The scene of a case: the geometry scaled into the unit sphere at the origin, seen from +z.
+pub fn scene(case: &Case) -> Scene {
+    let (mesh, shape) = case.geometry.part();
+    let (lo, hi) =
+        mesh.positions
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                let p = DVec3::from_array(p.map(f64::from));
+                (lo.min(p), hi.max(p))
+            });
+    let center = (lo + hi) * 0.5;
+    let radius = mesh
+        .positions
+        .iter()
+        .map(|p| DVec3::from_array(p.map(f64::from)).distance(center))
+        .fold(0.0, f64::max)
+        .max(1e-12);
+    // The analytic sphere is already the unit sphere: keep it exact (the truth ray-casts it).
+    let transform = match case.geometry {
+        Geometry::Sphere { .. } => DMat4::IDENTITY,
+        Geometry::Mesh { .. } => {
+            DMat4::from_scale(DVec3::splat(1.0 / radius)) * DMat4::from_translation(-center)
+        }
+    };
+    Scene {
+        width: case.width,
+        height: case.height,
+        background: DVec3::new(0.05, 0.05, 0.07),
+        camera: Camera {
+            eye: DVec3::new(0.0, 0.5, 3.2),
+            target: DVec3::ZERO,
+            up: DVec3::Y,
+            fov_y_deg: 40.0,
+            near: 0.5,
+            far: 10.0,
+        },
+        mode: ShadingMode::Phong,
+        specular: SpecularModel::Phong,
+        flat_method: FlatMethod::Centroid,
+        global_ambient: DVec3::splat(0.1),
+        objects: vec![Object {
+            name: case.geometry.name(),
+            parts: vec![Part {
+                name: case.geometry.name(),
+                mesh,
+                material: bench_material(),
+                shape,
+            }],
+            transform,
+        }],
+        lights: light_rig(case.lights),
+    }
+}
+
+/// How long things took for one program in one case.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Timing {
+    /// The first frame after pipeline creation (lavapipe compiles shaders at the first draw).
+    pub first_frame_ms: f64,
+    /// Submit to fence, per frame, after warm-up.
+    pub frame_ms: Spread,
+    /// GPU timestamps around the render pass.
+    pub gpu_ms: Spread,
+    pub readback_ms: Spread,
+    /// PNG encoding of the frame (fast compression).
+    pub png_ms: Spread,
+}
+
+#[derive(Debug, Clone)]
+pub struct ModeResult {
+    pub mode: ShadingMode,
+    pub timing: Timing,
+    pub errors: ImageErrors,
+    pub non_finite: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    pub case: Case,
+    pub triangles: usize,
+    pub floor: Timing,
+    pub modes: Vec<ModeResult>,
+}
+
+impl CaseResult {
+    /// A mode's median frame time over the floor's, both measured in this run.
+    pub fn ratio_to_floor(&self, m: &ModeResult) -> f64 {
+        m.timing.frame_ms.median / self.floor.frame_ms.median
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    pub warmup: usize,
+    pub frames: usize,
+}
+
+/// The last frame of each mode in a case, kept for heat maps.
+pub struct Images {
+    pub frames: Vec<(ShadingMode, Frame)>,
+}
+
+/// The f64 truth of a case. For spheres it is the analytic sphere, the same at every
+/// tessellation, so callers may reuse it across segment counts.
+pub fn truth(case: &Case, samples_per_axis: u32) -> Truth {
+    let scene = scene(case);
+    render_truth(&EyeScene::new(&scene), &TruthOptions { samples_per_axis })
+}
+
+/// Render one case: every mode and the floor in one renderer, timed round-robin so that all
+/// programs see the same machine state, then compare each mode with the truth.
+pub fn run_case(
+    ctx: &Context,
+    case: &Case,
+    truth: &Truth,
+    options: &RunOptions,
+) -> Result<(CaseResult, Images)> {
+    let scene = scene(case);
+    let eye = EyeScene::new(&scene);
+    let programs: Vec<Program> = std::iter::once(Program::Floor)
+        .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
+        .collect();
+    let mut renderer = Renderer::with_programs(ctx, &eye, &programs)?;
+
+    let mut first = vec![0.0; programs.len()];
+    let mut last: Vec<Option<Frame>> = vec![None; programs.len()];
+    for (i, &p) in programs.iter().enumerate() {
+        let t = Instant::now();
+        last[i] = Some(renderer.render_program(p)?);
+        first[i] = t.elapsed().as_secs_f64() * 1e3;
+    }
+    for _ in 0..options.warmup {
+        for &p in &programs {
+            renderer.render_program(p)?;
+        }
+    }
+    let mut samples = vec![(Vec::new(), Vec::new(), Vec::new()); programs.len()];
+    for _ in 0..options.frames {
+        for (i, &p) in programs.iter().enumerate() {
+            let frame = renderer.render_program(p)?;
+            let t = frame.timings;
+            samples[i].0.push(t.submit_to_fence_ms);
+            samples[i].1.push(t.gpu_draw_ms.unwrap_or(f64::NAN));
+            samples[i].2.push(t.readback_ms);
+            last[i] = Some(frame);
+        }
+    }
+    drop(renderer);
+
+    let mut timings = Vec::new();
+    for (i, frame) in last.iter().enumerate() {
+        let frame = frame
+            .as_ref()
+            .expect("every program rendered at least once above");
+        let png: Vec<f64> = (0..3)
+            .map(|_| {
+                let t = Instant::now();
+                let _ = output::encode_png(&output::to_rgb8(frame));
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        timings.push(Timing {
+            first_frame_ms: first[i],
+            frame_ms: Spread::of(&samples[i].0),
+            gpu_ms: Spread::of(&samples[i].1),
+            readback_ms: Spread::of(&samples[i].2),
+            png_ms: Spread::of(&png),
+        });
+    }
+    let mut modes = Vec::new();
+    let mut frames = Vec::new();
+    for (i, &p) in programs.iter().enumerate().skip(1) {
+        let Program::Shade(mode) = p else { continue };
+        let frame = last[i].take().expect("rendered above");
+        modes.push(ModeResult {
+            mode,
+            timing: timings[i],
+            errors: metrics::compare(&frame, truth),
+            non_finite: frame.non_finite_count(),
+        });
+        frames.push((mode, frame));
+    }
+    let result = CaseResult {
+        case: case.clone(),
+        triangles: scene.triangle_count(),
+        floor: timings[0],
+        modes,
+    };
+    Ok((result, Images { frames }))
+}

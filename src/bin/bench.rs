@@ -1,0 +1,654 @@
+//! `bench`: error against run time for every shading mode, measured side by side on one device.
+//!
+//! Sweeps geometry (an analytic sphere at many tessellations, and real meshes) × light count ×
+//! resolution; for each case it times the floor (geometry only) and the three modes in one
+//! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
+//! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context as _, Result};
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use vkshade::bench::{self, Case, CaseResult, Geometry, RunOptions};
+use vkshade::gpu::{Context, ContextOptions};
+use vkshade::metrics::ErrorStats;
+use vkshade::output;
+use vkshade::plot::{Plot, Point, Series};
+use vkshade::reference::Truth;
+use vkshade::shading::ShadingMode;
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Benchmark: error against run time for flat, Gouraud and Phong shading",
+    after_help = "Examples:\n  \
+        bench --quick                 a small sweep (under a minute), checked for consistency\n  \
+        bench                         the full sweep -> bench-out/\n  \
+        bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/"
+)]
+struct Args {
+    /// A small sweep that finishes in under a minute (used by CI).
+    #[arg(long)]
+    quick: bool,
+    /// Output folder for the CSV, table, plots and heat maps.
+    #[arg(long, default_value = "bench-out")]
+    out: PathBuf,
+    /// Also write BENCHMARKS.md (project root) and copy its figures into assets/bench/.
+    #[arg(long)]
+    report: bool,
+    /// Timed frames per program and case (after warm-up).
+    #[arg(long)]
+    frames: Option<usize>,
+    /// Run under the validation layer (slower; timings then mean little).
+    #[arg(long)]
+    validate: bool,
+    /// Use the first Vulkan device whose name contains this.
+    #[arg(long)]
+    device: Option<String>,
+}
+
+struct Sweep {
+    segments: Vec<u32>,
+    meshes: Vec<(&'static str, &'static str)>,
+    lights: Vec<usize>,
+    resolutions: Vec<(u32, u32)>,
+    run: RunOptions,
+    truth_samples: u32,
+}
+
+fn sweep(args: &Args) -> Sweep {
+    if args.quick {
+        Sweep {
+            segments: vec![8, 32, 128],
+            meshes: vec![],
+            lights: vec![1, 4],
+            resolutions: vec![(192, 192)],
+            run: RunOptions {
+                warmup: 1,
+                frames: args.frames.unwrap_or(5),
+            },
+            truth_samples: 4,
+        }
+    } else {
+        Sweep {
+            segments: vec![8, 16, 32, 64, 128, 256, 512, 1024],
+            meshes: vec![("teapot", "teapot.obj"), ("bunny", "stanford-bunny.obj")],
+            lights: vec![1, 4, 8, 16, 64],
+            resolutions: vec![(512, 512), (1920, 1080)],
+            run: RunOptions {
+                warmup: 3,
+                frames: args.frames.unwrap_or(15),
+            },
+            truth_samples: 4,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<()> {
+    let sweep = sweep(args);
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let mut geometries: Vec<Geometry> = sweep
+        .segments
+        .iter()
+        .map(|&segments| Geometry::Sphere { segments })
+        .collect();
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    for (name, file) in &sweep.meshes {
+        let path = models.join(file);
+        if path.exists() {
+            geometries.push(Geometry::load(name, &path)?);
+        } else {
+            eprintln!("SKIPPED mesh {name}: {} not found", path.display());
+        }
+    }
+    let mut cases = Vec::new();
+    for &(width, height) in &sweep.resolutions {
+        for &lights in &sweep.lights {
+            for geometry in &geometries {
+                cases.push(Case {
+                    geometry: geometry.clone(),
+                    lights,
+                    width,
+                    height,
+                });
+            }
+        }
+    }
+
+    let options = ContextOptions {
+        validate: args.validate,
+        device_name: args.device.clone(),
+    }
+    .validate_from_env();
+    let ctx = Context::new(&options)?;
+    let (driver, driver_info) = ctx.driver_info();
+    eprintln!(
+        "device: {} ({driver}, {driver_info}); {} cases",
+        ctx.device_name(),
+        cases.len()
+    );
+
+    let progress = ProgressBar::new(cases.len() as u64);
+    progress.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed_precise} eta {eta} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    // The sphere's truth is the analytic sphere: one per (lights, resolution), whatever the tessellation.
+    let mut sphere_truths: HashMap<(usize, u32, u32), Truth> = HashMap::new();
+    let mut results = Vec::new();
+    let mut heat_case = None;
+    for case in &cases {
+        progress.set_message(format!(
+            "{} L{} {}x{}",
+            case.geometry.name(),
+            case.lights,
+            case.width,
+            case.height
+        ));
+        let mesh_truth;
+        let truth = match case.geometry {
+            Geometry::Sphere { .. } => &*sphere_truths
+                .entry((case.lights, case.width, case.height))
+                .or_insert_with(|| bench::truth(case, sweep.truth_samples)),
+            Geometry::Mesh { .. } => {
+                mesh_truth = bench::truth(case, sweep.truth_samples);
+                &mesh_truth
+            }
+        };
+        let (result, images) = bench::run_case(&ctx, case, truth, &sweep.run)?;
+        // Heat maps of one telling case: a coarse sphere, several lights, the first resolution.
+        let telling = matches!(case.geometry, Geometry::Sphere { segments } if segments == sweep.segments[1])
+            && case.lights == *sweep.lights.last().unwrap_or(&1)
+            && (case.width, case.height) == sweep.resolutions[0];
+        if telling {
+            heat_case = Some((case.clone(), truth.to_frame(), images));
+        }
+        results.push(result);
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    let report = ctx.validation_report();
+    if !report.is_clean() {
+        bail!("validation layer: {}", report.messages.join("\n"));
+    }
+    drop(ctx);
+
+    check_consistency(&results)?;
+    let csv = args.out.join("results.csv");
+    output::write_atomically(&csv, to_csv(&results).as_bytes())?;
+    let table = to_markdown(&results);
+    output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
+    let mut figures = Vec::new();
+    for &(w, h) in &sweep.resolutions {
+        for &lights in &sweep.lights {
+            let stem = format!("error-vs-time-L{lights}-{w}x{h}");
+            let plot = error_plot(&results, lights, w, h);
+            plot.write(
+                &args.out.join(format!("{stem}.svg")),
+                &args.out.join(format!("{stem}.png")),
+            )?;
+            figures.push(stem);
+        }
+    }
+    if let Some((case, truth_frame, images)) = &heat_case {
+        for (mode, frame) in &images.frames {
+            let path = args
+                .out
+                .join(format!("heat-{}-{}.png", case.geometry.name(), mode.name()));
+            output::write_png(&path, &output::heat_map(frame, truth_frame, 8.0 / 255.0))?;
+            output::write_png(
+                &args.out.join(format!(
+                    "render-{}-{}.png",
+                    case.geometry.name(),
+                    mode.name()
+                )),
+                &output::to_rgb8(frame),
+            )?;
+        }
+        output::write_png(
+            &args
+                .out
+                .join(format!("render-{}-truth.png", case.geometry.name())),
+            &output::to_rgb8(truth_frame),
+        )?;
+    }
+    println!("{table}");
+    println!(
+        "wrote {} and plots, heat maps in {}",
+        csv.display(),
+        args.out.display()
+    );
+    if args.report {
+        write_report(
+            &results,
+            &figures,
+            heat_case.as_ref().map(|(c, _, _)| c.geometry.name()),
+            &args.out,
+            &ctx_line(&driver, &driver_info),
+        )?;
+    }
+    Ok(())
+}
+
+fn ctx_line(driver: &str, info: &str) -> String {
+    format!("{driver}, {info}")
+}
+
+/// The checks `--quick` exists for: every number finite and the numbers agreeing with each
+/// other. No timing thresholds: timings on shared machines are noise.
+fn check_consistency(results: &[CaseResult]) -> Result<()> {
+    for r in results {
+        let name = format!(
+            "{} L{} {}x{}",
+            r.case.geometry.name(),
+            r.case.lights,
+            r.case.width,
+            r.case.height
+        );
+        for m in &r.modes {
+            let e = &m.errors.interior;
+            let t = &m.timing;
+            let finite = [
+                e.rmse,
+                e.max_abs,
+                e.p99,
+                m.errors.ssim,
+                t.frame_ms.median,
+                t.first_frame_ms,
+                r.ratio_to_floor(m),
+            ]
+            .iter()
+            .all(|x| x.is_finite());
+            if !finite || m.non_finite > 0 {
+                bail!("{name} {}: non-finite result: {m:?}", m.mode.name());
+            }
+            if e.pixels == 0 {
+                bail!(
+                    "{name} {}: no interior pixels: the object is not in view",
+                    m.mode.name()
+                );
+            }
+            if !(e.rmse <= e.max_abs + 1e-12 && e.p99 <= e.max_abs + 1e-12) {
+                bail!(
+                    "{name} {}: RMSE or p99 exceeds the max error: {e:?}",
+                    m.mode.name()
+                );
+            }
+            if !(0.0..=1.0).contains(&e.over_1_255) || e.over_8_255 > e.over_1_255 {
+                bail!("{name} {}: inconsistent shares: {e:?}", m.mode.name());
+            }
+            if (e.psnr_db - (-20.0 * e.rmse.log10())).abs() > 1e-9 {
+                bail!("{name} {}: PSNR does not match RMSE", m.mode.name());
+            }
+        }
+    }
+    // Phong's interior error falls with tessellation (deterministic: no timing involved).
+    let phong_rmse = |segments: u32, lights: usize| {
+        results.iter().find_map(|r| match r.case.geometry {
+            Geometry::Sphere { segments: s } if s == segments && r.case.lights == lights => r
+                .modes
+                .iter()
+                .find(|m| m.mode == ShadingMode::Phong)
+                .map(|m| m.errors.interior.rmse),
+            _ => None,
+        })
+    };
+    let spheres: Vec<u32> = results
+        .iter()
+        .filter_map(|r| match r.case.geometry {
+            Geometry::Sphere { segments } => Some(segments),
+            _ => None,
+        })
+        .collect();
+    if let (Some(&lo), Some(&hi)) = (spheres.iter().min(), spheres.iter().max()) {
+        for lights in results.iter().map(|r| r.case.lights) {
+            if let (Some(coarse), Some(fine)) = (phong_rmse(lo, lights), phong_rmse(hi, lights)) {
+                if lo < hi && fine >= coarse {
+                    bail!("Phong error does not fall with tessellation: {coarse} at {lo} vs {fine} at {hi} segments");
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn csv_row(r: &CaseResult) -> Vec<String> {
+    let mut rows = Vec::new();
+    let stats = |s: &ErrorStats| {
+        format!(
+            "{},{:.6e},{:.6e},{:.6e},{:.3},{:.6},{:.6}",
+            s.pixels, s.rmse, s.max_abs, s.p99, s.psnr_db, s.over_1_255, s.over_8_255
+        )
+    };
+    let base = format!(
+        "{},{},{},{},{}",
+        r.case.geometry.name(),
+        r.triangles,
+        r.case.lights,
+        r.case.width,
+        r.case.height
+    );
+    let f = &r.floor;
+    rows.push(format!(
+        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,",
+        f.first_frame_ms,
+        f.frame_ms.median,
+        f.frame_ms.p25,
+        f.frame_ms.p75,
+        f.gpu_ms.median,
+        f.readback_ms.median,
+        f.png_ms.median
+    ));
+    for m in &r.modes {
+        let t = &m.timing;
+        rows.push(format!(
+            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5}",
+            m.mode.name(),
+            t.first_frame_ms,
+            t.frame_ms.median,
+            t.frame_ms.p25,
+            t.frame_ms.p75,
+            t.gpu_ms.median,
+            t.readback_ms.median,
+            t.png_ms.median,
+            r.ratio_to_floor(m),
+            stats(&m.errors.interior),
+            stats(&m.errors.silhouette),
+            m.errors.ssim
+        ));
+    }
+    rows
+}
+
+fn to_csv(results: &[CaseResult]) -> String {
+    let mut out = String::from(
+        "geometry,triangles,lights,width,height,program,first_frame_ms,frame_ms_median,frame_ms_p25,frame_ms_p75,\
+         gpu_ms_median,readback_ms_median,png_ms_median,ratio_to_floor,\
+         interior_pixels,interior_rmse,interior_max,interior_p99,interior_psnr_db,interior_over_1_255,interior_over_8_255,\
+         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim\n",
+    );
+    for r in results {
+        for row in csv_row(r) {
+            out.push_str(&row);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn to_markdown(results: &[CaseResult]) -> String {
+    let mut out = String::from(
+        "| geometry | tris | lights | size | mode | frame ms (median [p25, p75]) | × floor | first frame ms | interior RMSE | interior max | p99 | > 1/255 | silhouette RMSE | SSIM |\n\
+         |---|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in results {
+        let size = format!("{}×{}", r.case.width, r.case.height);
+        let f = &r.floor;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {size} | floor | {:.2} [{:.2}, {:.2}] | 1.00 | {:.1} | | | | | | |",
+            r.case.geometry.name(),
+            r.triangles,
+            r.case.lights,
+            f.frame_ms.median,
+            f.frame_ms.p25,
+            f.frame_ms.p75,
+            f.first_frame_ms
+        );
+        for m in &r.modes {
+            let (t, e) = (&m.timing, &m.errors);
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {size} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.1} | {:.2e} | {:.3} | {:.3} | {:.1}% | {:.2e} | {:.4} |",
+                r.case.geometry.name(),
+                r.triangles,
+                r.case.lights,
+                m.mode.name(),
+                t.frame_ms.median,
+                t.frame_ms.p25,
+                t.frame_ms.p75,
+                r.ratio_to_floor(m),
+                t.first_frame_ms,
+                e.interior.rmse,
+                e.interior.max_abs,
+                e.interior.p99,
+                100.0 * e.interior.over_1_255,
+                e.silhouette.rmse,
+                e.ssim
+            );
+        }
+    }
+    out
+}
+
+const MODE_COLORS: [(ShadingMode, [u8; 3]); 3] = [
+    (ShadingMode::Flat, [214, 96, 77]),
+    (ShadingMode::Gouraud, [67, 147, 195]),
+    (ShadingMode::Phong, [77, 172, 38]),
+];
+
+/// Interior RMSE against median frame time over the sphere tessellations, one curve per mode.
+fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
+    let series = MODE_COLORS
+        .iter()
+        .map(|&(mode, color)| Series {
+            name: mode.name().into(),
+            color,
+            points: results
+                .iter()
+                .filter(|r| r.case.lights == lights && (r.case.width, r.case.height) == (w, h))
+                .filter_map(|r| match r.case.geometry {
+                    Geometry::Sphere { segments } => {
+                        let m = r.modes.iter().find(|m| m.mode == mode)?;
+                        Some(Point {
+                            x: m.timing.frame_ms.median,
+                            y: m.errors.interior.rmse,
+                            label: format!("{segments}"),
+                        })
+                    }
+                    Geometry::Mesh { .. } => None,
+                })
+                .collect(),
+        })
+        .collect();
+    Plot {
+        title: format!("Sphere, {lights} light(s), {w}×{h}: interior error against frame time (labels: segments)"),
+        x_label: "median frame time, ms (submit to fence)".into(),
+        y_label: "interior RMSE vs f64 truth".into(),
+        series,
+    }
+}
+
+fn write_report(
+    results: &[CaseResult],
+    figures: &[String],
+    heat: Option<String>,
+    out: &Path,
+    driver: &str,
+) -> Result<()> {
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench");
+    std::fs::create_dir_all(&assets)?;
+    for stem in figures {
+        for ext in ["png", "svg"] {
+            std::fs::copy(
+                out.join(format!("{stem}.{ext}")),
+                assets.join(format!("{stem}.{ext}")),
+            )?;
+        }
+    }
+    if let Some(g) = &heat {
+        for m in ["flat", "gouraud", "phong"] {
+            std::fs::copy(
+                out.join(format!("heat-{g}-{m}.png")),
+                assets.join(format!("heat-{g}-{m}.png")),
+            )?;
+        }
+    }
+    let text = report_text(results, figures, heat.as_deref(), driver);
+    output::write_atomically(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md"),
+        text.as_bytes(),
+    )?;
+    eprintln!("wrote BENCHMARKS.md and assets/bench/");
+    Ok(())
+}
+
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into())
+}
+
+fn report_text(
+    results: &[CaseResult],
+    figures: &[String],
+    heat: Option<&str>,
+    driver: &str,
+) -> String {
+    let mut s = String::new();
+    let date = std::process::Command::new("date")
+        .arg("-u")
+        .arg("+%Y-%m-%d")
+        .output()
+        .ok()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default();
+    let _ = writeln!(s, "# Benchmarks: error against run time\n");
+    let _ = writeln!(
+        s,
+        "Generated by `scripts/run.sh bench --report` (the `bench` binary, full sweep) on {date}."
+    );
+    let _ = writeln!(
+        s,
+        "Device: {driver}; CPU: {} ({} threads).\n",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    s.push_str(include_str!("../../assets/bench/reading.md"));
+    s.push_str("\n## Findings, measured in this run\n\n");
+    s.push_str(&findings(results));
+    s.push_str("\n## Plots\n\n");
+    for stem in figures {
+        let _ = writeln!(s, "![{stem}](assets/bench/{stem}.png)\n");
+    }
+    if let Some(g) = heat {
+        let _ = writeln!(
+            s,
+            "## Error heat maps ({g}, against the truth; black = 0, red ≥ 8/255)\n"
+        );
+        let _ = writeln!(s, "| flat | gouraud | phong |\n|---|---|---|");
+        let _ = writeln!(s, "| ![](assets/bench/heat-{g}-flat.png) | ![](assets/bench/heat-{g}-gouraud.png) | ![](assets/bench/heat-{g}-phong.png) |\n");
+    }
+    s.push_str("## All results\n\n");
+    s.push_str(&to_markdown(results));
+    s
+}
+
+fn mode(r: &CaseResult, m: ShadingMode) -> Option<&vkshade::bench::ModeResult> {
+    r.modes.iter().find(|x| x.mode == m)
+}
+
+/// The seeds' claims, each checked on every case, and the targets as ratios to the floor.
+fn findings(results: &[CaseResult]) -> String {
+    let mut s = String::new();
+    let count = |f: &dyn Fn(&CaseResult) -> Option<bool>| {
+        let v: Vec<bool> = results.iter().filter_map(f).collect();
+        (v.iter().filter(|&&b| b).count(), v.len())
+    };
+    let (a, n) = count(&|r| {
+        Some(
+            mode(r, ShadingMode::Phong)?.errors.interior.rmse
+                < mode(r, ShadingMode::Gouraud)?.errors.interior.rmse,
+        )
+    });
+    let _ = writeln!(s, "- **Phong is closer to the truth than Gouraud at equal tessellation**: interior RMSE lower in {a} of {n} cases.");
+    let (a, n) = count(&|r| {
+        Some(
+            mode(r, ShadingMode::Gouraud)?.errors.interior.rmse
+                < mode(r, ShadingMode::Flat)?.errors.interior.rmse,
+        )
+    });
+    let _ = writeln!(s, "- **Gouraud is closer than flat**: in {a} of {n} cases.");
+    let worst = results
+        .iter()
+        .filter_map(|r| {
+            Some((
+                r,
+                mode(r, ShadingMode::Gouraud)?.errors.interior.max_abs,
+                mode(r, ShadingMode::Phong)?.errors.interior.max_abs,
+            ))
+        })
+        .filter(
+            |(r, _, _)| matches!(r.case.geometry, Geometry::Sphere { segments } if segments <= 32),
+        )
+        .map(|(r, g, p)| {
+            format!(
+                "{} L{}: Gouraud {g:.3} vs Phong {p:.3}",
+                r.case.geometry.name(),
+                r.case.lights
+            )
+        })
+        .take(4)
+        .collect::<Vec<_>>();
+    let _ = writeln!(s, "- **Gouraud misses or distorts highlights inside triangles**: largest interior error on coarse spheres ({}).", worst.join("; "));
+    let (a, n) = count(&|r| {
+        let t = |m| mode(r, m).map(|x| x.timing.frame_ms.median);
+        Some(
+            t(ShadingMode::Phong)? > t(ShadingMode::Gouraud)?
+                && t(ShadingMode::Gouraud)? > t(ShadingMode::Flat)?,
+        )
+    });
+    let _ = writeln!(
+        s,
+        "- **Cost Phong > Gouraud > flat** (median frame time): holds in {a} of {n} cases."
+    );
+    let (a, n) = count(&|r| {
+        Some(
+            mode(r, ShadingMode::Phong)?.timing.frame_ms.median
+                > mode(r, ShadingMode::Gouraud)?.timing.frame_ms.median,
+        )
+    });
+    let _ = writeln!(s, "  Phong > Gouraud alone: {a} of {n}.");
+    // Targets at 1080p.
+    s.push_str("\n**Targets at 1920×1080, as median frame time over the floor's in the same run:**\n\n| geometry | tris | lights | flat (≤ 1.3) | gouraud (≤ 1.3) | phong (≤ 1.6 at 1 light, ≤ 3 at 8) |\n|---|---:|---:|---:|---:|---:|\n");
+    for r in results
+        .iter()
+        .filter(|r| r.case.width == 1920 && r.triangles <= 200_000 * 4)
+    {
+        let ratio = |m| mode(r, m).map_or(f64::NAN, |x| r.ratio_to_floor(x));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2} |",
+            r.case.geometry.name(),
+            r.triangles,
+            r.case.lights,
+            ratio(ShadingMode::Flat),
+            ratio(ShadingMode::Gouraud),
+            ratio(ShadingMode::Phong)
+        );
+    }
+    s
+}

@@ -1,0 +1,188 @@
+//! Error measures of a rendered frame against the truth, on linear float values before any
+//! quantisation, with interior and silhouette pixels (coverage from the truth) kept apart.
+
+use crate::frame::Frame;
+use crate::output;
+use crate::reference::Truth;
+
+/// Error statistics over one class of pixels. The per-pixel error is the largest absolute
+/// difference over the three channels; RMSE and PSNR use every channel value.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ErrorStats {
+    pub pixels: usize,
+    pub rmse: f64,
+    pub max_abs: f64,
+    pub p99: f64,
+    /// 20·log10(1 / RMSE), for a signal range of 1; infinite when RMSE is 0.
+    pub psnr_db: f64,
+    /// Share of pixels whose error exceeds one 8-bit step (1/255).
+    pub over_1_255: f64,
+    /// Share of pixels whose error exceeds 8/255.
+    pub over_8_255: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ImageErrors {
+    /// Pixels the truth covers fully (every subsample hits an object) and the frame covers too:
+    /// the shading error.
+    pub interior: ErrorStats,
+    /// Every other pixel that either covers: edges the truth covers partly (rasterisation and
+    /// anti-aliasing) and pixels where the tessellated silhouette departs from the true one.
+    pub silhouette: ErrorStats,
+    /// Structural similarity (mean SSIM over 8×8 windows, smallest over R, G, B) of the two
+    /// 8-bit images, whole frame: 1 is identical.
+    pub ssim: f64,
+}
+
+/// Errors of `frame` against `truth` (same size). Pixels neither covers are left out: they are
+/// background in both.
+pub fn compare(frame: &Frame, truth: &Truth) -> ImageErrors {
+    assert_eq!(
+        (frame.width, frame.height),
+        (truth.width, truth.height),
+        "frame and truth differ in size"
+    );
+    let mut interior = Accumulator::default();
+    let mut silhouette = Accumulator::default();
+    for (i, (got, want)) in frame.pixels.iter().zip(&truth.color).enumerate() {
+        let coverage = truth.coverage[i];
+        let covered = got[3] > 0.5;
+        let class = if coverage >= 1.0 && covered {
+            &mut interior
+        } else if coverage > 0.0 || covered {
+            &mut silhouette
+        } else {
+            continue;
+        };
+        class.add(std::array::from_fn(|c| got[c] as f64 - want[c]));
+    }
+    ImageErrors {
+        interior: interior.stats(),
+        silhouette: silhouette.stats(),
+        ssim: ssim(frame, &truth.to_frame()),
+    }
+}
+
+/// SSIM through image-compare: pure Rust, no C++ to build (ꟻLIP, through nv-flip, needs its C++
+/// library compiled), and the standard structural measure readers know.
+pub fn ssim(a: &Frame, b: &Frame) -> f64 {
+    image_compare::rgb_similarity_structure(
+        &image_compare::Algorithm::MSSIMSimple,
+        &output::to_rgb8(a),
+        &output::to_rgb8(b),
+    )
+    .map(|s| s.score)
+    .unwrap_or(f64::NAN)
+}
+
+#[derive(Default)]
+struct Accumulator {
+    squared_sum: f64,
+    pixel_errors: Vec<f64>,
+}
+
+impl Accumulator {
+    fn add(&mut self, diff: [f64; 3]) {
+        self.squared_sum += diff.iter().map(|d| d * d).sum::<f64>();
+        self.pixel_errors
+            .push(diff.iter().map(|d| d.abs()).fold(0.0, f64::max));
+    }
+
+    fn stats(mut self) -> ErrorStats {
+        let n = self.pixel_errors.len();
+        if n == 0 {
+            return ErrorStats::default();
+        }
+        self.pixel_errors.sort_by(f64::total_cmp);
+        let rmse = (self.squared_sum / (3 * n) as f64).sqrt();
+        let share = |t: f64| self.pixel_errors.iter().filter(|&&e| e > t).count() as f64 / n as f64;
+        ErrorStats {
+            pixels: n,
+            rmse,
+            max_abs: self.pixel_errors[n - 1],
+            p99: percentile(&self.pixel_errors, 0.99),
+            psnr_db: -20.0 * rmse.log10(),
+            over_1_255: share(1.0 / 255.0),
+            over_8_255: share(8.0 / 255.0),
+        }
+    }
+}
+
+/// The `q` quantile of sorted values, by linear interpolation between neighbours.
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+/// Median and spread of repeated timings.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Spread {
+    pub n: usize,
+    pub median: f64,
+    /// 25th and 75th percentiles.
+    pub p25: f64,
+    pub p75: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(values: &[f64]) -> Spread {
+        let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return Spread {
+                n: 0,
+                median: f64::NAN,
+                p25: f64::NAN,
+                p75: f64::NAN,
+                min: f64::NAN,
+                max: f64::NAN,
+            };
+        }
+        v.sort_by(f64::total_cmp);
+        Spread {
+            n: v.len(),
+            median: percentile(&v, 0.5),
+            p25: percentile(&v, 0.25),
+            p75: percentile(&v, 0.75),
+            min: v[0],
+            max: v[v.len() - 1],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentile_interpolates() {
+        let v = [0.0, 1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile(&v, 0.5), 2.0);
+        assert_eq!(percentile(&v, 0.25), 1.0);
+        assert!((percentile(&v, 0.99) - 3.96).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stats_of_known_errors() {
+        let mut a = Accumulator::default();
+        a.add([0.0, 0.0, 0.0]);
+        a.add([0.1, -0.2, 0.0]);
+        let s = a.stats();
+        assert_eq!(s.pixels, 2);
+        assert!((s.rmse - (0.05f64 / 6.0).sqrt()).abs() < 1e-12);
+        assert!((s.max_abs - 0.2).abs() < 1e-12);
+        assert_eq!(s.over_1_255, 0.5);
+        assert_eq!(s.over_8_255, 0.5);
+    }
+
+    #[test]
+    fn spread_ignores_non_finite() {
+        let s = Spread::of(&[3.0, 1.0, f64::NAN, 2.0]);
+        assert_eq!((s.n, s.median, s.min, s.max), (3, 2.0, 1.0, 3.0));
+    }
+}
