@@ -43,3 +43,22 @@ layout(push_constant) uniform PushConstants {
     uint first_index;    // flat mode: where this draw's triangles start in the index buffer
     int vertex_offset;   // flat mode: added to every index
 } pc;
+
+// Specialization constants (src/features.rs): each pipeline is compiled for its scene. The
+// defaults are the generic path: every feature on, one loop over the runtime light count.
+layout(constant_id = 0) const bool GENERIC = true;
+layout(constant_id = 1) const uint POINT_LIGHTS = 0u;        // lights[0 .. P)
+layout(constant_id = 2) const uint DIRECTIONAL_LIGHTS = 0u;  // lights[P .. P+D)
+layout(constant_id = 3) const uint SPOT_LIGHTS = 0u;         // lights[P+D .. P+D+S)
+layout(constant_id = 4) const bool ATTENUATION = true;
+layout(constant_id = 5) const bool SPECULAR = true;
+layout(constant_id = 6) const bool BLINN = false;
+layout(constant_id = 7) const bool SPOT_FALLOFF = true;
+layout(constant_id = 8) const bool EMISSION = true;
+layout(constant_id = 9) const bool AMBIENT = true;
+
+const bool USE_ATTENUATION = GENERIC || ATTENUATION;
+const bool USE_SPECULAR = GENERIC || SPECULAR;
+const bool USE_SPOT_FALLOFF = GENERIC || SPOT_FALLOFF;
+const bool USE_EMISSION = GENERIC || EMISSION;
+const bool USE_AMBIENT = GENERIC || AMBIENT;

@@ -301,3 +301,146 @@ pub fn run_case(
     };
     Ok((result, Images { frames }))
 }
+
+/// The four scenes the specialisation is measured on (issue: one directional light without
+/// specular; one point light; eight attenuated point lights; a mixed scene).
+pub fn specialization_scenes(width: u32, height: u32) -> Vec<(&'static str, Scene)> {
+    let base = scene(&Case {
+        geometry: Geometry::Sphere { segments: 64 },
+        lights: 1,
+        width,
+        height,
+    });
+    let with = |lights: Vec<Light>, material: Material| {
+        let mut s = base.clone();
+        s.lights = lights;
+        s.objects[0].parts[0].material = material;
+        s
+    };
+    let white = |kind| Light {
+        kind,
+        ambient: DVec3::ZERO,
+        diffuse: DVec3::splat(0.9),
+        specular: DVec3::ONE,
+        attenuation: Attenuation::NONE,
+    };
+    let matte = Material {
+        ks: DVec3::ZERO,
+        ..bench_material()
+    };
+    let directional = LightKind::Directional {
+        direction: DVec3::new(-0.4, -0.5, -1.0).normalize(),
+    };
+    let point = LightKind::Point {
+        position: DVec3::new(2.0, 2.5, 3.0),
+    };
+    let spot = LightKind::Spot {
+        position: DVec3::new(-2.0, 1.0, 3.0),
+        direction: DVec3::new(0.5, -0.2, -1.0).normalize(),
+        cutoff_deg: 25.0,
+        exponent: 4.0,
+    };
+    let mut mixed = vec![white(point), white(directional), white(spot)];
+    mixed[0].attenuation = Attenuation {
+        a: 1.0,
+        b: 0.05,
+        c: 0.01,
+    };
+    mixed.push(Light {
+        diffuse: DVec3::new(0.3, 0.2, 0.1),
+        ..white(LightKind::Point {
+            position: DVec3::new(-3.0, 0.0, 2.0),
+        })
+    });
+    vec![
+        (
+            "1 directional, no specular",
+            with(vec![white(directional)], matte),
+        ),
+        ("1 point", with(vec![white(point)], bench_material())),
+        ("8 point, attenuated", with(light_rig(8), bench_material())),
+        (
+            "mixed: 2 point, 1 directional, 1 spot, emission",
+            with(
+                mixed,
+                Material {
+                    ke: DVec3::new(0.05, 0.02, 0.0),
+                    ..bench_material()
+                },
+            ),
+        ),
+    ]
+}
+
+/// One mode of one scene, specialised and generic pipelines timed round-robin in one run.
+#[derive(Debug, Clone)]
+pub struct SpecializationResult {
+    pub scene: String,
+    pub mode: ShadingMode,
+    pub specialised: Timing,
+    pub generic: Timing,
+    /// Largest channel difference between the two images.
+    pub max_difference: f32,
+}
+
+pub fn compare_specialization(
+    ctx: &Context,
+    name: &str,
+    scene: &Scene,
+    options: &RunOptions,
+) -> Result<Vec<SpecializationResult>> {
+    use crate::gpu::RenderOptions;
+    let eye = EyeScene::new(scene);
+    let mut out = Vec::new();
+    for mode in ShadingMode::ALL {
+        let programs = [Program::Shade(mode)];
+        let mut renderers = [
+            Renderer::with_options(ctx, &eye, &programs, &RenderOptions { generic: false })?,
+            Renderer::with_options(ctx, &eye, &programs, &RenderOptions { generic: true })?,
+        ];
+        let mut first = [0.0; 2];
+        let mut last: [Option<Frame>; 2] = [None, None];
+        for (i, r) in renderers.iter_mut().enumerate() {
+            let t = Instant::now();
+            last[i] = Some(r.render(mode)?);
+            first[i] = t.elapsed().as_secs_f64() * 1e3;
+        }
+        for _ in 0..options.warmup {
+            for r in renderers.iter_mut() {
+                r.render(mode)?;
+            }
+        }
+        let mut samples = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
+        for _ in 0..options.frames {
+            for (i, r) in renderers.iter_mut().enumerate() {
+                let f = r.render(mode)?;
+                samples[i].0.push(f.timings.submit_to_fence_ms);
+                samples[i].1.push(f.timings.gpu_draw_ms.unwrap_or(f64::NAN));
+                last[i] = Some(f);
+            }
+        }
+        let timing = |i: usize| Timing {
+            first_frame_ms: first[i],
+            frame_ms: Spread::of(&samples[i].0),
+            gpu_ms: Spread::of(&samples[i].1),
+            ..Timing::default()
+        };
+        let [Some(a), Some(b)] = &last else {
+            unreachable!("both renderers rendered above")
+        };
+        let max_difference = a
+            .pixels
+            .iter()
+            .zip(&b.pixels)
+            .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0, f32::max);
+        out.push(SpecializationResult {
+            scene: name.into(),
+            mode,
+            specialised: timing(0),
+            generic: timing(1),
+            max_difference,
+        });
+    }
+    Ok(out)
+}

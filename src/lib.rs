@@ -9,6 +9,7 @@ pub mod shading;
 pub use error::{Error, Result};
 pub mod bench;
 pub mod eye;
+pub mod features;
 pub mod frame;
 pub mod gpu;
 pub mod metrics;

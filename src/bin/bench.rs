@@ -174,6 +174,15 @@ fn run(args: &Args) -> Result<()> {
             }
         };
         let (result, images) = bench::run_case(&ctx, case, truth, &sweep.run)?;
+        note(&format!(
+            "case {}/{}: {} L{} {}x{}",
+            results.len() + 1,
+            cases.len(),
+            case.geometry.name(),
+            case.lights,
+            case.width,
+            case.height
+        ));
         // Heat maps of one telling case: a coarse sphere, several lights, the first resolution.
         let telling = matches!(case.geometry, Geometry::Sphere { segments } if segments == sweep.segments[1])
             && case.lights == *sweep.lights.last().unwrap_or(&1)
@@ -185,6 +194,32 @@ fn run(args: &Args) -> Result<()> {
         progress.inc(1);
     }
     progress.finish_and_clear();
+
+    // Specialised against generic pipelines, side by side, at the sweep's largest resolution.
+    let &(sw, sh) = sweep.resolutions.last().unwrap_or(&(512, 512));
+    let mut special = Vec::new();
+    for (name, scene) in bench::specialization_scenes(sw, sh) {
+        note(&format!("specialisation: {name}"));
+        special.extend(bench::compare_specialization(
+            &ctx, name, &scene, &sweep.run,
+        )?);
+    }
+    for r in &special {
+        if r.max_difference > 1.0 / 255.0 {
+            bail!(
+                "{} {}: specialised and generic images differ by {}",
+                r.scene,
+                r.mode.name(),
+                r.max_difference
+            );
+        }
+    }
+    let special_table = specialization_markdown(&special, sw, sh);
+    output::write_atomically(
+        &args.out.join("specialization.md"),
+        special_table.as_bytes(),
+    )?;
+
     let report = ctx.validation_report();
     if !report.is_clean() {
         bail!("validation layer: {}", report.messages.join("\n"));
@@ -230,7 +265,7 @@ fn run(args: &Args) -> Result<()> {
             &output::to_rgb8(truth_frame),
         )?;
     }
-    println!("{table}");
+    println!("{table}\n{special_table}");
     println!(
         "wrote {} and plots, heat maps in {}",
         csv.display(),
@@ -239,6 +274,7 @@ fn run(args: &Args) -> Result<()> {
     if args.report {
         write_report(
             &results,
+            &special_table,
             &figures,
             heat_case.as_ref().map(|(c, _, _)| c.geometry.name()),
             &args.out,
@@ -246,6 +282,44 @@ fn run(args: &Args) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// A progress line for logs, where the progress bar is hidden (not a terminal).
+fn note(line: &str) {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        eprintln!("{line}");
+    }
+}
+
+fn specialization_markdown(rows: &[bench::SpecializationResult], w: u32, h: u32) -> String {
+    let mut s = format!(
+        "## Specialised against generic pipelines ({w}×{h}, sphere, 64 segments)\n\n\
+         Both pipelines in one run, frames round-robin. *Frame* is submit-to-fence wall time (it \
+         includes the copy to the readback buffer, the same for both); *GPU* is the timestamp time of \
+         the render pass alone. Speed-up = generic / specialised.\n\n\
+         | scene | mode | frame ms spec. | frame ms generic | speed-up (frame) | GPU ms spec. | GPU ms generic | speed-up (GPU) | first frame ms spec. / generic | max image difference |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---|---:|\n"
+    );
+    for r in rows {
+        let (a, b) = (&r.specialised, &r.generic);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} | {:.2} | {:.2}× | {:.2} | {:.2} | {:.2}× | {:.1} / {:.1} | {:.1e} |",
+            r.scene,
+            r.mode.name(),
+            a.frame_ms.median,
+            b.frame_ms.median,
+            b.frame_ms.median / a.frame_ms.median,
+            a.gpu_ms.median,
+            b.gpu_ms.median,
+            b.gpu_ms.median / a.gpu_ms.median,
+            a.first_frame_ms,
+            b.first_frame_ms,
+            r.max_difference
+        );
+    }
+    s
 }
 
 fn ctx_line(driver: &str, info: &str) -> String {
@@ -479,6 +553,7 @@ fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
 
 fn write_report(
     results: &[CaseResult],
+    special_table: &str,
     figures: &[String],
     heat: Option<String>,
     out: &Path,
@@ -502,7 +577,7 @@ fn write_report(
             )?;
         }
     }
-    let text = report_text(results, figures, heat.as_deref(), driver);
+    let text = report_text(results, special_table, figures, heat.as_deref(), driver);
     output::write_atomically(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md"),
         text.as_bytes(),
@@ -524,6 +599,7 @@ fn cpu_model() -> String {
 
 fn report_text(
     results: &[CaseResult],
+    special_table: &str,
     figures: &[String],
     heat: Option<&str>,
     driver: &str,
@@ -562,7 +638,8 @@ fn report_text(
         let _ = writeln!(s, "| flat | gouraud | phong |\n|---|---|---|");
         let _ = writeln!(s, "| ![](assets/bench/heat-{g}-flat.png) | ![](assets/bench/heat-{g}-gouraud.png) | ![](assets/bench/heat-{g}-phong.png) |\n");
     }
-    s.push_str("## All results\n\n");
+    s.push_str(special_table);
+    s.push_str("\n## All results\n\n");
     s.push_str(&to_markdown(results));
     s
 }

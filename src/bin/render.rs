@@ -8,7 +8,8 @@ use anyhow::{bail, Context as _, Result};
 use clap::Parser;
 
 use vkshade::eye::EyeScene;
-use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::features::Features;
+use vkshade::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
 use vkshade::output;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
@@ -23,7 +24,8 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render                                  the built-in default scene -> out/default.png\n  \
         render scene.toml -o lit.png            one image in the scene's shading mode\n  \
         render scene.toml --mode all            flat, Gouraud and Phong, plus a side-by-side sheet\n  \
-        render scene.toml --validate            under the Vulkan validation layer\n\n\
+        render scene.toml --validate            under the Vulkan validation layer\n  \
+        render scene.toml --explain             what the scene needs and what the pipelines leave out\n\n\
         Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
 )]
 struct Args {
@@ -45,6 +47,13 @@ struct Args {
     /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
     #[arg(long)]
     validate: bool,
+    /// Print what the scene needs (its Features) and what the pipelines leave out, then stop.
+    #[arg(long)]
+    explain: bool,
+    /// Use the generic pipelines (every feature on, a runtime light loop) instead of ones
+    /// specialised for the scene: for comparison.
+    #[arg(long)]
+    generic: bool,
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
     #[arg(long)]
     device: Option<String>,
@@ -133,6 +142,10 @@ fn run(args: &Args) -> Result<()> {
     let t = Instant::now();
     let eye = EyeScene::new(&scene);
     println!("eye space {:>9.1} ms", ms(t));
+    if args.explain {
+        print!("{}", Features::of(&eye, &modes).explain());
+        return Ok(());
+    }
 
     let t = Instant::now();
     let options = ContextOptions {
@@ -153,7 +166,11 @@ fn run(args: &Args) -> Result<()> {
     );
 
     let t = Instant::now();
-    let mut renderer = Renderer::new(&ctx, &eye, &modes)?;
+    let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
+    let options = RenderOptions {
+        generic: args.generic,
+    };
+    let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &options)?;
     println!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s)",
         ms(t),

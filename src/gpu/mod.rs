@@ -7,4 +7,4 @@ mod renderer;
 mod upload;
 
 pub use context::{Context, ContextOptions, ValidationReport, VALIDATE_ENV};
-pub use renderer::{Program, Renderer};
+pub use renderer::{Program, RenderOptions, Renderer};

@@ -22,6 +22,8 @@ pub struct PipelineParams<'a> {
     pub vertex_input: VertexInput,
     pub layout: vk::PipelineLayout,
     pub render_pass: vk::RenderPass,
+    /// Specialization constant values, constant_id i at index i (see src/features.rs).
+    pub constants: &'a [u32],
 }
 
 fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
@@ -41,15 +43,27 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
             return Err(e);
         }
     };
+    let entries: Vec<vk::SpecializationMapEntry> = (0..p.constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry {
+            constant_id: i,
+            offset: 4 * i,
+            size: 4,
+        })
+        .collect();
+    let specialization = vk::SpecializationInfo::default()
+        .map_entries(&entries)
+        .data(bytemuck::cast_slice(p.constants));
     let stages = [
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
             .module(vertex)
-            .name(c"main"),
+            .name(c"main")
+            .specialization_info(&specialization),
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::FRAGMENT)
             .module(fragment)
-            .name(c"main"),
+            .name(c"main")
+            .specialization_info(&specialization),
     ];
     let bindings = [vk::VertexInputBindingDescription {
         binding: 0,

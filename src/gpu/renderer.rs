@@ -17,6 +17,7 @@ use super::pipeline::{create_pipeline, PipelineParams, VertexInput};
 use super::upload::{self, DrawRange, GpuPush, Packed};
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
+use crate::features::Features;
 use crate::frame::{Frame, FrameTimings};
 use crate::shaders;
 use crate::shading::ShadingMode;
@@ -64,6 +65,14 @@ impl From<ShadingMode> for Program {
     }
 }
 
+/// How the pipelines are compiled.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// Every feature on, one loop over a runtime light count (for comparison); otherwise each
+    /// pipeline is specialised for the scene's Features.
+    pub generic: bool,
+}
+
 pub struct Renderer<'c> {
     ctx: &'c Context,
     allocator: ManuallyDrop<Allocator>,
@@ -82,6 +91,11 @@ pub struct Renderer<'c> {
     descriptor_set: vk::DescriptorSet,
     pipeline_layout: vk::PipelineLayout,
     pipelines: Vec<(Program, vk::Pipeline)>,
+    features: Features,
+    /// Some program pulls vertices from storage buffers (flat mode).
+    pulls_vertices: bool,
+    /// Some program reads vertex attributes through the index buffer.
+    reads_attributes: bool,
     command_pool: vk::CommandPool,
     command_buffer: vk::CommandBuffer,
     fence: vk::Fence,
@@ -101,8 +115,22 @@ impl<'c> Renderer<'c> {
         Self::with_programs(ctx, scene, &programs)
     }
 
-    /// Upload `scene` and build a pipeline for each of `programs`.
+    /// Upload `scene` and build a pipeline, specialised for the scene, for each of `programs`.
     pub fn with_programs(ctx: &'c Context, scene: &EyeScene, programs: &[Program]) -> Result<Self> {
+        Self::with_options(ctx, scene, programs, &RenderOptions::default())
+    }
+
+    pub fn with_options(
+        ctx: &'c Context,
+        scene: &EyeScene,
+        programs: &[Program],
+        options: &RenderOptions,
+    ) -> Result<Self> {
+        if programs.is_empty() {
+            return Err(Error::Invalid(
+                "a renderer needs at least one shading mode".into(),
+            ));
+        }
         let max = ctx.max_image_side();
         if scene.width > max || scene.height > max {
             return Err(Error::Invalid(format!(
@@ -119,6 +147,13 @@ impl<'c> Renderer<'c> {
             allocation_sizes: Default::default(),
         })?;
         let bg = scene.background.as_vec3();
+        let modes: Vec<ShadingMode> = programs
+            .iter()
+            .filter_map(|p| match p {
+                Program::Shade(m) => Some(*m),
+                Program::Floor => None,
+            })
+            .collect();
         let mut r = Renderer {
             ctx,
             allocator: ManuallyDrop::new(allocator),
@@ -140,6 +175,13 @@ impl<'c> Renderer<'c> {
             descriptor_set: vk::DescriptorSet::null(),
             pipeline_layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
+            features: Features::of(scene, &modes),
+            pulls_vertices: programs
+                .iter()
+                .any(|p| p.vertex_input() == VertexInput::None),
+            reads_attributes: programs
+                .iter()
+                .any(|p| p.vertex_input() != VertexInput::None),
             command_pool: vk::CommandPool::null(),
             command_buffer: vk::CommandBuffer::null(),
             fence: vk::Fence::null(),
@@ -148,6 +190,7 @@ impl<'c> Renderer<'c> {
         r.create_targets()?;
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
+        let constants = r.features.constants(options.generic);
         for &program in programs {
             if !r.pipelines.iter().any(|(p, _)| *p == program) {
                 let (vertex_spirv, fragment_spirv) = program.stages();
@@ -159,6 +202,7 @@ impl<'c> Renderer<'c> {
                         vertex_input: program.vertex_input(),
                         layout: r.pipeline_layout,
                         render_pass: r.render_pass,
+                        constants: &constants,
                     },
                 )?;
                 r.pipelines.push((program, pipeline));
@@ -166,6 +210,11 @@ impl<'c> Renderer<'c> {
         }
         r.create_commands()?;
         Ok(r)
+    }
+
+    /// What the scene needs, which the pipelines were specialised for.
+    pub fn features(&self) -> &Features {
+        &self.features
     }
 
     fn device(&self) -> &ash::Device {
@@ -289,6 +338,17 @@ impl<'c> Renderer<'c> {
     fn upload(&mut self, packed: &Packed) -> Result<()> {
         let device = self.ctx.device.clone();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        // Each mesh buffer gets only the usages some pipeline reads it through.
+        let mut vertex_usage = vk::BufferUsageFlags::empty();
+        let mut index_usage = vk::BufferUsageFlags::empty();
+        if self.pulls_vertices {
+            vertex_usage |= storage;
+            index_usage |= storage;
+        }
+        if self.reads_attributes {
+            vertex_usage |= vk::BufferUsageFlags::VERTEX_BUFFER;
+            index_usage |= vk::BufferUsageFlags::INDEX_BUFFER;
+        }
         let items: [(&str, &[u8], vk::BufferUsageFlags); 5] = [
             (
                 "frame",
@@ -300,12 +360,12 @@ impl<'c> Renderer<'c> {
             (
                 "vertices",
                 bytemuck::cast_slice(&packed.vertices),
-                storage | vk::BufferUsageFlags::VERTEX_BUFFER,
+                vertex_usage,
             ),
             (
                 "indices",
                 bytemuck::cast_slice(&packed.indices),
-                storage | vk::BufferUsageFlags::INDEX_BUFFER,
+                index_usage,
             ),
         ];
         for (name, bytes, usage) in items {
@@ -327,14 +387,17 @@ impl<'c> Renderer<'c> {
                 .stage_flags(stages)
         };
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
-        let bindings = [
+        let all_bindings = [
             binding(0, vk::DescriptorType::UNIFORM_BUFFER, shaded),
             binding(1, ssbo, shaded),
             binding(2, ssbo, shaded),
             binding(3, ssbo, vk::ShaderStageFlags::VERTEX),
             binding(4, ssbo, vk::ShaderStageFlags::VERTEX),
         ];
-        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // Bindings 3 and 4 (vertices and indices as storage) exist only for flat mode.
+        let used = if self.pulls_vertices { 5 } else { 3 };
+        let bindings = &all_bindings[..used];
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
         // SAFETY: plain object creation on a live device; all destroyed in Drop.
         self.set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
             .vk("vkCreateDescriptorSetLayout")?;
@@ -345,7 +408,7 @@ impl<'c> Renderer<'c> {
             },
             vk::DescriptorPoolSize {
                 ty: ssbo,
-                descriptor_count: 4,
+                descriptor_count: used as u32 - 1,
             },
         ];
         let info = vk::DescriptorPoolCreateInfo::default()
@@ -359,8 +422,7 @@ impl<'c> Renderer<'c> {
             .set_layouts(&layouts);
         self.descriptor_set =
             unsafe { device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
-        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = self
-            .buffers
+        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = self.buffers[..used]
             .iter()
             .map(|b| {
                 [vk::DescriptorBufferInfo {

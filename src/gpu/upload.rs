@@ -125,9 +125,15 @@ pub fn pack(scene: &EyeScene) -> Packed {
             0,
         ],
     };
-    let lights = scene
-        .lights
-        .iter()
+    // Sorted by kind (points, directional, spots): the specialised light loops rely on it.
+    let mut sorted: Vec<_> = scene.lights.iter().collect();
+    sorted.sort_by_key(|l| match l.kind {
+        LightKind::Point { .. } => 0,
+        LightKind::Directional { .. } => 1,
+        LightKind::Spot { .. } => 2,
+    });
+    let lights = sorted
+        .into_iter()
         .map(|l| {
             let (position, direction, exponent) = match l.kind {
                 LightKind::Point { position } => (v4(position, LIGHT_POINT), [0.0; 4], 0.0),

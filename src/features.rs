@@ -1,0 +1,194 @@
+//! What a scene needs from the pipelines, so each pipeline can be compiled for its scene: light
+//! loops with constant trip counts per light kind and constant switches for the model's terms.
+//! The driver's compiler can only remove what it knows is unused; these tell it.
+
+use std::fmt::Write as _;
+
+use glam::DVec3;
+
+use crate::eye::EyeScene;
+use crate::scene::{Attenuation, LightKind};
+use crate::shading::{ShadingMode, SpecularModel};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Features {
+    pub point_lights: u32,
+    pub directional_lights: u32,
+    pub spot_lights: u32,
+    /// Some point or spot light has attenuation other than a = 1, b = c = 0.
+    pub attenuation: bool,
+    /// Some material has ks > 0 and some light has a specular part: the R or H vector is needed.
+    pub specular: bool,
+    /// Some spot light has a falloff exponent other than 0 (cos^0 = 1 inside the cone).
+    pub spot_falloff: bool,
+    /// Some material emits (ke > 0).
+    pub emission: bool,
+    /// Some ka·Ia term is non-zero (global ambient or a light's ambient part).
+    pub ambient: bool,
+    pub specular_model: SpecularModel,
+    pub modes: Vec<ShadingMode>,
+}
+
+/// Specialization constant ids, in the order of `Features::constants` (glsl/scene.glsl).
+pub const CONSTANT_NAMES: [&str; 10] = [
+    "GENERIC",
+    "POINT_LIGHTS",
+    "DIRECTIONAL_LIGHTS",
+    "SPOT_LIGHTS",
+    "ATTENUATION",
+    "SPECULAR",
+    "BLINN",
+    "SPOT_FALLOFF",
+    "EMISSION",
+    "AMBIENT",
+];
+
+impl Features {
+    pub fn of(scene: &EyeScene, modes: &[ShadingMode]) -> Features {
+        let count =
+            |f: fn(&LightKind) -> bool| scene.lights.iter().filter(|l| f(&l.kind)).count() as u32;
+        let positional = scene
+            .lights
+            .iter()
+            .filter(|l| !matches!(l.kind, LightKind::Directional { .. }));
+        let any_positive = |v: DVec3| v.max_element() > 0.0;
+        let mut unique_modes = Vec::new();
+        for &m in modes {
+            if !unique_modes.contains(&m) {
+                unique_modes.push(m);
+            }
+        }
+        Features {
+            point_lights: count(|k| matches!(k, LightKind::Point { .. })),
+            directional_lights: count(|k| matches!(k, LightKind::Directional { .. })),
+            spot_lights: count(|k| matches!(k, LightKind::Spot { .. })),
+            attenuation: positional
+                .clone()
+                .any(|l| l.attenuation != Attenuation::NONE),
+            specular: scene.draws.iter().any(|d| any_positive(d.material.ks))
+                && scene.lights.iter().any(|l| any_positive(l.specular)),
+            spot_falloff: scene
+                .lights
+                .iter()
+                .any(|l| matches!(l.kind, LightKind::Spot { exponent, .. } if exponent != 0.0)),
+            emission: scene.draws.iter().any(|d| any_positive(d.material.ke)),
+            ambient: scene.draws.iter().any(|d| any_positive(d.material.ka))
+                && (any_positive(scene.global_ambient)
+                    || scene.lights.iter().any(|l| any_positive(l.ambient))),
+            specular_model: scene.specular,
+            modes: unique_modes,
+        }
+    }
+
+    /// The specialization constants (ids 0..10, see `CONSTANT_NAMES`), as 32-bit values.
+    /// `generic` keeps every feature on and loops over the runtime light count instead.
+    pub fn constants(&self, generic: bool) -> [u32; 10] {
+        [
+            generic as u32,
+            self.point_lights,
+            self.directional_lights,
+            self.spot_lights,
+            self.attenuation as u32,
+            self.specular as u32,
+            (self.specular_model == SpecularModel::Blinn) as u32,
+            self.spot_falloff as u32,
+            self.emission as u32,
+            self.ambient as u32,
+        ]
+    }
+
+    /// Flat mode reads vertices and indices from storage buffers.
+    pub fn needs_vertex_storage(&self) -> bool {
+        self.modes.contains(&ShadingMode::Flat)
+    }
+
+    /// Gouraud, Phong (and the floor) read vertex attributes through the index buffer.
+    pub fn needs_vertex_input(&self) -> bool {
+        self.modes.iter().any(|&m| m != ShadingMode::Flat)
+    }
+
+    /// The features and what the pipelines leave out, in plain words (`render --explain`).
+    pub fn explain(&self) -> String {
+        let yes_no = |b: bool| if b { "yes" } else { "no" };
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "lights:       {} point, {} directional, {} spot",
+            self.point_lights, self.directional_lights, self.spot_lights
+        );
+        let _ = writeln!(s, "attenuation:  {}", yes_no(self.attenuation));
+        let model = match self.specular_model {
+            SpecularModel::Phong => "Phong (R·V)^e",
+            SpecularModel::Blinn => "Blinn-Phong (N·H)^e",
+        };
+        let _ = writeln!(
+            s,
+            "specular:     {}{}",
+            yes_no(self.specular),
+            if self.specular {
+                format!(", {model}")
+            } else {
+                String::new()
+            }
+        );
+        let _ = writeln!(s, "spot falloff: {}", yes_no(self.spot_falloff));
+        let _ = writeln!(s, "emission:     {}", yes_no(self.emission));
+        let _ = writeln!(s, "ambient:      {}", yes_no(self.ambient));
+        let names: Vec<_> = self.modes.iter().map(|m| m.name()).collect();
+        let _ = writeln!(s, "modes:        {}", names.join(", "));
+        s.push_str("left out:\n");
+        let mut out = Vec::new();
+        for (n, kind) in [
+            (self.point_lights, "point"),
+            (self.directional_lights, "directional"),
+            (self.spot_lights, "spot"),
+        ] {
+            if n == 0 {
+                out.push(format!("the {kind}-light loop (no {kind} lights)"));
+            }
+        }
+        if !self.attenuation {
+            out.push(
+                "attenuation 1/(a + b·d + c·d²) (every point and spot light has a = 1, b = c = 0)"
+                    .into(),
+            );
+        }
+        if !self.specular {
+            out.push("the specular term: no reflection or half vector, no pow (all ks = 0 or no specular light)".into());
+        } else {
+            out.push(match self.specular_model {
+                SpecularModel::Phong => "the half vector H (the scene uses Phong's R·V)".into(),
+                SpecularModel::Blinn => {
+                    "the reflection vector R (the scene uses Blinn's N·H)".into()
+                }
+            });
+        }
+        if self.spot_lights > 0 && !self.spot_falloff {
+            out.push("the spot falloff pow (every spot exponent is 0)".into());
+        }
+        if !self.emission {
+            out.push("emission (all ke = 0)".into());
+        }
+        if !self.ambient {
+            out.push("the ambient terms (no ambient light, or all ka = 0)".into());
+        }
+        for m in ShadingMode::ALL {
+            if !self.modes.contains(&m) {
+                out.push(format!("the {} pipeline (not asked for)", m.name()));
+            }
+        }
+        if !self.needs_vertex_storage() {
+            out.push("the vertex and index storage buffers that only flat mode reads".into());
+        }
+        if !self.needs_vertex_input() {
+            out.push(
+                "vertex attributes and the index buffer binding (flat pulls vertices itself)"
+                    .into(),
+            );
+        }
+        for line in out {
+            let _ = writeln!(s, "  - {line}");
+        }
+        s
+    }
+}

@@ -1,0 +1,139 @@
+//! Pipelines specialised for their scene's Features render the same image as the generic
+//! pipeline (every feature on, a loop over the runtime light count), within 1/255, over a
+//! matrix of feature combinations, validation-clean.
+
+mod common;
+
+use vkshade::eye::EyeScene;
+use vkshade::features::Features;
+use vkshade::gpu::{Program, RenderOptions, Renderer};
+use vkshade::shading::ShadingMode;
+
+const LIGHT_SETS: [(&str, &str); 6] = [
+    ("directional", "[[lights]]\nkind = \"directional\"\ndirection = [-0.4, -0.6, -1.0]\n"),
+    ("point", "[[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\n"),
+    ("point-attenuated", "[[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\nattenuation = [1.0, 0.1, 0.05]\n"),
+    ("spot", "[[lights]]\nkind = \"spot\"\nposition = [0.0, 0.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\ncutoff_deg = 20.0\nexponent = 3.0\n"),
+    ("spot-no-falloff", "[[lights]]\nkind = \"spot\"\nposition = [0.0, 0.5, 3.0]\ndirection = [0.0, -0.1, -1.0]\ncutoff_deg = 25.0\nexponent = 0.0\n"),
+    (
+        "mixed",
+        "[[lights]]\nkind = \"spot\"\nposition = [0.0, 0.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\ncutoff_deg = 30.0\nexponent = 2.0\n\
+         diffuse = [0.3, 0.3, 0.8]\n\
+         [[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\nattenuation = [1.0, 0.0, 0.02]\nambient = [0.05, 0.0, 0.0]\n\
+         [[lights]]\nkind = \"directional\"\ndirection = [0.5, -0.2, -1.0]\ndiffuse = [0.2, 0.2, 0.2]\n\
+         [[lights]]\nkind = \"point\"\nposition = [-2.0, 1.0, 2.0]\ndiffuse = [0.4, 0.2, 0.1]\n",
+    ),
+];
+
+const MATERIALS: [(&str, &str); 4] = [
+    ("plastic", "{ ka = [0.2, 0.2, 0.2], kd = [0.6, 0.4, 0.3], ks = [0.6, 0.6, 0.6], shininess = 30.0 }"),
+    ("matte", "{ ka = [0.2, 0.2, 0.2], kd = [0.7, 0.5, 0.3], ks = [0.0, 0.0, 0.0] }"),
+    ("emissive", "{ ka = [0.0, 0.0, 0.0], kd = [0.5, 0.5, 0.5], ks = [0.3, 0.3, 0.3], ke = [0.1, 0.05, 0.0], shininess = 8.0 }"),
+    ("no-ambient", "{ ka = [0.0, 0.0, 0.0], kd = [0.8, 0.8, 0.8], ks = [0.5, 0.5, 0.5], shininess = 60.0 }"),
+];
+
+fn scene_text(lights: &str, material: &str, specular: &str) -> String {
+    format!(
+        "[image]\nwidth = 64\nheight = 48\n[camera]\neye = [0.0, 0.3, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
+         [shading]\nspecular = \"{specular}\"\n\
+         [[objects]]\nshape = {{ kind = \"sphere\", segments = 16 }}\nmaterial = {material}\n{lights}"
+    )
+}
+
+#[test]
+fn specialised_and_generic_pipelines_agree() {
+    let ctx = common::context();
+    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
+    let mut combos = 0;
+    for (light_name, lights) in LIGHT_SETS {
+        for (material_name, material) in MATERIALS {
+            for specular in ["phong", "blinn"] {
+                let scene = common::scene_from(&scene_text(lights, material, specular), None);
+                let eye = EyeScene::new(&scene);
+                let render = |generic| {
+                    let mut r =
+                        Renderer::with_options(&ctx, &eye, &programs, &RenderOptions { generic })
+                            .unwrap_or_else(|e| panic!("{e}"));
+                    programs
+                        .iter()
+                        .map(|&p| r.render_program(p).unwrap_or_else(|e| panic!("{e}")))
+                        .collect::<Vec<_>>()
+                };
+                let (special, generic) = (render(false), render(true));
+                for (i, (a, b)) in special.iter().zip(&generic).enumerate() {
+                    let name = format!(
+                        "{light_name}/{material_name}/{specular}/{}",
+                        programs[i].name()
+                    );
+                    let diff = a
+                        .pixels
+                        .iter()
+                        .zip(&b.pixels)
+                        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
+                        .fold(0.0, f32::max);
+                    assert!(
+                        diff <= 1.0 / 255.0,
+                        "{name}: specialised and generic differ by {diff}"
+                    );
+                    let (_, mean) = common::coverage_and_mean(a);
+                    assert!(mean > 0.01, "{name}: black image");
+                }
+                combos += 1;
+            }
+        }
+    }
+    common::assert_validation_clean(&ctx);
+    assert_eq!(combos, 48);
+}
+
+#[test]
+fn features_describe_the_scene() {
+    let scene = common::scene_from(&scene_text(LIGHT_SETS[5].1, MATERIALS[1].1, "blinn"), None);
+    let f = Features::of(
+        &EyeScene::new(&scene),
+        &[ShadingMode::Phong, ShadingMode::Phong],
+    );
+    assert_eq!(
+        (f.point_lights, f.directional_lights, f.spot_lights),
+        (2, 1, 1)
+    );
+    assert!(f.attenuation && f.spot_falloff && f.ambient);
+    assert!(!f.specular, "matte material: ks = 0");
+    assert!(!f.emission);
+    assert_eq!(f.modes, vec![ShadingMode::Phong]);
+    let text = f.explain();
+    for needle in [
+        "2 point, 1 directional, 1 spot",
+        "the specular term",
+        "emission",
+        "flat pipeline",
+        "storage buffers",
+    ] {
+        assert!(text.contains(needle), "explain lacks {needle:?}:\n{text}");
+    }
+
+    let scene = common::scene_from(&scene_text(LIGHT_SETS[0].1, MATERIALS[0].1, "phong"), None);
+    let f = Features::of(&EyeScene::new(&scene), &[ShadingMode::Flat]);
+    assert_eq!(
+        (f.point_lights, f.directional_lights, f.spot_lights),
+        (0, 1, 0)
+    );
+    assert!(!f.attenuation, "directional lights have no distance");
+    assert!(f.specular && f.needs_vertex_storage() && !f.needs_vertex_input());
+    assert!(f.explain().contains("the point-light loop"));
+}
+
+#[test]
+fn every_single_mode_renderer_is_validation_clean() {
+    // Building pipelines for one mode leaves out the other modes' buffers and bindings.
+    let scene = common::scene_from(&scene_text(LIGHT_SETS[5].1, MATERIALS[0].1, "phong"), None);
+    for mode in ShadingMode::ALL {
+        let frames = common::render(&scene, &[mode]);
+        let (coverage, mean) = common::coverage_and_mean(&frames[0]);
+        assert!(
+            coverage > 0.2 && mean > 0.05,
+            "{}: empty or black",
+            mode.name()
+        );
+    }
+}
