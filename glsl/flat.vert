@@ -20,7 +20,6 @@ vec3 fetch(uint vertex, uint offset) {
 }
 
 void main() {
-    Draw draw = draws[pc.draw_index];
     uint triangle = uint(gl_VertexIndex) / 3u;
     uint corner = uint(gl_VertexIndex) % 3u;
     uint v[3];

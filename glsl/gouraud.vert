@@ -8,7 +8,6 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 0) out vec3 out_color;
 
 void main() {
-    Draw draw = draws[pc.draw_index];
     vec4 P = draw.model_view * vec4(in_position, 1.0);
     vec3 N = normalize(mat3(draw.normal_matrix) * in_normal);
     out_color = illuminate(P.xyz, N, normalize(-P.xyz), draw.material);

@@ -9,5 +9,5 @@ layout(location = 0) out vec4 out_color;
 void main() {
     vec3 N = normalize(in_eye_normal);  // interpolation shortens normals: renormalise
     vec3 V = normalize(-in_eye_position);
-    out_color = vec4(illuminate(in_eye_position, N, V, draws[pc.draw_index].material), 1.0);
+    out_color = vec4(illuminate(in_eye_position, N, V, draw.material), 1.0);
 }

@@ -8,7 +8,6 @@ layout(location = 0) out vec3 out_eye_position;
 layout(location = 1) out vec3 out_eye_normal;
 
 void main() {
-    Draw draw = draws[pc.draw_index];
     vec4 P = draw.model_view * vec4(in_position, 1.0);
     out_eye_position = P.xyz;
     out_eye_normal = mat3(draw.normal_matrix) * in_normal;

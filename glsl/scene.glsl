@@ -35,11 +35,7 @@ layout(std140, set = 0, binding = 0) uniform Frame {
     uvec4 params;         // x: light count, y: specular model, z: flat method
 } frame;
 
-layout(std430, set = 0, binding = 1) readonly buffer Lights { Light lights[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Draws { Draw draws[]; };
-
 layout(push_constant) uniform PushConstants {
-    uint draw_index;
     uint first_index;    // flat mode: where this draw's triangles start in the index buffer
     int vertex_offset;   // flat mode: added to every index
 } pc;
@@ -56,9 +52,18 @@ layout(constant_id = 6) const bool BLINN = false;
 layout(constant_id = 7) const bool SPOT_FALLOFF = true;
 layout(constant_id = 8) const bool EMISSION = true;
 layout(constant_id = 9) const bool AMBIENT = true;
+// Size of the lights array: the scene's light count when specialised, the renderer's maximum
+// for the generic path.
+layout(constant_id = 10) const uint LIGHT_CAPACITY = 1u;
 
 const bool USE_ATTENUATION = GENERIC || ATTENUATION;
 const bool USE_SPECULAR = GENERIC || SPECULAR;
 const bool USE_SPOT_FALLOFF = GENERIC || SPOT_FALLOFF;
 const bool USE_EMISSION = GENERIC || EMISSION;
 const bool USE_AMBIENT = GENERIC || AMBIENT;
+
+// Uniform buffers, not storage buffers: every fragment reads the same lights and material, and
+// llvmpipe (like GPUs) serves uniform blocks from a fast constant path (measured in
+// BENCHMARKS.md). The draw's block is bound with a dynamic offset per draw.
+layout(std140, set = 0, binding = 1) uniform Lights { Light lights[LIGHT_CAPACITY]; };
+layout(std140, set = 0, binding = 2) uniform DrawBlock { Draw draw; };

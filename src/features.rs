@@ -30,7 +30,7 @@ pub struct Features {
 }
 
 /// Specialization constant ids, in the order of `Features::constants` (glsl/scene.glsl).
-pub const CONSTANT_NAMES: [&str; 10] = [
+pub const CONSTANT_NAMES: [&str; 11] = [
     "GENERIC",
     "POINT_LIGHTS",
     "DIRECTIONAL_LIGHTS",
@@ -41,6 +41,7 @@ pub const CONSTANT_NAMES: [&str; 10] = [
     "SPOT_FALLOFF",
     "EMISSION",
     "AMBIENT",
+    "LIGHT_CAPACITY",
 ];
 
 impl Features {
@@ -80,9 +81,10 @@ impl Features {
         }
     }
 
-    /// The specialization constants (ids 0..10, see `CONSTANT_NAMES`), as 32-bit values.
-    /// `generic` keeps every feature on and loops over the runtime light count instead.
-    pub fn constants(&self, generic: bool) -> [u32; 10] {
+    /// The specialization constants (ids 0..11, see `CONSTANT_NAMES`), as 32-bit values.
+    /// `generic` keeps every feature on and loops over the runtime light count instead;
+    /// `light_capacity` sizes the lights array.
+    pub fn constants(&self, generic: bool, light_capacity: u32) -> [u32; 11] {
         [
             generic as u32,
             self.point_lights,
@@ -94,6 +96,7 @@ impl Features {
             self.spot_falloff as u32,
             self.emission as u32,
             self.ambient as u32,
+            light_capacity,
         ]
     }
 

@@ -44,6 +44,18 @@ struct Args {
     /// Timed frames per program and case (after warm-up).
     #[arg(long)]
     frames: Option<usize>,
+    /// Sphere tessellations to sweep (segments), replacing the default list, e.g. 16,64,256.
+    #[arg(long, value_delimiter = ',')]
+    segments: Option<Vec<u32>>,
+    /// Light counts to sweep, replacing the default list, e.g. 1,8.
+    #[arg(long, value_delimiter = ',')]
+    lights: Option<Vec<usize>>,
+    /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080.
+    #[arg(long, value_delimiter = ',', value_parser = parse_size)]
+    size: Option<Vec<(u32, u32)>>,
+    /// Leave out the meshes (teapot, bunny).
+    #[arg(long)]
+    no_meshes: bool,
     /// Run under the validation layer (slower; timings then mean little).
     #[arg(long)]
     validate: bool,
@@ -61,7 +73,37 @@ struct Sweep {
     truth_samples: u32,
 }
 
+fn parse_size(text: &str) -> std::result::Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once('x')
+        .ok_or_else(|| format!("{text:?}: write WIDTHxHEIGHT, e.g. 512x512"))?;
+    let parse = |v: &str| {
+        v.parse::<u32>()
+            .ok()
+            .filter(|&n| n > 0)
+            .ok_or_else(|| format!("{text:?}: sizes are positive integers"))
+    };
+    Ok((parse(w)?, parse(h)?))
+}
+
 fn sweep(args: &Args) -> Sweep {
+    let mut sweep = default_sweep(args);
+    if let Some(s) = &args.segments {
+        sweep.segments = s.clone();
+    }
+    if let Some(l) = &args.lights {
+        sweep.lights = l.clone();
+    }
+    if let Some(r) = &args.size {
+        sweep.resolutions = r.clone();
+    }
+    if args.no_meshes {
+        sweep.meshes.clear();
+    }
+    sweep
+}
+
+fn default_sweep(args: &Args) -> Sweep {
     if args.quick {
         Sweep {
             segments: vec![8, 32, 128],
@@ -133,6 +175,9 @@ fn run(args: &Args) -> Result<()> {
         }
     }
 
+    if cases.is_empty() {
+        bail!("the sweep is empty: give at least one of --segments or a mesh, and --lights and --size");
+    }
     let options = ContextOptions {
         validate: args.validate,
         device_name: args.device.clone(),
@@ -184,9 +229,9 @@ fn run(args: &Args) -> Result<()> {
             case.height
         ));
         // Heat maps of one telling case: a coarse sphere, several lights, the first resolution.
-        let telling = matches!(case.geometry, Geometry::Sphere { segments } if segments == sweep.segments[1])
+        let telling = matches!(case.geometry, Geometry::Sphere { segments } if Some(&segments) == sweep.segments.get(1).or(sweep.segments.first()))
             && case.lights == *sweep.lights.last().unwrap_or(&1)
-            && (case.width, case.height) == sweep.resolutions[0];
+            && sweep.resolutions.first() == Some(&(case.width, case.height));
         if telling {
             heat_case = Some((case.clone(), truth.to_frame(), images));
         }
@@ -195,6 +240,11 @@ fn run(args: &Args) -> Result<()> {
     }
     progress.finish_and_clear();
 
+    check_consistency(&results)?;
+    let csv = args.out.join("results.csv");
+    output::write_atomically(&csv, to_csv(&results).as_bytes())?;
+    let table = to_markdown(&results);
+    output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
     // Specialised against generic pipelines, side by side, at the sweep's largest resolution.
     let &(sw, sh) = sweep.resolutions.last().unwrap_or(&(512, 512));
     let mut special = Vec::new();
@@ -226,11 +276,6 @@ fn run(args: &Args) -> Result<()> {
     }
     drop(ctx);
 
-    check_consistency(&results)?;
-    let csv = args.out.join("results.csv");
-    output::write_atomically(&csv, to_csv(&results).as_bytes())?;
-    let table = to_markdown(&results);
-    output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
     let mut figures = Vec::new();
     for &(w, h) in &sweep.resolutions {
         for &lights in &sweep.lights {

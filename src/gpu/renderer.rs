@@ -96,6 +96,10 @@ pub struct Renderer<'c> {
     pulls_vertices: bool,
     /// Some program reads vertex attributes through the index buffer.
     reads_attributes: bool,
+    /// Entries in the lights uniform array (specialization constant LIGHT_CAPACITY).
+    light_capacity: u32,
+    /// Bytes between consecutive Draw blocks: DRAW_SIZE rounded up to the offset alignment.
+    draw_stride: u64,
     command_pool: vk::CommandPool,
     command_buffer: vk::CommandBuffer,
     fence: vk::Fence,
@@ -104,7 +108,11 @@ pub struct Renderer<'c> {
 
 // Slots in `buffers`, which are also the descriptor binding numbers (frame, lights, draws,
 // vertices, indices).
-const FRAME_BUFFER: usize = 0;
+const DRAWS_BUFFER: usize = 2;
+/// Bytes of one `Draw` block (glsl/scene.glsl).
+const DRAW_SIZE: u64 = std::mem::size_of::<upload::GpuDraw>() as u64;
+/// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
+const GENERIC_LIGHT_CAPACITY: u32 = 256;
 const VERTEX_BUFFER: usize = 3;
 const INDEX_BUFFER: usize = 4;
 
@@ -154,6 +162,24 @@ impl<'c> Renderer<'c> {
                 Program::Floor => None,
             })
             .collect();
+        let light_size = std::mem::size_of::<upload::GpuLight>() as u32;
+        let limits = &ctx.properties.limits;
+        let device_capacity = limits.max_uniform_buffer_range / light_size;
+        let light_capacity = if options.generic {
+            GENERIC_LIGHT_CAPACITY.min(device_capacity)
+        } else {
+            (scene.lights.len() as u32).max(1)
+        };
+        if scene.lights.len() as u32 > light_capacity.min(device_capacity) {
+            return Err(Error::Invalid(format!(
+                "{} lights: this {} pipeline holds at most {} (the device's uniform buffer range is {} bytes)",
+                scene.lights.len(),
+                if options.generic { "generic" } else { "specialised" },
+                light_capacity.min(device_capacity),
+                limits.max_uniform_buffer_range
+            )));
+        }
+        let align = limits.min_uniform_buffer_offset_alignment.max(1);
         let mut r = Renderer {
             ctx,
             allocator: ManuallyDrop::new(allocator),
@@ -182,6 +208,8 @@ impl<'c> Renderer<'c> {
             reads_attributes: programs
                 .iter()
                 .any(|p| p.vertex_input() != VertexInput::None),
+            light_capacity,
+            draw_stride: DRAW_SIZE.div_ceil(align) * align,
             command_pool: vk::CommandPool::null(),
             command_buffer: vk::CommandBuffer::null(),
             fence: vk::Fence::null(),
@@ -190,7 +218,7 @@ impl<'c> Renderer<'c> {
         r.create_targets()?;
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
-        let constants = r.features.constants(options.generic);
+        let constants = r.features.constants(options.generic, r.light_capacity);
         for &program in programs {
             if !r.pipelines.iter().any(|(p, _)| *p == program) {
                 let (vertex_spirv, fragment_spirv) = program.stages();
@@ -349,14 +377,22 @@ impl<'c> Renderer<'c> {
             vertex_usage |= vk::BufferUsageFlags::VERTEX_BUFFER;
             index_usage |= vk::BufferUsageFlags::INDEX_BUFFER;
         }
+        let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
+        // The lights block is declared with `light_capacity` entries: fill the unused ones with
+        // zeros so the whole declared block is backed.
+        let mut lights = packed.lights.clone();
+        lights.resize(self.light_capacity as usize, bytemuck::Zeroable::zeroed());
+        // One Draw per dynamic offset, each at the device's uniform offset alignment.
+        let stride = self.draw_stride as usize;
+        let mut draws = vec![0u8; stride * packed.draws.len().max(1)];
+        for (i, d) in packed.draws.iter().enumerate() {
+            draws[i * stride..i * stride + DRAW_SIZE as usize]
+                .copy_from_slice(bytemuck::bytes_of(d));
+        }
         let items: [(&str, &[u8], vk::BufferUsageFlags); 5] = [
-            (
-                "frame",
-                bytemuck::bytes_of(&packed.frame),
-                vk::BufferUsageFlags::UNIFORM_BUFFER,
-            ),
-            ("lights", bytemuck::cast_slice(&packed.lights), storage),
-            ("draws", bytemuck::cast_slice(&packed.draws), storage),
+            ("frame", bytemuck::bytes_of(&packed.frame), uniform),
+            ("lights", bytemuck::cast_slice(&lights), uniform),
+            ("draws", &draws, uniform),
             (
                 "vertices",
                 bytemuck::cast_slice(&packed.vertices),
@@ -387,10 +423,13 @@ impl<'c> Renderer<'c> {
                 .stage_flags(stages)
         };
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
+        let ubo = vk::DescriptorType::UNIFORM_BUFFER;
+        let dynamic = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
+        let types = [ubo, ubo, dynamic, ssbo, ssbo];
         let all_bindings = [
-            binding(0, vk::DescriptorType::UNIFORM_BUFFER, shaded),
-            binding(1, ssbo, shaded),
-            binding(2, ssbo, shaded),
+            binding(0, ubo, shaded),
+            binding(1, ubo, shaded),
+            binding(2, dynamic, shaded),
             binding(3, ssbo, vk::ShaderStageFlags::VERTEX),
             binding(4, ssbo, vk::ShaderStageFlags::VERTEX),
         ];
@@ -401,16 +440,22 @@ impl<'c> Renderer<'c> {
         // SAFETY: plain object creation on a live device; all destroyed in Drop.
         self.set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
             .vk("vkCreateDescriptorSetLayout")?;
-        let sizes = [
+        let mut sizes = vec![
             vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                ty: ubo,
+                descriptor_count: 2,
+            },
+            vk::DescriptorPoolSize {
+                ty: dynamic,
                 descriptor_count: 1,
             },
-            vk::DescriptorPoolSize {
-                ty: ssbo,
-                descriptor_count: used as u32 - 1,
-            },
         ];
+        if used > 3 {
+            sizes.push(vk::DescriptorPoolSize {
+                ty: ssbo,
+                descriptor_count: 2,
+            });
+        }
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(1)
             .pool_sizes(&sizes);
@@ -424,11 +469,17 @@ impl<'c> Renderer<'c> {
             unsafe { device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = self.buffers[..used]
             .iter()
-            .map(|b| {
+            .enumerate()
+            .map(|(i, b)| {
                 [vk::DescriptorBufferInfo {
                     buffer: b.buffer,
                     offset: 0,
-                    range: vk::WHOLE_SIZE,
+                    // The dynamic draw block shows one Draw at a time, at its per-draw offset.
+                    range: if i == DRAWS_BUFFER {
+                        DRAW_SIZE
+                    } else {
+                        vk::WHOLE_SIZE
+                    },
                 }]
             })
             .collect();
@@ -439,11 +490,7 @@ impl<'c> Renderer<'c> {
                 vk::WriteDescriptorSet::default()
                     .dst_set(self.descriptor_set)
                     .dst_binding(i as u32)
-                    .descriptor_type(if i == FRAME_BUFFER {
-                        vk::DescriptorType::UNIFORM_BUFFER
-                    } else {
-                        ssbo
-                    })
+                    .descriptor_type(types[i])
                     .buffer_info(info)
             })
             .collect();
@@ -640,14 +687,6 @@ impl<'c> Renderer<'c> {
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
             device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            device.cmd_bind_descriptor_sets(
-                cb,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.pipeline_layout,
-                0,
-                &[self.descriptor_set],
-                &[],
-            );
             let indexed = program.vertex_input() != VertexInput::None;
             if indexed {
                 device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
@@ -659,8 +698,16 @@ impl<'c> Renderer<'c> {
                 );
             }
             for (i, range) in self.ranges.iter().enumerate() {
+                // The draw's block: the same set, its own dynamic offset.
+                device.cmd_bind_descriptor_sets(
+                    cb,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline_layout,
+                    0,
+                    &[self.descriptor_set],
+                    &[(i as u64 * self.draw_stride) as u32],
+                );
                 let push = GpuPush {
-                    draw_index: i as u32,
                     first_index: range.first_index,
                     vertex_offset: range.vertex_offset,
                 };

@@ -17,7 +17,7 @@ pub struct GpuFrame {
     pub params: [u32; 4],
 }
 
-/// `struct Light` (std430).
+/// `struct Light` (std140, which for vec4 members is the same as std430).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct GpuLight {
@@ -39,7 +39,7 @@ pub struct GpuMaterial {
     pub ke: [f32; 4],
 }
 
-/// `struct Draw` (std430).
+/// `struct Draw` (std140).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct GpuDraw {
@@ -60,7 +60,6 @@ pub struct GpuVertex {
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct GpuPush {
-    pub draw_index: u32,
     pub first_index: u32,
     pub vertex_offset: i32,
 }
