@@ -6,5 +6,5 @@
 layout(location = 0) in vec3 in_position;
 
 void main() {
-    gl_Position = frame.projection * (draw.model_view * vec4(in_position, 1.0));
+    gl_Position = clip_position(in_position);
 }

@@ -11,5 +11,5 @@ void main() {
     vec4 P = draw.model_view * vec4(in_position, 1.0);
     out_eye_position = P.xyz;
     out_eye_normal = mat3(draw.normal_matrix) * in_normal;
-    gl_Position = frame.projection * P;
+    gl_Position = clip_position(in_position);
 }

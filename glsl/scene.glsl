@@ -36,8 +36,9 @@ layout(std140, set = 0, binding = 0) uniform Frame {
 } frame;
 
 layout(push_constant) uniform PushConstants {
-    uint first_index;    // flat mode: where this draw's triangles start in the index buffer
-    int vertex_offset;   // flat mode: added to every index
+    uint first_index;     // flat mode: where this draw's triangles start in the index buffer
+    int vertex_offset;    // flat mode: added to every index
+    uint triangle_count;  // flat mode: triangles in this draw
 } pc;
 
 // Specialization constants (src/features.rs): each pipeline is compiled for its scene. The
@@ -67,3 +68,11 @@ const bool USE_AMBIENT = GENERIC || AMBIENT;
 // BENCHMARKS.md). The draw's block is bound with a dynamic offset per draw.
 layout(std140, set = 0, binding = 1) uniform Lights { Light lights[LIGHT_CAPACITY]; };
 layout(std140, set = 0, binding = 2) uniform DrawBlock { Draw draw; };
+
+// Object space to clip space. `precise` forbids FMA contraction and reassociation, so the
+// depth pre-pass (floor.vert) and Phong (phong.vert) compute bit-identical depths and the
+// LESS_OR_EQUAL test after the pre-pass keeps exactly the visible surface.
+vec4 clip_position(vec3 p) {
+    precise vec4 clip = frame.projection * (draw.model_view * vec4(p, 1.0));
+    return clip;
+}

@@ -395,8 +395,24 @@ pub fn compare_specialization(
     for mode in ShadingMode::ALL {
         let programs = [Program::Shade(mode)];
         let mut renderers = [
-            Renderer::with_options(ctx, &eye, &programs, &RenderOptions { generic: false })?,
-            Renderer::with_options(ctx, &eye, &programs, &RenderOptions { generic: true })?,
+            Renderer::with_options(
+                ctx,
+                &eye,
+                &programs,
+                &RenderOptions {
+                    generic: false,
+                    ..Default::default()
+                },
+            )?,
+            Renderer::with_options(
+                ctx,
+                &eye,
+                &programs,
+                &RenderOptions {
+                    generic: true,
+                    ..Default::default()
+                },
+            )?,
         ];
         let mut first = [0.0; 2];
         let mut last: [Option<Frame>; 2] = [None, None];

@@ -21,3 +21,8 @@ pub fn stages(mode: ShadingMode) -> (&'static [u8], &'static [u8]) {
 pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
     (spirv!("floor.vert"), spirv!("floor.frag"))
 }
+
+/// Flat mode's compute pre-pass: one color per triangle.
+pub fn flat_compute() -> &'static [u8] {
+    spirv!("flat.comp")
+}

@@ -51,9 +51,16 @@ fn specialised_and_generic_pipelines_agree() {
                 let scene = common::scene_from(&scene_text(lights, material, specular), None);
                 let eye = EyeScene::new(&scene);
                 let render = |generic| {
-                    let mut r =
-                        Renderer::with_options(&ctx, &eye, &programs, &RenderOptions { generic })
-                            .unwrap_or_else(|e| panic!("{e}"));
+                    let mut r = Renderer::with_options(
+                        &ctx,
+                        &eye,
+                        &programs,
+                        &RenderOptions {
+                            generic,
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap_or_else(|e| panic!("{e}"));
                     programs
                         .iter()
                         .map(|&p| r.render_program(p).unwrap_or_else(|e| panic!("{e}")))
@@ -136,4 +143,43 @@ fn every_single_mode_renderer_is_validation_clean() {
             mode.name()
         );
     }
+}
+
+#[test]
+fn depth_prepass_changes_nothing_but_cost() {
+    // A self-occluding scene: a torus in front of a sphere. With the pre-pass, Phong shades
+    // each pixel once; the image must be the same, with no hole where depths differ.
+    let text = "[image]\nwidth = 96\nheight = 72\n[camera]\neye = [0.0, 0.5, 4.0]\ntarget = [0.0, 0.0, 0.0]\n\
+        [[objects]]\nshape = { kind = \"sphere\", segments = 24 }\ntranslate = [0.0, 0.0, -1.0]\n\
+        [[objects]]\nshape = { kind = \"torus\", segments = 32 }\nrotate_deg = [70.0, 0.0, 0.0]\n\
+        [[lights]]\nkind = \"point\"\nposition = [2.0, 3.0, 4.0]\n";
+    let scene = common::scene_from(text, None);
+    let eye = EyeScene::new(&scene);
+    let ctx = common::context();
+    let programs = [Program::Shade(ShadingMode::Phong)];
+    let render = |depth_prepass| {
+        let options = RenderOptions {
+            depth_prepass,
+            ..Default::default()
+        };
+        let mut r = Renderer::with_options(&ctx, &eye, &programs, &options)
+            .unwrap_or_else(|e| panic!("{e}"));
+        r.render(ShadingMode::Phong)
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (with, without) = (render(true), render(false));
+    common::assert_validation_clean(&ctx);
+    let covered = |f: &vkshade::frame::Frame| f.pixels.iter().filter(|p| p[3] > 0.5).count();
+    assert_eq!(
+        covered(&with),
+        covered(&without),
+        "the pre-pass changed coverage"
+    );
+    let diff = with
+        .pixels
+        .iter()
+        .zip(&without.pixels)
+        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
+        .fold(0.0, f32::max);
+    assert!(diff < 1e-6, "the pre-pass changed the image by {diff}");
 }

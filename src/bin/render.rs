@@ -54,6 +54,9 @@ struct Args {
     /// specialised for the scene: for comparison.
     #[arg(long)]
     generic: bool,
+    /// Shade Phong mode without the depth pre-pass (hidden surfaces are then shaded too).
+    #[arg(long)]
+    no_depth_prepass: bool,
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
     #[arg(long)]
     device: Option<String>,
@@ -169,6 +172,7 @@ fn run(args: &Args) -> Result<()> {
     let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
     let options = RenderOptions {
         generic: args.generic,
+        depth_prepass: !args.no_depth_prepass,
     };
     let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &options)?;
     println!(

@@ -15,9 +15,21 @@ pub enum VertexInput {
     PositionNormal,
 }
 
+/// How a pipeline uses the depth buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DepthUse {
+    /// Test LESS and write: the ordinary z-buffer.
+    TestAndWrite,
+    /// Test LESS_OR_EQUAL without writing, after a depth pre-pass laid down the nearest depth:
+    /// each pixel is shaded once, by the visible surface.
+    AfterPrepass,
+}
+
 pub struct PipelineParams<'a> {
     pub vertex_spirv: &'a [u8],
-    pub fragment_spirv: &'a [u8],
+    /// None for a depth-only pipeline.
+    pub fragment_spirv: Option<&'a [u8]>,
+    pub depth: DepthUse,
     /// Which vertex attributes the vertex shader reads from the vertex buffer.
     pub vertex_input: VertexInput,
     pub layout: vk::PipelineLayout,
@@ -36,7 +48,11 @@ fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule>
 
 pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::Pipeline> {
     let vertex = shader_module(device, p.vertex_spirv)?;
-    let fragment = match shader_module(device, p.fragment_spirv) {
+    let fragment = match p
+        .fragment_spirv
+        .map(|f| shader_module(device, f))
+        .transpose()
+    {
         Ok(f) => f,
         Err(e) => {
             unsafe { device.destroy_shader_module(vertex, None) };
@@ -53,18 +69,20 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(p.constants));
-    let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vertex)
-            .name(c"main")
-            .specialization_info(&specialization),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(fragment)
-            .name(c"main")
-            .specialization_info(&specialization),
-    ];
+    let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::VERTEX)
+        .module(vertex)
+        .name(c"main")
+        .specialization_info(&specialization)];
+    if let Some(fragment) = fragment {
+        stages.push(
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(fragment)
+                .name(c"main")
+                .specialization_info(&specialization),
+        );
+    }
     let bindings = [vk::VertexInputBindingDescription {
         binding: 0,
         stride: std::mem::size_of::<super::upload::GpuVertex>() as u32,
@@ -111,10 +129,18 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
         .rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
-        .depth_write_enable(true)
-        .depth_compare_op(vk::CompareOp::LESS);
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-        .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        .depth_write_enable(p.depth == DepthUse::TestAndWrite)
+        .depth_compare_op(match p.depth {
+            DepthUse::TestAndWrite => vk::CompareOp::LESS,
+            DepthUse::AfterPrepass => vk::CompareOp::LESS_OR_EQUAL,
+        });
+    let blend_attachments = [
+        vk::PipelineColorBlendAttachmentState::default().color_write_mask(if fragment.is_some() {
+            vk::ColorComponentFlags::RGBA
+        } else {
+            vk::ColorComponentFlags::empty()
+        }),
+    ];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -136,12 +162,53 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
         unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) };
     unsafe {
         device.destroy_shader_module(vertex, None);
-        device.destroy_shader_module(fragment, None);
+        if let Some(fragment) = fragment {
+            device.destroy_shader_module(fragment, None);
+        }
     }
     match result {
         Ok(pipelines) => Ok(pipelines[0]),
         Err((_, e)) => Err(Error::Vulkan {
             call: "vkCreateGraphicsPipelines",
+            result: e,
+        }),
+    }
+}
+
+/// A compute pipeline with the same specialization constants as the graphics pipelines.
+pub fn create_compute_pipeline(
+    device: &ash::Device,
+    spirv: &[u8],
+    layout: vk::PipelineLayout,
+    constants: &[u32],
+) -> Result<vk::Pipeline> {
+    let module = shader_module(device, spirv)?;
+    let entries: Vec<vk::SpecializationMapEntry> = (0..constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry {
+            constant_id: i,
+            offset: 4 * i,
+            size: 4,
+        })
+        .collect();
+    let specialization = vk::SpecializationInfo::default()
+        .map_entries(&entries)
+        .data(bytemuck::cast_slice(constants));
+    let stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::COMPUTE)
+        .module(module)
+        .name(c"main")
+        .specialization_info(&specialization);
+    let info = vk::ComputePipelineCreateInfo::default()
+        .stage(stage)
+        .layout(layout);
+    // SAFETY: the module and layout are live; the module may be destroyed once created.
+    let result =
+        unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
+    unsafe { device.destroy_shader_module(module, None) };
+    match result {
+        Ok(pipelines) => Ok(pipelines[0]),
+        Err((_, e)) => Err(Error::Vulkan {
+            call: "vkCreateComputePipelines",
             result: e,
         }),
     }

@@ -13,7 +13,9 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::memory::{self, Buffer, Image};
-use super::pipeline::{create_pipeline, PipelineParams, VertexInput};
+use super::pipeline::{
+    create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
+};
 use super::upload::{self, DrawRange, GpuPush, Packed};
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
@@ -50,6 +52,11 @@ impl Program {
         }
     }
 
+    /// Modes that light per fragment, where shading a hidden surface costs the most.
+    fn shades_per_fragment(self) -> bool {
+        self == Program::Shade(ShadingMode::Phong)
+    }
+
     fn vertex_input(self) -> VertexInput {
         match self {
             Program::Shade(ShadingMode::Flat) => VertexInput::None,
@@ -65,12 +72,25 @@ impl From<ShadingMode> for Program {
     }
 }
 
-/// How the pipelines are compiled.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+/// How the pipelines are compiled and used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RenderOptions {
     /// Every feature on, one loop over a runtime light count (for comparison); otherwise each
     /// pipeline is specialised for the scene's Features.
     pub generic: bool,
+    /// Phong mode first lays down depth with a depth-only pass, then shades each pixel once
+    /// (LESS_OR_EQUAL, no depth writes) instead of shading hidden surfaces that are later
+    /// overwritten.
+    pub depth_prepass: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            generic: false,
+            depth_prepass: true,
+        }
+    }
 }
 
 pub struct Renderer<'c> {
@@ -91,6 +111,10 @@ pub struct Renderer<'c> {
     descriptor_set: vk::DescriptorSet,
     pipeline_layout: vk::PipelineLayout,
     pipelines: Vec<(Program, vk::Pipeline)>,
+    /// Flat mode's per-triangle lighting pass (null unless flat is asked for).
+    flat_compute: vk::Pipeline,
+    /// Depth-only pass before Phong shading (null unless used).
+    depth_prepass: vk::Pipeline,
     features: Features,
     /// Some program pulls vertices from storage buffers (flat mode).
     pulls_vertices: bool,
@@ -109,6 +133,9 @@ pub struct Renderer<'c> {
 // Slots in `buffers`, which are also the descriptor binding numbers (frame, lights, draws,
 // vertices, indices).
 const DRAWS_BUFFER: usize = 2;
+const COLORS_BUFFER: usize = 5;
+/// local_size_x of glsl/flat.comp.
+const FLAT_GROUP_SIZE: u32 = 64;
 /// Bytes of one `Draw` block (glsl/scene.glsl).
 const DRAW_SIZE: u64 = std::mem::size_of::<upload::GpuDraw>() as u64;
 /// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
@@ -201,6 +228,8 @@ impl<'c> Renderer<'c> {
             descriptor_set: vk::DescriptorSet::null(),
             pipeline_layout: vk::PipelineLayout::null(),
             pipelines: Vec::new(),
+            flat_compute: vk::Pipeline::null(),
+            depth_prepass: vk::Pipeline::null(),
             features: Features::of(scene, &modes),
             pulls_vertices: programs
                 .iter()
@@ -219,14 +248,35 @@ impl<'c> Renderer<'c> {
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
         let constants = r.features.constants(options.generic, r.light_capacity);
+        let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
+        if prepass {
+            r.depth_prepass = create_pipeline(
+                &ctx.device,
+                &PipelineParams {
+                    vertex_spirv: shaders::floor_stages().0,
+                    fragment_spirv: None,
+                    depth: DepthUse::TestAndWrite,
+                    vertex_input: VertexInput::Position,
+                    layout: r.pipeline_layout,
+                    render_pass: r.render_pass,
+                    constants: &constants,
+                },
+            )?;
+        }
         for &program in programs {
             if !r.pipelines.iter().any(|(p, _)| *p == program) {
                 let (vertex_spirv, fragment_spirv) = program.stages();
+                let depth = if prepass && program.shades_per_fragment() {
+                    DepthUse::AfterPrepass
+                } else {
+                    DepthUse::TestAndWrite
+                };
                 let pipeline = create_pipeline(
                     &ctx.device,
                     &PipelineParams {
                         vertex_spirv,
-                        fragment_spirv,
+                        fragment_spirv: Some(fragment_spirv),
+                        depth,
                         vertex_input: program.vertex_input(),
                         layout: r.pipeline_layout,
                         render_pass: r.render_pass,
@@ -235,6 +285,14 @@ impl<'c> Renderer<'c> {
                 )?;
                 r.pipelines.push((program, pipeline));
             }
+        }
+        if r.pulls_vertices {
+            r.flat_compute = create_compute_pipeline(
+                &ctx.device,
+                shaders::flat_compute(),
+                r.pipeline_layout,
+                &constants,
+            )?;
         }
         r.create_commands()?;
         Ok(r)
@@ -408,13 +466,31 @@ impl<'c> Renderer<'c> {
             let buffer = memory::upload_buffer(&device, &mut self.allocator, name, bytes, usage)?;
             self.buffers.push(buffer);
         }
+        if self.pulls_vertices {
+            // One color per triangle, written by flat.comp, read by flat.vert.
+            let colors = memory::create_buffer(
+                &device,
+                &mut self.allocator,
+                "triangle colors",
+                (packed.indices.len() / 3 * 16) as u64,
+                storage,
+                MemoryLocation::GpuOnly,
+            )?;
+            self.buffers.push(colors);
+        }
         self.ranges = packed.ranges.clone();
         Ok(())
     }
 
     fn create_descriptors(&mut self) -> Result<()> {
         let device = self.ctx.device.clone();
-        let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let compute = if self.pulls_vertices {
+            vk::ShaderStageFlags::COMPUTE
+        } else {
+            vk::ShaderStageFlags::empty()
+        };
+        let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | compute;
+        let pulled = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::COMPUTE;
         let binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
             vk::DescriptorSetLayoutBinding::default()
                 .binding(b)
@@ -425,16 +501,17 @@ impl<'c> Renderer<'c> {
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         let ubo = vk::DescriptorType::UNIFORM_BUFFER;
         let dynamic = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
-        let types = [ubo, ubo, dynamic, ssbo, ssbo];
+        let types = [ubo, ubo, dynamic, ssbo, ssbo, ssbo];
         let all_bindings = [
             binding(0, ubo, shaded),
             binding(1, ubo, shaded),
             binding(2, dynamic, shaded),
-            binding(3, ssbo, vk::ShaderStageFlags::VERTEX),
-            binding(4, ssbo, vk::ShaderStageFlags::VERTEX),
+            binding(3, ssbo, pulled),
+            binding(4, ssbo, pulled),
+            binding(5, ssbo, pulled),
         ];
-        // Bindings 3 and 4 (vertices and indices as storage) exist only for flat mode.
-        let used = if self.pulls_vertices { 5 } else { 3 };
+        // Bindings 3 to 5 (vertices, indices, triangle colors) exist only for flat mode.
+        let used = if self.pulls_vertices { 6 } else { 3 };
         let bindings = &all_bindings[..used];
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
         // SAFETY: plain object creation on a live device; all destroyed in Drop.
@@ -497,7 +574,7 @@ impl<'c> Renderer<'c> {
         // SAFETY: the set and buffers are live; buffer order matches the binding numbers.
         unsafe { device.update_descriptor_sets(&writes, &[]) };
         let push = [vk::PushConstantRange {
-            stage_flags: shaded,
+            stage_flags: self.push_stages(),
             offset: 0,
             size: std::mem::size_of::<GpuPush>() as u32,
         }];
@@ -628,6 +705,122 @@ impl<'c> Renderer<'c> {
         ))
     }
 
+    /// Every draw of the scene with the bound graphics pipeline.
+    fn draw_all(&self, cb: vk::CommandBuffer, indexed: bool) {
+        let device = self.device();
+        for (i, range) in self.ranges.iter().enumerate() {
+            // SAFETY: recording inside the render pass, with a compatible pipeline bound.
+            unsafe {
+                // The draw's block: the same set, its own dynamic offset.
+                device.cmd_bind_descriptor_sets(
+                    cb,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline_layout,
+                    0,
+                    &[self.descriptor_set],
+                    &[(i as u64 * self.draw_stride) as u32],
+                );
+                self.push(cb, range);
+                if indexed {
+                    device.cmd_draw_indexed(
+                        cb,
+                        range.index_count,
+                        1,
+                        range.first_index,
+                        range.vertex_offset,
+                        0,
+                    );
+                } else {
+                    device.cmd_draw(cb, range.index_count, 1, 0, 0);
+                }
+            }
+        }
+    }
+
+    fn push(&self, cb: vk::CommandBuffer, range: &DrawRange) {
+        let push = GpuPush {
+            first_index: range.first_index,
+            vertex_offset: range.vertex_offset,
+            triangle_count: range.index_count / 3,
+        };
+        // SAFETY: the layout's one push-constant range covers every stage in `push_stages`.
+        unsafe {
+            self.device().cmd_push_constants(
+                cb,
+                self.pipeline_layout,
+                self.push_stages(),
+                0,
+                bytemuck::bytes_of(&push),
+            )
+        };
+    }
+
+    fn push_stages(&self) -> vk::ShaderStageFlags {
+        let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        if self.pulls_vertices {
+            stages |= vk::ShaderStageFlags::COMPUTE;
+        }
+        stages
+    }
+
+    /// Flat mode's first step: light every triangle once into the triangle-color buffer.
+    fn record_flat_colors(&self, cb: vk::CommandBuffer) {
+        let device = self.device();
+        let colors = self.buffers[COLORS_BUFFER].buffer;
+        let barrier = |src_stage, src_access, dst_stage, dst_access| {
+            let b = vk::BufferMemoryBarrier::default()
+                .src_access_mask(src_access)
+                .dst_access_mask(dst_access)
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .buffer(colors)
+                .offset(0)
+                .size(vk::WHOLE_SIZE);
+            // SAFETY: recording into an idle command buffer, outside a render pass.
+            unsafe {
+                device.cmd_pipeline_barrier(
+                    cb,
+                    src_stage,
+                    dst_stage,
+                    vk::DependencyFlags::empty(),
+                    &[],
+                    &[b],
+                    &[],
+                )
+            };
+        };
+        // The previous frame's vertex shader reads finish before this frame overwrites.
+        barrier(
+            vk::PipelineStageFlags::VERTEX_SHADER,
+            vk::AccessFlags::empty(),
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::empty(),
+        );
+        // SAFETY: live handles owned by this renderer; the set layout includes compute.
+        unsafe {
+            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::COMPUTE, self.flat_compute);
+            for (i, range) in self.ranges.iter().enumerate() {
+                device.cmd_bind_descriptor_sets(
+                    cb,
+                    vk::PipelineBindPoint::COMPUTE,
+                    self.pipeline_layout,
+                    0,
+                    &[self.descriptor_set],
+                    &[(i as u64 * self.draw_stride) as u32],
+                );
+                self.push(cb, range);
+                device.cmd_dispatch(cb, (range.index_count / 3).div_ceil(FLAT_GROUP_SIZE), 1, 1);
+            }
+        }
+        // The colors are written before the vertex shader reads them.
+        barrier(
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::SHADER_WRITE,
+            vk::PipelineStageFlags::VERTEX_SHADER,
+            vk::AccessFlags::SHADER_READ,
+        );
+    }
+
     fn record(&self, pipeline: vk::Pipeline, program: Program) -> Result<()> {
         let device = self.device();
         let cb = self.command_buffer;
@@ -683,10 +876,12 @@ impl<'c> Renderer<'c> {
                     0,
                 );
             }
+            if program == Program::Shade(ShadingMode::Flat) {
+                self.record_flat_colors(cb);
+            }
             device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
-            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
             let indexed = program.vertex_input() != VertexInput::None;
             if indexed {
                 device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
@@ -697,40 +892,12 @@ impl<'c> Renderer<'c> {
                     vk::IndexType::UINT32,
                 );
             }
-            for (i, range) in self.ranges.iter().enumerate() {
-                // The draw's block: the same set, its own dynamic offset.
-                device.cmd_bind_descriptor_sets(
-                    cb,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout,
-                    0,
-                    &[self.descriptor_set],
-                    &[(i as u64 * self.draw_stride) as u32],
-                );
-                let push = GpuPush {
-                    first_index: range.first_index,
-                    vertex_offset: range.vertex_offset,
-                };
-                device.cmd_push_constants(
-                    cb,
-                    self.pipeline_layout,
-                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
-                if indexed {
-                    device.cmd_draw_indexed(
-                        cb,
-                        range.index_count,
-                        1,
-                        range.first_index,
-                        range.vertex_offset,
-                        0,
-                    );
-                } else {
-                    device.cmd_draw(cb, range.index_count, 1, 0, 0);
-                }
+            if program.shades_per_fragment() && self.depth_prepass != vk::Pipeline::null() {
+                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, self.depth_prepass);
+                self.draw_all(cb, true);
             }
+            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            self.draw_all(cb, indexed);
             device.cmd_end_render_pass(cb);
             if timed {
                 device.cmd_write_timestamp(
@@ -800,6 +967,8 @@ impl Drop for Renderer<'_> {
             for (_, p) in self.pipelines.drain(..) {
                 device.destroy_pipeline(p, None);
             }
+            device.destroy_pipeline(self.flat_compute, None);
+            device.destroy_pipeline(self.depth_prepass, None);
             device.destroy_pipeline_layout(self.pipeline_layout, None);
             device.destroy_descriptor_pool(self.descriptor_pool, None);
             device.destroy_descriptor_set_layout(self.set_layout, None);

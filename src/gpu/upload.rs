@@ -62,6 +62,7 @@ pub struct GpuVertex {
 pub struct GpuPush {
     pub first_index: u32,
     pub vertex_offset: i32,
+    pub triangle_count: u32,
 }
 
 /// Where one draw's triangles sit in the shared vertex and index buffers.

@@ -1,0 +1,40 @@
+#version 450
+// Flat shading, step 1: one invocation per triangle lights it once, at its centroid with its
+// face normal, or as the average of its three vertices' colors, and stores the color.
+// (Lighting in the vertex shader would light each triangle three times, under divergent
+// control flow: measured about 5× slower on lavapipe.)
+#include "scene.glsl"
+#include "lighting.glsl"
+#include "flat_common.glsl"
+
+const uint FLAT_VERTEX_AVERAGE = 1u;
+
+layout(local_size_x = 64) in;
+layout(std430, set = 0, binding = 5) writeonly buffer Colors { vec4 triangle_colors[]; };
+
+void main() {
+    uint t = gl_GlobalInvocationID.x;
+    if (t >= pc.triangle_count) return;
+    uint v[3];
+    vec3 p[3];
+    for (uint k = 0u; k < 3u; ++k) {
+        v[k] = corner_vertex(t, k);
+        p[k] = fetch(v[k], 0u);
+    }
+    mat3 normal_matrix = mat3(draw.normal_matrix);
+    vec3 color = vec3(0.0);
+    if (frame.params.z == FLAT_VERTEX_AVERAGE) {
+        for (uint k = 0u; k < 3u; ++k) {
+            vec3 P = (draw.model_view * vec4(p[k], 1.0)).xyz;
+            vec3 N = normalize(normal_matrix * fetch(v[k], 3u));
+            color += illuminate(P, N, normalize(-P), draw.material);
+        }
+        color /= 3.0;
+    } else {
+        vec3 center = (draw.model_view * vec4((p[0] + p[1] + p[2]) / 3.0, 1.0)).xyz;
+        // Face normal in object space, then through the normal matrix like any normal.
+        vec3 N = normalize(normal_matrix * cross(p[1] - p[0], p[2] - p[0]));
+        color = illuminate(center, N, normalize(-center), draw.material);
+    }
+    triangle_colors[pc.first_index / 3u + t] = vec4(color, 1.0);
+}

@@ -1,0 +1,16 @@
+// Flat shading's data: vertices and indices as storage buffers, and one color per triangle.
+
+const uint VERTEX_FLOATS = 6u;  // position xyz, normal xyz
+
+layout(std430, set = 0, binding = 3) readonly buffer Vertices { float vertex_data[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Indices { uint index_data[]; };
+
+vec3 fetch(uint vertex, uint offset) {
+    uint base = vertex * VERTEX_FLOATS + offset;
+    return vec3(vertex_data[base], vertex_data[base + 1u], vertex_data[base + 2u]);
+}
+
+// The vertex index of corner k of this draw's triangle t.
+uint corner_vertex(uint t, uint k) {
+    return uint(int(index_data[pc.first_index + 3u * t + k]) + pc.vertex_offset);
+}
