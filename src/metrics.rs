@@ -32,6 +32,10 @@ pub struct ImageErrors {
     /// Structural similarity (mean SSIM over 8×8 windows, smallest over R, G, B) of the two
     /// 8-bit images, whole frame: 1 is identical.
     pub ssim: f64,
+    /// Share of neighbouring interior pixel pairs (right and down) where the image steps by
+    /// more than 2/255 in luminance but the truth changes by less than 1/255: the edges flat
+    /// shading draws between facets, which the eye exaggerates into Mach bands.
+    pub false_steps: f64,
 }
 
 /// Errors of `frame` against `truth` (same size). Pixels neither covers are left out: they are
@@ -60,6 +64,40 @@ pub fn compare(frame: &Frame, truth: &Truth) -> ImageErrors {
         interior: interior.stats(),
         silhouette: silhouette.stats(),
         ssim: ssim(frame, &truth.to_frame()),
+        false_steps: false_steps(frame, truth),
+    }
+}
+
+fn luminance(c: [f64; 3]) -> f64 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
+/// See `ImageErrors::false_steps`.
+pub fn false_steps(frame: &Frame, truth: &Truth) -> f64 {
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let interior = |i: usize| truth.coverage[i] >= 1.0 && frame.pixels[i][3] > 0.5;
+    let lum_frame = |i: usize| luminance(std::array::from_fn(|c| frame.pixels[i][c] as f64));
+    let (mut pairs, mut steps) = (0usize, 0usize);
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let neighbours = [(x + 1 < w).then_some(i + 1), (y + 1 < h).then_some(i + w)];
+            for j in neighbours.into_iter().flatten() {
+                if interior(i) && interior(j) {
+                    pairs += 1;
+                    let image_step = (lum_frame(i) - lum_frame(j)).abs();
+                    let truth_step = (luminance(truth.color[i]) - luminance(truth.color[j])).abs();
+                    if image_step > 2.0 / 255.0 && truth_step < 1.0 / 255.0 {
+                        steps += 1;
+                    }
+                }
+            }
+        }
+    }
+    if pairs == 0 {
+        0.0
+    } else {
+        steps as f64 / pairs as f64
     }
 }
 

@@ -467,7 +467,7 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
     );
     let f = &r.floor;
     rows.push(format!(
-        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,",
+        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,,",
         f.first_frame_ms,
         f.frame_ms.median,
         f.frame_ms.p25,
@@ -479,7 +479,7 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
     for m in &r.modes {
         let t = &m.timing;
         rows.push(format!(
-            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5}",
+            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5},{:.6}",
             m.mode.name(),
             t.first_frame_ms,
             t.frame_ms.median,
@@ -491,7 +491,8 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
             r.ratio_to_floor(m),
             stats(&m.errors.interior),
             stats(&m.errors.silhouette),
-            m.errors.ssim
+            m.errors.ssim,
+            m.errors.false_steps
         ));
     }
     rows
@@ -502,7 +503,7 @@ fn to_csv(results: &[CaseResult]) -> String {
         "geometry,triangles,lights,width,height,program,first_frame_ms,frame_ms_median,frame_ms_p25,frame_ms_p75,\
          gpu_ms_median,readback_ms_median,png_ms_median,ratio_to_floor,\
          interior_pixels,interior_rmse,interior_max,interior_p99,interior_psnr_db,interior_over_1_255,interior_over_8_255,\
-         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim\n",
+         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim,false_steps\n",
     );
     for r in results {
         for row in csv_row(r) {
@@ -669,6 +670,8 @@ fn report_text(
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     s.push_str(include_str!("../../assets/bench/reading.md"));
+    s.push('\n');
+    s.push_str(include_str!("../../assets/bench/analysis.md"));
     s.push_str("\n## Findings, measured in this run\n\n");
     s.push_str(&findings(results));
     s.push_str("\n## Plots\n\n");
@@ -686,6 +689,67 @@ fn report_text(
     s.push_str(special_table);
     s.push_str("\n## All results\n\n");
     s.push_str(&to_markdown(results));
+    s
+}
+
+/// Which mode wins at which budget: the Pareto front of interior RMSE against frame time over
+/// every mode and sphere tessellation, per light count and resolution.
+fn budgets(results: &[CaseResult]) -> String {
+    let mut s = String::from(
+        "\n**Which mode wins at which budget** (sphere; the Pareto front of interior RMSE against median \
+         frame time over every mode and tessellation: for a budget of at least *t* ms, the best choice is \
+         the last entry at or below *t*):\n\n",
+    );
+    let mut groups: Vec<(usize, u32, u32)> = results
+        .iter()
+        .map(|r| (r.case.lights, r.case.width, r.case.height))
+        .collect();
+    groups.dedup();
+    groups.sort();
+    groups.dedup();
+    let mut wins = [0usize; 3];
+    for (lights, w, h) in groups {
+        let mut points: Vec<(f64, f64, ShadingMode, u32)> = Vec::new();
+        for r in results
+            .iter()
+            .filter(|r| (r.case.lights, r.case.width, r.case.height) == (lights, w, h))
+        {
+            if let Geometry::Sphere { segments } = r.case.geometry {
+                for m in &r.modes {
+                    points.push((
+                        m.timing.frame_ms.median,
+                        m.errors.interior.rmse,
+                        m.mode,
+                        segments,
+                    ));
+                }
+            }
+        }
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best = f64::INFINITY;
+        let mut front = Vec::new();
+        for p in points {
+            if p.1 < best {
+                best = p.1;
+                front.push(format!(
+                    "{:.1} ms: {} {} ({:.1e})",
+                    p.0,
+                    p.2.name(),
+                    p.3,
+                    p.1
+                ));
+                wins[ShadingMode::ALL.iter().position(|&m| m == p.2).unwrap_or(0)] += 1;
+            }
+        }
+        if !front.is_empty() {
+            let _ = writeln!(s, "- {lights} light(s), {w}×{h}: {}", front.join(" → "));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nPoints on the fronts: flat {}, Gouraud {}, Phong {}.\n",
+        wins[0], wins[1], wins[2]
+    );
     s
 }
 
@@ -754,11 +818,32 @@ fn findings(results: &[CaseResult]) -> String {
         )
     });
     let _ = writeln!(s, "  Phong > Gouraud alone: {a} of {n}.");
+    // Mach bands: steps between neighbouring pixels that the truth does not have.
+    let steps = |m: ShadingMode| {
+        let mut v: Vec<f64> = results
+            .iter()
+            .filter_map(|r| mode(r, m))
+            .map(|x| x.errors.false_steps)
+            .collect();
+        v.sort_by(f64::total_cmp);
+        vkshade::metrics::percentile(&v, 0.5)
+    };
+    let _ = writeln!(
+        s,
+        "- **Flat shading shows Mach bands**: the share of neighbouring interior pixels with a luminance step > 2/255 \
+         where the truth changes < 1/255 (facet edges, which the eye exaggerates), median over all cases: \
+         flat {:.2} %, Gouraud {:.2} %, Phong {:.2} %. (Gouraud's bands come from jumps in the *slope* of \
+         intensity at edges; this measure counts only jumps in value.)",
+        100.0 * steps(ShadingMode::Flat),
+        100.0 * steps(ShadingMode::Gouraud),
+        100.0 * steps(ShadingMode::Phong)
+    );
+    s.push_str(&budgets(results));
     // Targets at 1080p.
     s.push_str("\n**Targets at 1920×1080, as median frame time over the floor's in the same run:**\n\n| geometry | tris | lights | flat (≤ 1.3) | gouraud (≤ 1.3) | phong (≤ 1.6 at 1 light, ≤ 3 at 8) |\n|---|---:|---:|---:|---:|---:|\n");
     for r in results
         .iter()
-        .filter(|r| r.case.width == 1920 && r.triangles <= 200_000 * 4)
+        .filter(|r| r.case.width == 1920 && r.triangles <= 200_000)
     {
         let ratio = |m| mode(r, m).map_or(f64::NAN, |x| r.ratio_to_floor(x));
         let _ = writeln!(

@@ -46,6 +46,17 @@ fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule>
     unsafe { device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")
 }
 
+/// constant_id i at byte 4·i, four bytes each.
+fn specialization_entries(constants: &[u32]) -> Vec<vk::SpecializationMapEntry> {
+    (0..constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry {
+            constant_id: i,
+            offset: 4 * i,
+            size: 4,
+        })
+        .collect()
+}
+
 pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::Pipeline> {
     let vertex = shader_module(device, p.vertex_spirv)?;
     let fragment = match p
@@ -59,13 +70,7 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
             return Err(e);
         }
     };
-    let entries: Vec<vk::SpecializationMapEntry> = (0..p.constants.len() as u32)
-        .map(|i| vk::SpecializationMapEntry {
-            constant_id: i,
-            offset: 4 * i,
-            size: 4,
-        })
-        .collect();
+    let entries = specialization_entries(p.constants);
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(p.constants));
@@ -183,13 +188,7 @@ pub fn create_compute_pipeline(
     constants: &[u32],
 ) -> Result<vk::Pipeline> {
     let module = shader_module(device, spirv)?;
-    let entries: Vec<vk::SpecializationMapEntry> = (0..constants.len() as u32)
-        .map(|i| vk::SpecializationMapEntry {
-            constant_id: i,
-            offset: 4 * i,
-            size: 4,
-        })
-        .collect();
+    let entries = specialization_entries(constants);
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(constants));
