@@ -206,6 +206,8 @@ impl CaseResult {
 pub struct RunOptions {
     pub warmup: usize,
     pub frames: usize,
+    /// Phong's depth pre-pass (see `RenderOptions`).
+    pub depth_prepass: bool,
 }
 
 /// The last frame of each mode in a case, kept for heat maps.
@@ -233,7 +235,8 @@ pub fn run_case(
     let programs: Vec<Program> = std::iter::once(Program::Floor)
         .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
         .collect();
-    let mut renderer = Renderer::with_programs(ctx, &eye, &programs)?;
+    let render_options = crate::gpu::RenderOptions { depth_prepass: options.depth_prepass, ..Default::default() };
+    let mut renderer = Renderer::with_options(ctx, &eye, &programs, &render_options)?;
 
     let mut first = vec![0.0; programs.len()];
     let mut last: Vec<Option<Frame>> = vec![None; programs.len()];

@@ -12,6 +12,7 @@ use vkshade::shading::ShadingMode;
 const RUN: RunOptions = RunOptions {
     warmup: 0,
     frames: 1,
+    depth_prepass: true,
 };
 
 fn case(segments: u32, lights: usize) -> Case {

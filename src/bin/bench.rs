@@ -53,6 +53,9 @@ struct Args {
     /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080.
     #[arg(long, value_delimiter = ',', value_parser = parse_size)]
     size: Option<Vec<(u32, u32)>>,
+    /// Shade Phong without its depth pre-pass.
+    #[arg(long)]
+    no_depth_prepass: bool,
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]
     no_meshes: bool,
@@ -113,6 +116,7 @@ fn default_sweep(args: &Args) -> Sweep {
             run: RunOptions {
                 warmup: 1,
                 frames: args.frames.unwrap_or(5),
+                depth_prepass: !args.no_depth_prepass,
             },
             truth_samples: 4,
         }
@@ -125,6 +129,7 @@ fn default_sweep(args: &Args) -> Sweep {
             run: RunOptions {
                 warmup: 3,
                 frames: args.frames.unwrap_or(15),
+                depth_prepass: !args.no_depth_prepass,
             },
             truth_samples: 4,
         }
@@ -590,7 +595,7 @@ fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
         })
         .collect();
     Plot {
-        title: format!("Sphere, {lights} light(s), {w}×{h}: interior error against frame time (labels: segments)"),
+        title: format!("Sphere, {lights} light(s), {w}x{h}: interior error against frame time (labels: segments)"),
         x_label: "median frame time, ms (submit to fence)".into(),
         y_label: "interior RMSE vs f64 truth".into(),
         series,
