@@ -235,7 +235,10 @@ pub fn run_case(
     let programs: Vec<Program> = std::iter::once(Program::Floor)
         .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
         .collect();
-    let render_options = crate::gpu::RenderOptions { depth_prepass: options.depth_prepass, ..Default::default() };
+    let render_options = crate::gpu::RenderOptions {
+        depth_prepass: options.depth_prepass,
+        ..Default::default()
+    };
     let mut renderer = Renderer::with_options(ctx, &eye, &programs, &render_options)?;
 
     let mut first = vec![0.0; programs.len()];
