@@ -17,3 +17,4 @@ pub mod output;
 pub mod plot;
 pub mod reference;
 pub mod shaders;
+pub mod text;

@@ -8,6 +8,7 @@ use image::{ImageEncoder, RgbImage};
 
 use crate::error::{Error, Result};
 use crate::frame::Frame;
+use crate::text;
 
 /// Quantise a linear [0, 1] value to 8 bits (round to nearest; out-of-range clamps).
 pub fn to_u8(v: f32) -> u8 {
@@ -22,17 +23,30 @@ pub fn to_rgb8(frame: &Frame) -> RgbImage {
     })
 }
 
-/// Frames side by side, left to right, with a gap of background grey between them.
-pub fn sheet(frames: &[&Frame]) -> RgbImage {
-    const GAP: u32 = 4;
-    let width =
-        frames.iter().map(|f| f.width).sum::<u32>() + GAP * frames.len().saturating_sub(1) as u32;
-    let height = frames.iter().map(|f| f.height).max().unwrap_or(1);
-    let mut out = RgbImage::from_pixel(width.max(1), height, image::Rgb([40, 40, 40]));
+/// Gap of background between the frames of a sheet.
+const SHEET_GAP: u32 = 4;
+/// Height of the label strip above each frame of a sheet: a line of text, 4 px above and below.
+const LABEL_STRIP: u32 = text::LINE_HEIGHT + 8;
+const SHEET_BACKGROUND: [u8; 3] = [40, 40, 40];
+const LABEL_COLOR: [u8; 3] = [230, 230, 230];
+
+/// Frames side by side, left to right, with a gap of background grey between them, each under
+/// its label (centred, or from the left edge where the frame is narrower than the label).
+pub fn sheet(frames: &[(&str, &Frame)]) -> RgbImage {
+    let width = frames.iter().map(|(_, f)| f.width).sum::<u32>()
+        + SHEET_GAP * frames.len().saturating_sub(1) as u32;
+    let height = LABEL_STRIP + frames.iter().map(|(_, f)| f.height).max().unwrap_or(1);
+    let mut out = RgbImage::from_pixel(width.max(1), height, image::Rgb(SHEET_BACKGROUND));
     let mut x0 = 0;
-    for f in frames {
-        image::imageops::replace(&mut out, &to_rgb8(f), x0 as i64, 0);
-        x0 += f.width + GAP;
+    for (label, f) in frames {
+        // Drawn in a strip of the frame's own width, so a long label is cut off there rather
+        // than running into its neighbour's.
+        let mut strip = RgbImage::from_pixel(f.width, LABEL_STRIP, image::Rgb(SHEET_BACKGROUND));
+        let x = (i64::from(f.width) - i64::from(text::text_width(label))).max(0) / 2;
+        text::draw_text(&mut strip, x, 4, label, LABEL_COLOR);
+        image::imageops::replace(&mut out, &strip, i64::from(x0), 0);
+        image::imageops::replace(&mut out, &to_rgb8(f), i64::from(x0), i64::from(LABEL_STRIP));
+        x0 += f.width + SHEET_GAP;
     }
     out
 }
@@ -113,4 +127,77 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
         return Err(err(e));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A frame whose every pixel differs, so a misplaced copy shows.
+    fn gradient(width: u32, height: u32) -> Frame {
+        Frame {
+            width,
+            height,
+            pixels: (0..width * height)
+                .map(|i| {
+                    [
+                        (i % width) as f32 / 255.0,
+                        (i / width) as f32 / 255.0,
+                        0.5,
+                        1.0,
+                    ]
+                })
+                .collect(),
+            timings: Default::default(),
+        }
+    }
+
+    #[test]
+    fn sheet_puts_labels_over_frames_side_by_side() {
+        let (a, b) = (gradient(80, 40), gradient(96, 50));
+        let out = sheet(&[("flat", &a), ("gouraud", &b)]);
+        assert_eq!(out.dimensions(), (80 + SHEET_GAP + 96, LABEL_STRIP + 50));
+
+        // Each strip holds text in the label colour's neighbourhood, within its frame's columns.
+        let light = |x0: u32, w: u32| {
+            (x0..x0 + w)
+                .flat_map(|x| (0..LABEL_STRIP).map(move |y| (x, y)))
+                .filter(|&(x, y)| out.get_pixel(x, y).0.iter().all(|&c| c > 180))
+                .count()
+        };
+        assert!(light(0, 80) > 20, "no label over the first frame");
+        assert!(
+            light(80 + SHEET_GAP, 96) > 20,
+            "no label over the second frame"
+        );
+        assert_eq!(light(80, SHEET_GAP), 0, "label in the gap");
+
+        let x1 = 80 + SHEET_GAP;
+        for (x, y) in [(0, 0), (79, 39), (13, 27)] {
+            assert_eq!(
+                out.get_pixel(x, LABEL_STRIP + y),
+                to_rgb8(&a).get_pixel(x, y)
+            );
+        }
+        for (x, y) in [(0, 0), (95, 49), (40, 7)] {
+            assert_eq!(
+                out.get_pixel(x1 + x, LABEL_STRIP + y),
+                to_rgb8(&b).get_pixel(x, y)
+            );
+        }
+        // Below the shorter frame, background.
+        assert_eq!(out.get_pixel(5, LABEL_STRIP + 45).0, SHEET_BACKGROUND);
+    }
+
+    #[test]
+    fn long_label_stays_over_its_frame() {
+        let (a, b) = (gradient(20, 10), gradient(20, 10));
+        let out = sheet(&[("a very long label", &a), ("b", &b)]);
+        // The gap holds background only, the label is cut at its frame's edge.
+        for y in 0..LABEL_STRIP {
+            for x in 20..20 + SHEET_GAP {
+                assert_eq!(out.get_pixel(x, y).0, SHEET_BACKGROUND);
+            }
+        }
+    }
 }

@@ -11,10 +11,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use image::{Rgb, RgbImage};
-use noto_sans_mono_bitmap::{get_raster, get_raster_width, FontWeight, RasterHeight};
 
 use crate::error::Result;
 use crate::output;
+use crate::text;
 
 /// The size [`Plot::write`] draws at.
 pub const DEFAULT_WIDTH: u32 = 900;
@@ -365,11 +365,8 @@ const GRID_MAJOR: Color = [215, 215, 215];
 const GRID_MINOR: Color = [238, 238, 238];
 const LEGEND_EDGE: Color = [150, 150, 150];
 
-const FONT: FontWeight = FontWeight::Regular;
-/// The only raster height the crate's default features build (16 px, about a 12 px font).
-const FONT_SIZE: RasterHeight = RasterHeight::Size16;
-const GLYPH_W: f64 = get_raster_width(FONT, FONT_SIZE) as f64;
-const GLYPH_H: f64 = FONT_SIZE.val() as f64;
+const GLYPH_W: f64 = text::GLYPH_WIDTH as f64;
+const GLYPH_H: f64 = text::LINE_HEIGHT as f64;
 
 const TICK_MAJOR: f64 = 6.0;
 const TICK_MINOR: f64 = 3.0;
@@ -498,7 +495,7 @@ fn crisp(v: f64) -> f64 {
 }
 
 fn text_width(s: &str) -> f64 {
-    s.chars().count() as f64 * GLYPH_W
+    f64::from(text::text_width(s))
 }
 
 /// Points every `spacing` pixels along a segment (endpoints excluded).
@@ -978,19 +975,6 @@ impl Canvas {
         }
     }
 
-    /// Mix `c` over the pixel with coverage `alpha` (0..=255).
-    fn blend(&mut self, x: i64, y: i64, c: Color, alpha: u8) {
-        if let (Ok(x), Ok(y)) = (u32::try_from(x), u32::try_from(y)) {
-            if x < self.0.width() && y < self.0.height() {
-                let a = u32::from(alpha);
-                let px = self.0.get_pixel_mut(x, y);
-                for (dst, src) in px.0.iter_mut().zip(c) {
-                    *dst = ((u32::from(*dst) * (255 - a) + u32::from(src) * a + 127) / 255) as u8;
-                }
-            }
-        }
-    }
-
     /// A `width`-pixel square centred on `p`.
     fn stamp(&mut self, p: (f64, f64), width: f64, c: Color) {
         let n = width.round().max(1.0) as i64;
@@ -1075,8 +1059,7 @@ impl Canvas {
     /// is drawn twice, one pixel apart, as a bold face.
     fn text(&mut self, l: &Label) {
         let bold = l.style == Style::Title;
-        let n = l.text.chars().count() as f64;
-        let total = n * GLYPH_W + if bold { 1.0 } else { 0.0 };
+        let total = text_width(&l.text) + if bold { 1.0 } else { 0.0 };
         let start = match l.anchor {
             Anchor::Start => 0.0,
             Anchor::Middle => -total / 2.0,
@@ -1086,29 +1069,17 @@ impl Canvas {
         let (ax, ay) = (l.at.0.floor() as i64, l.at.1.floor() as i64);
         // Capitals fill rows 4..13 of the 16-row raster: row 8 goes on the anchor.
         let top = -(GLYPH_H as i64) / 2;
-        for (i, ch) in l.text.chars().enumerate() {
-            let Some(glyph) = get_raster(ch, FONT, FONT_SIZE).or(get_raster('?', FONT, FONT_SIZE))
-            else {
-                continue;
-            };
-            let u0 = start + i as i64 * GLYPH_W as i64;
-            for (gy, row) in glyph.rows().enumerate() {
-                for (gx, &alpha) in row.iter().enumerate() {
-                    if alpha == 0 {
-                        continue;
-                    }
-                    for b in 0..=i64::from(bold) {
-                        let (u, v) = (u0 + gx as i64 + b, top + gy as i64);
-                        let (x, y) = if l.vertical {
-                            (ax + v, ay - u)
-                        } else {
-                            (ax + u, ay + v)
-                        };
-                        self.blend(x, y, l.color, alpha);
-                    }
-                }
+        text::for_each_pixel(&l.text, |gx, gy, alpha| {
+            for b in 0..=i64::from(bold) {
+                let (u, v) = (start + gx + b, top + gy);
+                let (x, y) = if l.vertical {
+                    (ax + v, ay - u)
+                } else {
+                    (ax + u, ay + v)
+                };
+                text::blend(&mut self.0, x, y, l.color, alpha);
             }
-        }
+        });
     }
 }
 

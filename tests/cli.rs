@@ -139,7 +139,7 @@ fn mode_all_writes_each_mode_and_a_sheet() {
             "{mode}"
         );
     }
-    assert_eq!(size(&dir.join("b-sheet.png")), (3 * 160 + 2 * 4, 120));
+    assert_eq!(size(&dir.join("b-sheet.png")), (3 * 160 + 2 * 4, 24 + 120));
     assert_eq!(
         listing(&dir),
         ["b-flat.png", "b-gouraud.png", "b-phong.png", "b-sheet.png"],

@@ -186,6 +186,7 @@ fn run(args: &Args) -> Result<()> {
     let options = ContextOptions {
         validate: args.validate,
         device_name: args.device.clone(),
+        gpu_assisted: false,
     }
     .validate_from_env();
     let ctx = Context::new(&options)?;

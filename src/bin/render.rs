@@ -154,6 +154,7 @@ fn run(args: &Args) -> Result<()> {
     let options = ContextOptions {
         validate: args.validate,
         device_name: args.device.clone(),
+        gpu_assisted: false,
     }
     .validate_from_env();
     let ctx = Context::new(&options)?;
@@ -220,8 +221,8 @@ fn run(args: &Args) -> Result<()> {
     if modes.len() > 1 {
         let t = Instant::now();
         let path = with_suffix(&base, "sheet");
-        let refs: Vec<_> = frames.iter().collect();
-        output::write_png(&path, &output::sheet(&refs))?;
+        let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&frames).collect();
+        output::write_png(&path, &output::sheet(&labelled))?;
         println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
     }
     Ok(())

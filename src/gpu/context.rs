@@ -13,20 +13,30 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
 /// Environment variable that turns validation on, as `--validate` does.
 pub const VALIDATE_ENV: &str = "VKSHADE_VALIDATE";
+/// Environment variable that adds GPU-assisted validation.
+pub const GPU_AV_ENV: &str = "VKSHADE_GPU_AV";
 
 #[derive(Debug, Clone, Default)]
 pub struct ContextOptions {
-    /// Enable VK_LAYER_KHRONOS_validation with synchronization validation.
+    /// Enable VK_LAYER_KHRONOS_validation with synchronization and best-practices validation.
     pub validate: bool,
     /// Pick the first device whose name contains this (case-insensitive).
     pub device_name: Option<String>,
+    /// With `validate`, also GPU-assisted validation (shader instrumentation; slower).
+    pub gpu_assisted: bool,
 }
 
 impl ContextOptions {
-    /// Validation is on when asked for or when `VKSHADE_VALIDATE` is set to anything but 0.
+    /// Validation is on when asked for or when `VKSHADE_VALIDATE` is set to anything but 0;
+    /// `VKSHADE_GPU_AV=1` adds GPU-assisted validation.
     pub fn validate_from_env(mut self) -> Self {
-        if std::env::var(VALIDATE_ENV).is_ok_and(|v| !v.is_empty() && v != "0") {
+        let set = |name: &str| std::env::var(name).is_ok_and(|v| !v.is_empty() && v != "0");
+        if set(VALIDATE_ENV) {
             self.validate = true;
+        }
+        if set(GPU_AV_ENV) {
+            self.validate = true;
+            self.gpu_assisted = true;
         }
         self
     }
@@ -35,6 +45,8 @@ impl ContextOptions {
 /// What the validation layer said: counts by severity and every message's text.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ValidationReport {
+    /// Messages listed in `FILTERED_MESSAGES`: counted, not failures.
+    pub filtered: u32,
     pub errors: u32,
     pub warnings: u32,
     pub infos: u32,
@@ -47,8 +59,17 @@ impl ValidationReport {
     }
 }
 
+/// Validation messages that are expected and ignored, by message id, with the reason. Every
+/// other warning or error fails a validating run.
+pub const FILTERED_MESSAGES: [(&str, &str); 1] = [(
+    "UNASSIGNED-BestPractices-vkCreateInstance-specialuse-extension-debugging",
+    "VK_EXT_debug_utils and VK_EXT_validation_features are debugging extensions; vkshade enables \
+     them only when validation is asked for, which is their purpose",
+)];
+
 #[derive(Default)]
 struct ValidationLog {
+    filtered: AtomicU32,
     errors: AtomicU32,
     warnings: AtomicU32,
     infos: AtomicU32,
@@ -65,6 +86,22 @@ unsafe extern "system" fn on_validation_message(
     // SAFETY: `user` is the ValidationLog that the Context keeps alive (in an Arc) for as long as
     // the instance and messenger exist; `data` is valid for the duration of the call.
     let log = unsafe { &*(user as *const ValidationLog) };
+    let data = unsafe { data.as_ref() };
+    let id = data
+        .filter(|d| !d.p_message_id_name.is_null())
+        .map(|d| {
+            unsafe { CStr::from_ptr(d.p_message_id_name) }
+                .to_string_lossy()
+                .into_owned()
+        })
+        .unwrap_or_default();
+    if FILTERED_MESSAGES
+        .iter()
+        .any(|(filtered, _)| *filtered == id)
+    {
+        log.filtered.fetch_add(1, Ordering::Relaxed);
+        return vk::FALSE;
+    }
     let counter = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
         &log.errors
     } else if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING) {
@@ -73,7 +110,7 @@ unsafe extern "system" fn on_validation_message(
         &log.infos
     };
     counter.fetch_add(1, Ordering::Relaxed);
-    let text = unsafe { data.as_ref() }
+    let text = data
         .filter(|d| !d.p_message.is_null())
         .map(|d| {
             unsafe { CStr::from_ptr(d.p_message) }
@@ -125,7 +162,14 @@ impl Context {
             ash::ext::debug_utils::NAME.as_ptr(),
             ash::ext::validation_features::NAME.as_ptr(),
         ];
-        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut enabled_features = vec![
+            vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION,
+            vk::ValidationFeatureEnableEXT::BEST_PRACTICES,
+        ];
+        if options.gpu_assisted {
+            // Instruments shaders to check buffer accesses on the GPU: slower, so opt-in.
+            enabled_features.push(vk::ValidationFeatureEnableEXT::GPU_ASSISTED);
+        }
         let mut features =
             vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let mut chained_messenger = messenger_info(&log);
@@ -249,6 +293,7 @@ impl Context {
     /// Everything the validation layer has said so far.
     pub fn validation_report(&self) -> ValidationReport {
         ValidationReport {
+            filtered: self.log.filtered.load(Ordering::Relaxed),
             errors: self.log.errors.load(Ordering::Relaxed),
             warnings: self.log.warnings.load(Ordering::Relaxed),
             infos: self.log.infos.load(Ordering::Relaxed),

@@ -6,5 +6,5 @@ mod pipeline;
 mod renderer;
 mod upload;
 
-pub use context::{Context, ContextOptions, ValidationReport, VALIDATE_ENV};
+pub use context::{Context, ContextOptions, ValidationReport, FILTERED_MESSAGES, VALIDATE_ENV};
 pub use renderer::{Program, RenderOptions, Renderer};

@@ -16,7 +16,7 @@ use super::memory::{self, Buffer, Image};
 use super::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
 };
-use super::upload::{self, DrawRange, GpuPush, Packed};
+use super::upload::{self, DrawRange, GpuLight, GpuPush, Packed};
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
@@ -132,6 +132,8 @@ pub struct Renderer<'c> {
 
 // Slots in `buffers`, which are also the descriptor binding numbers (frame, lights, draws,
 // vertices, indices).
+const FRAME_BUFFER: usize = 0;
+const LIGHTS_BUFFER: usize = 1;
 const DRAWS_BUFFER: usize = 2;
 const COLORS_BUFFER: usize = 5;
 /// local_size_x of glsl/flat.comp.
@@ -298,6 +300,67 @@ impl<'c> Renderer<'c> {
         Ok(r)
     }
 
+    /// The lights padded to the declared capacity, and the draws at the dynamic-offset stride.
+    fn uniform_bytes(&self, lights: &[GpuLight], draws: &[upload::GpuDraw]) -> (Vec<u8>, Vec<u8>) {
+        // The lights block is declared with `light_capacity` entries: fill the unused ones with
+        // zeros so the whole declared block is backed.
+        let mut padded = lights.to_vec();
+        padded.resize(self.light_capacity as usize, bytemuck::Zeroable::zeroed());
+        // One Draw per dynamic offset, each at the device's uniform offset alignment.
+        let stride = self.draw_stride as usize;
+        let mut blocks = vec![0u8; stride * draws.len().max(1)];
+        for (i, d) in draws.iter().enumerate() {
+            blocks[i * stride..i * stride + DRAW_SIZE as usize]
+                .copy_from_slice(bytemuck::bytes_of(d));
+        }
+        (bytemuck::cast_slice(&padded).to_vec(), blocks)
+    }
+
+    /// Move the camera or lights: rewrite the camera-dependent uniforms for `scene`, which must
+    /// have the same meshes, light count and image size as the scene the renderer was made for.
+    /// Nothing is created or freed, so an animation of any length runs in constant memory.
+    pub fn update(&mut self, scene: &EyeScene) -> Result<()> {
+        let same = scene.draws.len() == self.ranges.len()
+            && scene
+                .draws
+                .iter()
+                .zip(&self.ranges)
+                .all(|(d, r)| d.mesh.indices.len() as u32 == r.index_count)
+            && scene.lights.len() as u32
+                == self.features.point_lights
+                    + self.features.directional_lights
+                    + self.features.spot_lights
+            && (scene.width, scene.height) == (self.extent.width, self.extent.height);
+        if !same {
+            return Err(Error::Invalid(
+                "update needs the same meshes, light count and image size: make a new renderer"
+                    .into(),
+            ));
+        }
+        let u = upload::pack_uniforms(scene);
+        let (lights, draws) = self.uniform_bytes(&u.lights, &u.draws);
+        let frame = bytemuck::bytes_of(&u.frame).to_vec();
+        for (slot, bytes) in [
+            (FRAME_BUFFER, frame),
+            (LIGHTS_BUFFER, lights),
+            (DRAWS_BUFFER, draws),
+        ] {
+            let mapped = self.buffers[slot]
+                .allocation
+                .mapped_slice_mut()
+                .ok_or_else(|| Error::Invalid("uniform buffer is not host-visible".into()))?;
+            // A plain copy into mapped memory the GPU is not using (the last frame's
+            // fence was waited on in `render`).
+            mapped[..bytes.len()].copy_from_slice(&bytes);
+        }
+        Ok(())
+    }
+
+    /// Live GPU memory allocations (for tests that check an animation does not grow).
+    pub fn allocation_count(&self) -> usize {
+        self.allocator.generate_report().allocations.len()
+    }
+
     /// What the scene needs, which the pipelines were specialised for.
     pub fn features(&self) -> &Features {
         &self.features
@@ -436,20 +499,10 @@ impl<'c> Renderer<'c> {
             index_usage |= vk::BufferUsageFlags::INDEX_BUFFER;
         }
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
-        // The lights block is declared with `light_capacity` entries: fill the unused ones with
-        // zeros so the whole declared block is backed.
-        let mut lights = packed.lights.clone();
-        lights.resize(self.light_capacity as usize, bytemuck::Zeroable::zeroed());
-        // One Draw per dynamic offset, each at the device's uniform offset alignment.
-        let stride = self.draw_stride as usize;
-        let mut draws = vec![0u8; stride * packed.draws.len().max(1)];
-        for (i, d) in packed.draws.iter().enumerate() {
-            draws[i * stride..i * stride + DRAW_SIZE as usize]
-                .copy_from_slice(bytemuck::bytes_of(d));
-        }
+        let (lights, draws) = self.uniform_bytes(&packed.lights, &packed.draws);
         let items: [(&str, &[u8], vk::BufferUsageFlags); 5] = [
             ("frame", bytemuck::bytes_of(&packed.frame), uniform),
-            ("lights", bytemuck::cast_slice(&lights), uniform),
+            ("lights", &lights, uniform),
             ("draws", &draws, uniform),
             (
                 "vertices",
@@ -588,9 +641,8 @@ impl<'c> Renderer<'c> {
 
     fn create_commands(&mut self) -> Result<()> {
         let device = self.ctx.device.clone();
-        let info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(self.ctx.queue_family)
-            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // No RESET_COMMAND_BUFFER flag: the whole pool is reset before each frame is recorded.
+        let info = vk::CommandPoolCreateInfo::default().queue_family_index(self.ctx.queue_family);
         // SAFETY: plain object creation on a live device; all destroyed in Drop.
         self.command_pool =
             unsafe { device.create_command_pool(&info, None) }.vk("vkCreateCommandPool")?;
@@ -860,6 +912,9 @@ impl<'c> Renderer<'c> {
         let timed = self.query_pool != vk::QueryPool::null();
         // SAFETY: all handles are live and owned by this renderer; the command buffer is idle.
         unsafe {
+            device
+                .reset_command_pool(self.command_pool, vk::CommandPoolResetFlags::empty())
+                .vk("vkResetCommandPool")?;
             device
                 .begin_command_buffer(
                     cb,

@@ -108,7 +108,48 @@ fn material(m: &Material) -> GpuMaterial {
     }
 }
 
+/// The camera-dependent part: frame uniforms, lights and per-draw blocks.
+pub struct Uniforms {
+    pub frame: GpuFrame,
+    pub lights: Vec<GpuLight>,
+    pub draws: Vec<GpuDraw>,
+}
+
 pub fn pack(scene: &EyeScene) -> Packed {
+    let Uniforms {
+        frame,
+        lights,
+        draws,
+    } = pack_uniforms(scene);
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    let mut ranges = Vec::new();
+    for d in &scene.draws {
+        ranges.push(DrawRange {
+            first_index: indices.len() as u32,
+            index_count: d.mesh.indices.len() as u32,
+            vertex_offset: vertices.len() as i32,
+        });
+        vertices.extend(
+            d.mesh
+                .positions
+                .iter()
+                .zip(&d.mesh.normals)
+                .map(|(&position, &normal)| GpuVertex { position, normal }),
+        );
+        indices.extend_from_slice(&d.mesh.indices);
+    }
+    Packed {
+        frame,
+        lights,
+        draws,
+        vertices,
+        indices,
+        ranges,
+    }
+}
+
+pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
     let frame = GpuFrame {
         projection: m4(&scene.projection),
         global_ambient: v4(scene.global_ambient, 0.0),
@@ -162,36 +203,18 @@ pub fn pack(scene: &EyeScene) -> Packed {
             }
         })
         .collect();
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    let mut ranges = Vec::new();
-    let mut draws = Vec::new();
-    for d in &scene.draws {
-        ranges.push(DrawRange {
-            first_index: indices.len() as u32,
-            index_count: d.mesh.indices.len() as u32,
-            vertex_offset: vertices.len() as i32,
-        });
-        vertices.extend(
-            d.mesh
-                .positions
-                .iter()
-                .zip(&d.mesh.normals)
-                .map(|(&position, &normal)| GpuVertex { position, normal }),
-        );
-        indices.extend_from_slice(&d.mesh.indices);
-        draws.push(GpuDraw {
+    let draws = scene
+        .draws
+        .iter()
+        .map(|d| GpuDraw {
             model_view: m4(&d.model_view),
             normal_matrix: m3(&d.normal_matrix),
             material: material(&d.material),
-        });
-    }
-    Packed {
+        })
+        .collect();
+    Uniforms {
         frame,
         lights,
         draws,
-        vertices,
-        indices,
-        ranges,
     }
 }

@@ -12,12 +12,18 @@ use vkshade::reference::Reference;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
 
-/// A context with the validation layer on. Fails (never skips) where Vulkan or the layer is
-/// missing; the error names the package to install.
+/// A context with the validation layer on (core, synchronization and best practices). Fails
+/// (never skips) where Vulkan or the layer is missing; the error names the package to install.
 pub fn context() -> Context {
+    context_with(false)
+}
+
+/// As `context`, with GPU-assisted validation too when `gpu_assisted`.
+pub fn context_with(gpu_assisted: bool) -> Context {
     let options = ContextOptions {
         validate: true,
         device_name: None,
+        gpu_assisted,
     };
     match Context::new(&options) {
         Ok(ctx) => ctx,
@@ -61,16 +67,20 @@ pub fn scene_from(text: &str, base: Option<&Path>) -> Scene {
 
 /// Render every mode in `modes` under validation; asserts the layer stayed silent.
 pub fn render(scene: &Scene, modes: &[ShadingMode]) -> Vec<Frame> {
-    let ctx = context();
+    render_with(&context(), scene, modes)
+}
+
+/// As `render`, on a given context.
+pub fn render_with(ctx: &Context, scene: &Scene, modes: &[ShadingMode]) -> Vec<Frame> {
     let eye = EyeScene::new(scene);
     let frames = {
-        let mut renderer = Renderer::new(&ctx, &eye, modes).unwrap_or_else(|e| panic!("{e}"));
+        let mut renderer = Renderer::new(ctx, &eye, modes).unwrap_or_else(|e| panic!("{e}"));
         modes
             .iter()
             .map(|&m| renderer.render(m).unwrap_or_else(|e| panic!("{e}")))
             .collect()
     };
-    assert_validation_clean(&ctx);
+    assert_validation_clean(ctx);
     frames
 }
 
