@@ -324,3 +324,40 @@ fn default_output_is_named_after_the_scene() {
     assert_eq!(size(&dir.join("out/lamp.png")), (24, 16));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn image_larger_than_the_device_allows_is_refused() {
+    let dir = temp_dir("too-large");
+    let o = render(&dir, &["--width", "20000", "--height", "8", "-o", "x.png"]);
+    let err = assert_fails(&o);
+    assert!(err.contains("larger than this device allows"), "{err}");
+    assert!(listing(&dir).is_empty(), "something was written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn non_utf8_paths_work_or_fail_cleanly() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = temp_dir("non-utf8");
+    let name = std::ffi::OsStr::from_bytes(b"bad-\xff-name.toml");
+    // A scene file that does not exist, named with invalid UTF-8: a clean error naming it.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .current_dir(&dir)
+        .arg(name)
+        .args(["-o", "x.png"])
+        .output()
+        .expect("run render");
+    let err = assert_fails(&o);
+    assert!(err.contains("bad-") && err.contains("cannot read"), "{err}");
+    // An output path with invalid UTF-8 is just a path: the image is written there.
+    let out = std::ffi::OsStr::from_bytes(b"out-\xfe.png");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .current_dir(&dir)
+        .args(["--width", "32", "--height", "24", "-o"])
+        .arg(out)
+        .output()
+        .expect("run render");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join(out).is_file(), "the image was not written");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -269,6 +269,20 @@ impl Context {
         self.validating
     }
 
+    /// Size of the device's largest memory heap, in bytes.
+    pub fn largest_heap_bytes(&self) -> u64 {
+        // SAFETY: a plain query on a live physical device.
+        let memory = unsafe {
+            self.instance
+                .get_physical_device_memory_properties(self.physical)
+        };
+        memory.memory_heaps[..memory.memory_heap_count as usize]
+            .iter()
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Largest width or height of an image this device can render.
     pub fn max_image_side(&self) -> u32 {
         self.properties.limits.max_image_dimension2_d

@@ -175,6 +175,20 @@ impl<'c> Renderer<'c> {
                 scene.width, scene.height
             )));
         }
+        // Color, depth and readback targets: refuse up front what the device's largest memory
+        // heap cannot hold, rather than fail part-way through allocation.
+        let pixels = scene.width as u64 * scene.height as u64;
+        let needed = pixels * (2 * BYTES_PER_PIXEL + 4);
+        let heap = ctx.largest_heap_bytes();
+        if needed > heap {
+            return Err(Error::Invalid(format!(
+                "image {}×{} needs {} MiB of render targets, more than this device's largest memory heap ({} MiB): lower image.width/height",
+                scene.width,
+                scene.height,
+                needed >> 20,
+                heap >> 20
+            )));
+        }
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: ctx.instance.clone(),
             device: ctx.device.clone(),
