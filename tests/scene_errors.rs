@@ -743,3 +743,15 @@ fn eye_and_target_too_far_apart_is_rejected() {
         &["camera.target", "too far"],
     );
 }
+
+#[test]
+fn huge_shape_size_is_rejected() {
+    assert_error(
+        &object("shape = { kind = \"torus\", major_radius = 1e300 }"),
+        &["objects[0].shape.major_radius", "too large"],
+    );
+    assert_error(
+        &object("shape = { kind = \"cube\", size = 1e39 }"),
+        &["objects[0].shape.size", "too large"],
+    );
+}

@@ -6,7 +6,7 @@ mod shapes;
 
 pub use normals::vertex_normals;
 pub use obj::{load_obj, LoadedObj, ObjPart};
-pub use shapes::{cube, plane, sphere, torus, Shape};
+pub use shapes::{cube, plane, sphere, torus, Shape, MAX_TESSELLATION};
 
 /// An indexed triangle mesh in object space: one position and one unit normal per vertex,
 /// three indices per triangle, counter-clockwise seen from outside.

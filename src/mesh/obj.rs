@@ -1,8 +1,7 @@
 //! Wavefront OBJ loading (through tobj) with MTL materials for the classic model.
 
 use std::cell::RefCell;
-use std::fs::File;
-use std::io::{BufReader, Cursor};
+use std::io::Cursor;
 use std::path::Path;
 
 use glam::DVec3;
@@ -48,9 +47,10 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
     let warnings = RefCell::new(Vec::new());
     let load_mtl = |name: &Path| {
         let full = path.parent().map_or(name.to_owned(), |dir| dir.join(name));
-        let result = File::open(&full)
+        let result = std::fs::read_to_string(&full)
             .map_err(|e| e.to_string())
-            .and_then(|f| tobj::load_mtl_buf(&mut BufReader::new(f)).map_err(|e| e.to_string()));
+            .and_then(|mtl| short_color_line(&mtl).map_or(Ok(mtl), Err))
+            .and_then(|mtl| tobj::load_mtl_buf(&mut Cursor::new(mtl)).map_err(|e| e.to_string()));
         result.map_err(|reason| {
             warnings.borrow_mut().push(format!(
                 "{}: material library {} not loaded ({reason}); its materials are not used",
@@ -60,6 +60,9 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
             tobj::LoadError::OpenFileFailed
         })
     };
+    if let Some((line, e)) = attribute_out_of_range(&text) {
+        return Err(fail(at_line(Some(line), &describe(e, &text))));
+    }
     // single_index, triangulate, ignore_points and ignore_lines: one index buffer of triangles.
     let options = tobj::GPU_LOAD_OPTIONS;
     let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(&text), &options, load_mtl)
@@ -116,6 +119,68 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
         return Err(fail("has no triangle faces".to_owned()));
     }
     Ok(LoadedObj { parts, warnings })
+}
+
+/// tobj panics on an MTL `Ka`, `Kd`, `Ks` or `Ke` line of fewer than three numbers; such a
+/// line is reported here instead, as `line N: ...`.
+fn short_color_line(mtl: &str) -> Option<String> {
+    mtl.lines().enumerate().find_map(|(i, line)| {
+        let mut words = line.split_whitespace();
+        let key = words
+            .next()
+            .filter(|k| ["Ka", "Kd", "Ks", "Ke"].contains(k))?;
+        (words.count() < 3).then(|| format!("line {}: {key} needs three numbers", i + 1))
+    })
+}
+
+/// The first face corner whose texture-coordinate or normal index lies outside the file's, as
+/// tobj resolves it (1-based, negative counting back, 0 or -(read so far + 1) meaning none;
+/// checked only where the file has such values at all). tobj bounds these indices with
+/// unchecked arithmetic (`vt * 2 + 1`, `vn * 3 + 2`), which overflows far out of range: a
+/// panic in debug builds; in release a wrapped bound that passes, then an out-of-bounds panic
+/// or the wrong normal. So they are rejected here first. Lines tobj fails to parse are left to
+/// it; `l` lines of three or more corners are faces to tobj.
+fn attribute_out_of_range(text: &str) -> Option<(usize, tobj::LoadError)> {
+    let count = |word: &str| {
+        let lines = text.lines();
+        lines
+            .filter(|l| l.split_whitespace().next() == Some(word))
+            .count() as i128
+    };
+    let totals = [count("vt"), count("vn")];
+    let mut before = [0i128; 2];
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("vt") => before[0] += 1,
+            Some("vn") => before[1] += 1,
+            Some("f" | "l") => {
+                let corners: Vec<&str> = words.collect();
+                if corners.len() < 3 {
+                    continue;
+                }
+                for corner in corners {
+                    let parts: Vec<&str> = corner.split('/').collect();
+                    for (k, part) in parts.iter().enumerate().skip(1).take(2) {
+                        let Ok(x) = part.parse::<isize>() else {
+                            continue;
+                        };
+                        let (x, n) = (x as i128, k - 1);
+                        let index = if x < 0 { before[n] + x } else { x - 1 };
+                        if totals[n] > 0 && index != -1 && !(0..totals[n]).contains(&index) {
+                            let error = [
+                                tobj::LoadError::FaceTexCoordOutOfBounds,
+                                tobj::LoadError::FaceNormalOutOfBounds,
+                            ];
+                            return Some((i + 1, error[n]));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// The file's normals, normalised, if there is one per vertex and none is zero or non-finite.

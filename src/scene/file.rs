@@ -221,6 +221,10 @@ fn unit_vector(d: DVec3) -> Option<DVec3> {
     (largest > 0.0).then(|| (d / largest).normalize())
 }
 
+/// Largest procedural shape dimension: f32 vertices (max ~3.4e38) stay finite with room for
+/// the transform.
+const MAX_SHAPE_EXTENT: f64 = 1e30;
+
 /// Largest image side accepted at load; the device may allow less (checked when rendering).
 const MAX_IMAGE_SIDE: i64 = 16384;
 
@@ -244,7 +248,7 @@ pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
 /// A TOML or serde error as `line L, column C`, with the offending line quoted when the error
 /// lies within one line (e.g. a wrong type: toml's message does not name the key).
 fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
-    let message = e.message().trim().replace('\n', "; ");
+    let message = one_line(&e.message().trim().replace('\n', "; "), 300);
     let span = match e.span() {
         // A top-level field is missing: there is no line to point at.
         Some(s) if !(s.start == 0 && s.end == 0 && message.starts_with("missing field")) => s,
@@ -264,11 +268,7 @@ fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
     let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
     let line = text[..start].matches('\n').count() + 1;
     let column = text[line_start..start].chars().count() + 1;
-    let source = text[line_start..line_end].trim();
-    let source = match source.char_indices().nth(100) {
-        Some((i, _)) => format!("{}…", &source[..i]),
-        None => source.to_string(),
-    };
+    let source = one_line(text[line_start..line_end].trim(), 100);
     let message = if span.start < span.end && span.end <= line_end && !source.is_empty() {
         format!("{message} (in `{source}`)")
     } else {
@@ -279,6 +279,26 @@ fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
         field: format!("line {line}, column {column}"),
         message,
     }
+}
+
+/// `s` cut to `max` characters (marked `…`) with control characters but tab escaped, so a
+/// message quoting the file stays one short line (serde quotes a whole wrong-typed string).
+fn one_line(s: &str, max: usize) -> String {
+    let mut out: String = s
+        .chars()
+        .take(max)
+        .map(|c| {
+            if c.is_control() && c != '\t' {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect();
+    if s.chars().nth(max).is_some() {
+        out.push('…');
+    }
+    out
 }
 
 struct Validator<'a> {
@@ -333,6 +353,18 @@ impl Validator<'_> {
         } else {
             Err(self.err(field, format!("{x} must be a finite number > 0")))
         }
+    }
+
+    /// A shape dimension: positive, and small enough that its vertices stay finite in f32.
+    fn extent(&self, field: &str, x: f64) -> Result<f64> {
+        let x = self.positive(field, x)?;
+        if x > MAX_SHAPE_EXTENT {
+            return Err(self.err(
+                field,
+                format!("{x} is too large: use at most {MAX_SHAPE_EXTENT:e} (vertices are f32), or scale the object"),
+            ));
+        }
+        Ok(x)
     }
 
     fn count(&self, field: &str, x: i64, min: i64, max: i64) -> Result<u32> {
@@ -427,14 +459,16 @@ impl Validator<'_> {
         let mut parts = match (&o.mesh, &o.shape) {
             (Some(p), None) => {
                 let path = base.join(p);
+                // The path comes from the scene: escaped and cut, so the message stays one line.
+                let shown = one_line(&path.display().to_string(), 1000);
                 let loaded = mesh::load_obj(&path).map_err(|e| match e {
-                    Error::Read { path, source } => self.err(
+                    Error::Read { source, .. } => self.err(
                         f("mesh"),
                         format!(
-                            "cannot read {}: {source}: the path is relative to the scene file's folder",
-                            path.display()
+                            "cannot read {shown}: {source}: the path is relative to the scene file's folder"
                         ),
                     ),
+                    Error::Mesh { message, .. } => self.err(f("mesh"), format!("{shown}: {message}")),
                     other => self.err(f("mesh"), other.to_string()),
                 })?;
                 for w in &loaded.warnings {
@@ -505,9 +539,19 @@ impl Validator<'_> {
     fn shape(&self, field: &str, s: &ShapeFile) -> Result<Shape> {
         Ok(match *s {
             ShapeFile::Sphere { segments, rings } => {
-                let segments = self.count(&format!("{field}.segments"), segments, 3, 1 << 16)?;
+                let segments = self.count(
+                    &format!("{field}.segments"),
+                    segments,
+                    3,
+                    mesh::MAX_TESSELLATION as i64,
+                )?;
                 let rings = rings.map_or(Ok((segments / 2).max(2)), |r| {
-                    self.count(&format!("{field}.rings"), r, 2, 1 << 16)
+                    self.count(
+                        &format!("{field}.rings"),
+                        r,
+                        2,
+                        mesh::MAX_TESSELLATION as i64,
+                    )
                 })?;
                 Shape::Sphere { segments, rings }
             }
@@ -517,11 +561,21 @@ impl Validator<'_> {
                 segments,
                 sides,
             } => {
-                let major_radius = self.positive(&format!("{field}.major_radius"), major_radius)?;
-                let minor_radius = self.positive(&format!("{field}.minor_radius"), minor_radius)?;
-                let segments = self.count(&format!("{field}.segments"), segments, 3, 1 << 16)?;
+                let major_radius = self.extent(&format!("{field}.major_radius"), major_radius)?;
+                let minor_radius = self.extent(&format!("{field}.minor_radius"), minor_radius)?;
+                let segments = self.count(
+                    &format!("{field}.segments"),
+                    segments,
+                    3,
+                    mesh::MAX_TESSELLATION as i64,
+                )?;
                 let sides = sides.map_or(Ok((segments / 2).max(3)), |s| {
-                    self.count(&format!("{field}.sides"), s, 3, 1 << 16)
+                    self.count(
+                        &format!("{field}.sides"),
+                        s,
+                        3,
+                        mesh::MAX_TESSELLATION as i64,
+                    )
                 })?;
                 Shape::Torus {
                     major_radius,
@@ -531,11 +585,11 @@ impl Validator<'_> {
                 }
             }
             ShapeFile::Plane { size, divisions } => Shape::Plane {
-                size: self.positive(&format!("{field}.size"), size)?,
+                size: self.extent(&format!("{field}.size"), size)?,
                 divisions: self.count(&format!("{field}.divisions"), divisions, 1, 4096)?,
             },
             ShapeFile::Cube { size } => Shape::Cube {
-                size: self.positive(&format!("{field}.size"), size)?,
+                size: self.extent(&format!("{field}.size"), size)?,
             },
         })
     }
