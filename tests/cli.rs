@@ -361,3 +361,44 @@ fn non_utf8_paths_work_or_fail_cleanly() {
     assert!(dir.join(out).is_file(), "the image was not written");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Runs render with extra environment variables, in `cwd`.
+fn render_env(cwd: &Path, env: &[(&str, &str)], args: &[&str]) -> Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_render"));
+    command.current_dir(cwd).args(args);
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().expect("run render")
+}
+
+#[test]
+fn missing_vulkan_pieces_name_the_package_to_install() {
+    let dir = temp_dir("missing-pieces");
+    // No driver: the loader finds no ICD manifest.
+    let none = "/nonexistent/vkshade-no-driver.json";
+    let o = render_env(
+        &dir,
+        &[("VK_ICD_FILENAMES", none), ("VK_DRIVER_FILES", none)],
+        &["-o", "x.png"],
+    );
+    let err = assert_fails(&o);
+    assert!(err.contains("mesa-vulkan-drivers"), "{err}");
+    // No validation layer: the loader looks for explicit layers only in VK_LAYER_PATH.
+    let o = render_env(
+        &dir,
+        &[("VK_LAYER_PATH", "/nonexistent")],
+        &["--validate", "-o", "x.png"],
+    );
+    let err = assert_fails(&o);
+    assert!(err.contains("vulkan-validationlayers"), "{err}");
+    // No device of that name: the error lists the devices there are.
+    let o = render(&dir, &["--device", "no-such-gpu", "-o", "x.png"]);
+    let err = assert_fails(&o);
+    assert!(
+        err.contains("no-such-gpu") && err.contains("found:"),
+        "{err}"
+    );
+    assert!(listing(&dir).is_empty(), "something was written");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -183,7 +183,18 @@ impl Context {
                 .push_next(&mut chained_messenger);
         }
         // SAFETY: every pointer in `info` refers to locals that outlive this call.
-        let instance = unsafe { entry.create_instance(&info, None) }.vk("vkCreateInstance")?;
+        let instance =
+            unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
+                vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::Setup(
+                    "no Vulkan driver found: install one (Debian/Ubuntu: apt-get install \
+                 mesa-vulkan-drivers, which provides the CPU driver lavapipe)"
+                        .into(),
+                ),
+                result => Error::Vulkan {
+                    call: "vkCreateInstance",
+                    result,
+                },
+            })?;
 
         let debug = if validate {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
