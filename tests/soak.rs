@@ -87,3 +87,24 @@ fn update_rejects_a_different_scene() {
         .expect_err("a different mesh must be rejected");
     assert!(err.to_string().contains("new renderer"), "{err}");
 }
+
+#[test]
+fn update_rejects_changed_features() {
+    // Same mesh, but the light changes kind: the pipelines were specialised for a point light.
+    let base = "[camera]\neye = [0.0, 0.0, 4.0]\ntarget = [0.0, 0.0, 0.0]\n[[objects]]\nshape = { kind = \"cube\" }\n";
+    let point = common::scene_from(
+        &format!("{base}[[lights]]\nkind = \"point\"\nposition = [1.0, 1.0, 3.0]\n"),
+        None,
+    );
+    let directional = common::scene_from(
+        &format!("{base}[[lights]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\n"),
+        None,
+    );
+    let ctx = common::context();
+    let mut renderer = Renderer::new(&ctx, &EyeScene::new(&point), &[ShadingMode::Phong])
+        .unwrap_or_else(|e| panic!("{e}"));
+    let err = renderer
+        .update(&EyeScene::new(&directional))
+        .expect_err("a different light kind must be rejected");
+    assert!(err.to_string().contains("Features"), "{err}");
+}

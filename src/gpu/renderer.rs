@@ -331,23 +331,23 @@ impl<'c> Renderer<'c> {
     }
 
     /// Move the camera or lights: rewrite the camera-dependent uniforms for `scene`, which must
-    /// have the same meshes, light count and image size as the scene the renderer was made for.
+    /// have the same meshes, Features and image size as the scene the renderer was made for.
     /// Nothing is created or freed, so an animation of any length runs in constant memory.
     pub fn update(&mut self, scene: &EyeScene) -> Result<()> {
+        // The pipelines are specialised for the scene's Features (light kinds and counts,
+        // switches): those must stay as they are, like the meshes and the image size.
         let same = scene.draws.len() == self.ranges.len()
             && scene
                 .draws
                 .iter()
                 .zip(&self.ranges)
                 .all(|(d, r)| d.mesh.indices.len() as u32 == r.index_count)
-            && scene.lights.len() as u32
-                == self.features.point_lights
-                    + self.features.directional_lights
-                    + self.features.spot_lights
+            && Features::of(scene, &self.features.modes) == self.features
             && (scene.width, scene.height) == (self.extent.width, self.extent.height);
         if !same {
             return Err(Error::Invalid(
-                "update needs the same meshes, light count and image size: make a new renderer"
+                "update needs the same meshes, image size and Features (light kinds and counts, \
+                 attenuation, specular, ...): make a new renderer"
                     .into(),
             ));
         }
