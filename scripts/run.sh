@@ -29,7 +29,7 @@ install_missing() {
 need_cargo() {
   [ -f "$HOME/.cargo/env" ] && . "$HOME/.cargo/env"
   if ! command -v cargo >/dev/null; then
-    echo "error: no Rust toolchain: install Rust 1.85 or newer with rustup, then rerun $0" >&2
+    echo "error: no Rust toolchain: install Rust 1.88 or newer with rustup, then rerun $0" >&2
     exit 1
   fi
 }
