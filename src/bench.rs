@@ -286,6 +286,7 @@ pub fn run_case(
             png_ms: Spread::of(&png),
         });
     }
+    let truth_frame = truth.to_frame();
     let mut modes = Vec::new();
     let mut frames = Vec::new();
     for (i, &p) in programs.iter().enumerate().skip(1) {
@@ -294,7 +295,7 @@ pub fn run_case(
         modes.push(ModeResult {
             mode,
             timing: timings[i],
-            errors: metrics::compare(&frame, truth),
+            errors: metrics::compare_prepared(&frame, truth, &truth_frame),
             non_finite: frame.non_finite_count(),
         });
         frames.push((mode, frame));

@@ -41,6 +41,12 @@ pub struct ImageErrors {
 /// Errors of `frame` against `truth` (same size). Pixels neither covers are left out: they are
 /// background in both.
 pub fn compare(frame: &Frame, truth: &Truth) -> ImageErrors {
+    compare_prepared(frame, truth, &truth.to_frame())
+}
+
+/// As `compare`, with the truth already converted to a frame (`truth.to_frame()`), so a
+/// caller comparing several frames with one truth converts it once.
+pub fn compare_prepared(frame: &Frame, truth: &Truth, truth_frame: &Frame) -> ImageErrors {
     assert_eq!(
         (frame.width, frame.height),
         (truth.width, truth.height),
@@ -63,7 +69,7 @@ pub fn compare(frame: &Frame, truth: &Truth) -> ImageErrors {
     ImageErrors {
         interior: interior.stats(),
         silhouette: silhouette.stats(),
-        ssim: ssim(frame, &truth.to_frame()),
+        ssim: ssim(frame, truth_frame),
         false_steps: false_steps(frame, truth),
     }
 }

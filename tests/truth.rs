@@ -4,7 +4,9 @@
 //!
 //! `cargo test --release --test truth -- --nocapture` prints how long 512×512 truths take.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::time::Instant;
 
 use glam::DVec3;
@@ -15,16 +17,6 @@ use vkshade::shading::ShadingMode;
 
 fn parse(text: &str, base: &Path) -> Scene {
     scene::parse(text, Path::new("t.toml"), base).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn models() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: ../shared/models not found");
-        None
-    }
 }
 
 /// `count` point lights spread around the scene, dimmed so their sum stays inside [0, 1].
@@ -266,7 +258,7 @@ material = {{ ka = [0.2, 0.2, 0.25], kd = [0.5, 0.6, 0.8], ks = [0.7, 0.7, 0.7],
 /// One subsample per pixel on a mesh is exactly the ray caster's Phong at the pixel centre.
 #[test]
 fn teapot_truth_is_exact_phong_on_the_mesh() {
-    let Some(models) = models() else {
+    let Some(models) = common::shared_models() else {
         return;
     };
     let scene = teapot_scene(&models, 80, 60, true);
@@ -342,7 +334,7 @@ fn timing_512() {
     );
     let scene = parse(&torus, Path::new("."));
     time("exact torus, 1 point light", &EyeScene::new(&scene));
-    let Some(models) = models() else {
+    let Some(models) = common::shared_models() else {
         return;
     };
     // The bunny: the largest mesh at hand, for the BVH build time (Reference::new is the
