@@ -2,7 +2,8 @@
 // src/reference/lighting.rs line by line; keep the two in step.
 //
 // I = ke + ka·Ia + Σ_i f_att,i · spot_i · (ka·Ia,i + kd·Id,i·max(N·L,0) + ks·Is,i·S)
-// evaluated in eye space, per RGB channel, clamped to [0, 1].
+// evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
+// largest channel) and depth cueing.
 //
 // The USE_* switches and light counts are specialization constants (scene.glsl): a term the
 // scene does not need is a constant `false` and the driver's compiler removes it.
@@ -27,13 +28,21 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
         // A light exactly at P has no direction; treat it as head-on rather than divide by 0.
         L = d > 0.0 ? to_light / d : N;
         if (USE_ATTENUATION) {
-            vec3 k = light.attenuation.xyz;
-            f_att = 1.0 / (k.x + k.y * d + k.z * d * d);
+            vec4 k = light.attenuation;
+            f_att = min(1.0 / (k.x + k.y * d + k.z * d * d), k.w);
         }
-        if (kind == LIGHT_SPOT) {
+        if (kind == LIGHT_SPOT || kind == LIGHT_WARN) {
+            // cos γ, γ the angle between −L and the light's axis.
             float cos_angle = dot(-L, light.direction.xyz);
             float falloff = USE_SPOT_FALLOFF ? specular_power(cos_angle, light.ambient.w) : 1.0;
-            spot = cos_angle >= light.direction.w ? falloff : 0.0;
+            bool cone = kind == LIGHT_SPOT || USE_WARN_CONES;
+            spot = !cone || cos_angle >= light.direction.w ? falloff : 0.0;
+        }
+        if (kind == LIGHT_WARN && USE_WARN_FLAPS) {
+            vec3 q = mat3(frame.eye_to_world) * P;
+            if (any(lessThan(q, light.flap_lo.xyz)) || any(greaterThan(q, light.flap_hi.xyz))) {
+                spot = 0.0;
+            }
         }
     }
     float n_dot_l = dot(N, L);
@@ -82,6 +91,25 @@ vec3 illuminate(vec3 P, vec3 N, vec3 V, Material m) {
         for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
             color += light_term(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, P, N, V, m);
         }
+        for (uint i = 0u; i < WARN_LIGHTS; ++i) {
+            uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
+            color += light_term(lights[first + i], LIGHT_WARN, P, N, V, m);
+        }
     }
-    return clamp(color, 0.0, 1.0);
+    bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;
+    if (scales) {
+        float largest = max(color.r, max(color.g, color.b));
+        if (largest > 1.0) {
+            color /= largest;
+        }
+    }
+    color = clamp(color, 0.0, 1.0);
+    if (USE_DEPTH_CUE) {
+        // s0 linear in eye-space depth between the front and back planes, clamped outside.
+        vec4 cue = frame.depth_cue;
+        float t = clamp((-P.z - cue.x) / (cue.y - cue.x), 0.0, 1.0);
+        float s0 = cue.z + t * (cue.w - cue.z);
+        color = s0 * color + (1.0 - s0) * frame.depth_cue_color.rgb;
+    }
+    return color;
 }

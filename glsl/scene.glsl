@@ -7,7 +7,9 @@ struct Light {
     vec4 ambient;      // rgb; w: spot exponent
     vec4 diffuse;      // rgb
     vec4 specular;     // rgb
-    vec4 attenuation;  // a, b, c of 1/(a + b·d + c·d²)
+    vec4 attenuation;  // a, b, c of 1/(a + b·d + c·d²); w: largest f_att (1 when clamped)
+    vec4 flap_lo;      // Warn: xyz: flaps' lower bounds, relative to the camera on world axes
+    vec4 flap_hi;      // Warn: xyz: upper bounds (±FLT_MAX where an axis has no flap)
 };
 
 struct Material {
@@ -26,13 +28,18 @@ struct Draw {
 const uint LIGHT_POINT = 0u;
 const uint LIGHT_DIRECTIONAL = 1u;
 const uint LIGHT_SPOT = 2u;
+const uint LIGHT_WARN = 3u;
 const uint SPECULAR_PHONG = 0u;
 const uint SPECULAR_BLINN = 1u;
+const uint OVERFLOW_SCALE = 1u;
 
 layout(std140, set = 0, binding = 0) uniform Frame {
     mat4 projection;
-    vec4 global_ambient;  // rgb
-    uvec4 params;         // x: light count, y: specular model, z: flat method
+    mat4 eye_to_world;     // upper 3x3: eye-space vectors onto world axes (Warn's flaps)
+    vec4 global_ambient;   // rgb
+    vec4 depth_cue_color;  // rgb: I_dc
+    vec4 depth_cue;        // front z_f, back z_b (eye-space depths), s_f, s_b
+    uvec4 params;          // x: light count, y: specular model, z: flat method, w: overflow
 } frame;
 
 layout(push_constant) uniform PushConstants {
@@ -56,12 +63,20 @@ layout(constant_id = 9) const bool AMBIENT = true;
 // Size of the lights array: the scene's light count when specialised, the renderer's maximum
 // for the generic path.
 layout(constant_id = 10) const uint LIGHT_CAPACITY = 1u;
+layout(constant_id = 11) const uint WARN_LIGHTS = 0u;  // lights[P+D+S .. P+D+S+W)
+layout(constant_id = 12) const bool WARN_FLAPS = true;
+layout(constant_id = 13) const bool WARN_CONES = true;
+layout(constant_id = 14) const bool DEPTH_CUE = true;
+layout(constant_id = 15) const bool OVERFLOW_SCALES = false;
 
 const bool USE_ATTENUATION = GENERIC || ATTENUATION;
 const bool USE_SPECULAR = GENERIC || SPECULAR;
 const bool USE_SPOT_FALLOFF = GENERIC || SPOT_FALLOFF;
 const bool USE_EMISSION = GENERIC || EMISSION;
 const bool USE_AMBIENT = GENERIC || AMBIENT;
+const bool USE_WARN_FLAPS = GENERIC || WARN_FLAPS;
+const bool USE_WARN_CONES = GENERIC || WARN_CONES;
+const bool USE_DEPTH_CUE = GENERIC || DEPTH_CUE;
 
 // Uniform buffers, not storage buffers: every fragment reads the same lights and material, and
 // llvmpipe (like GPUs) serves uniform blocks from a fast constant path (measured in

@@ -151,6 +151,9 @@ pub fn scene(case: &Case) -> Scene {
         specular: SpecularModel::Phong,
         flat_method: FlatMethod::Centroid,
         global_ambient: DVec3::splat(0.1),
+        overflow: Default::default(),
+        attenuation_form: Default::default(),
+        depth_cue: None,
         objects: vec![Object {
             name: case.geometry.name(),
             parts: vec![Part {

@@ -6,8 +6,8 @@
 use glam::{DMat3, DMat4, DVec3};
 
 use crate::mesh::{Mesh, Shape};
-use crate::scene::{Light, LightKind, Material, Scene};
-use crate::shading::{FlatMethod, SpecularModel};
+use crate::scene::{DepthCue, Flaps, Light, LightKind, Material, Scene};
+use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
 
 /// One mesh to draw, with its eye-space transforms.
 #[derive(Debug, Clone, Copy)]
@@ -31,6 +31,12 @@ pub struct EyeScene<'a> {
     pub global_ambient: DVec3,
     pub specular: SpecularModel,
     pub flat_method: FlatMethod,
+    pub overflow: Overflow,
+    pub attenuation_form: AttenuationForm,
+    pub depth_cue: Option<DepthCue>,
+    /// Rotates eye-space vectors onto the world axes: with it, Warn's flaps (stored relative to
+    /// the camera) are tested without leaving camera-relative coordinates.
+    pub eye_to_world: DMat3,
     /// Lights with positions and directions in eye space.
     pub lights: Vec<Light>,
     pub draws: Vec<EyeDraw<'a>>,
@@ -42,7 +48,7 @@ impl<'a> EyeScene<'a> {
         let lights = scene
             .lights
             .iter()
-            .map(|l| light_to_eye(l, &view))
+            .map(|l| light_to_eye(l, &view, scene.camera.eye))
             .collect();
         let draws = scene
             .objects
@@ -67,6 +73,10 @@ impl<'a> EyeScene<'a> {
             global_ambient: scene.global_ambient,
             specular: scene.specular,
             flat_method: scene.flat_method,
+            overflow: scene.overflow,
+            attenuation_form: scene.attenuation_form,
+            depth_cue: scene.depth_cue,
+            eye_to_world: DMat3::from_mat4(view).transpose(),
             lights,
             draws,
         }
@@ -90,7 +100,9 @@ pub fn normal_matrix(m: &DMat4) -> DMat3 {
     }
 }
 
-fn light_to_eye(l: &Light, view: &DMat4) -> Light {
+/// `camera` is the eye's world position: flaps become ranges relative to it (f64 subtraction
+/// here, so a scene far from the origin keeps its precision in f32 on the GPU).
+fn light_to_eye(l: &Light, view: &DMat4, camera: DVec3) -> Light {
     let point = |p: DVec3| view.transform_point3(p);
     let dir = |d: DVec3| view.transform_vector3(d).normalize();
     let kind = match l.kind {
@@ -110,6 +122,22 @@ fn light_to_eye(l: &Light, view: &DMat4) -> Light {
             direction: dir(direction),
             cutoff_deg,
             exponent,
+        },
+        LightKind::Warn {
+            position,
+            direction,
+            cutoff_deg,
+            exponent,
+            flaps,
+        } => LightKind::Warn {
+            position: point(position),
+            direction: dir(direction),
+            cutoff_deg,
+            exponent,
+            flaps: Flaps {
+                lo: flaps.lo - camera,
+                hi: flaps.hi - camera,
+            },
         },
     };
     Light { kind, ..*l }

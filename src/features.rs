@@ -8,18 +8,25 @@ use glam::DVec3;
 
 use crate::eye::EyeScene;
 use crate::scene::{Attenuation, LightKind};
-use crate::shading::{ShadingMode, SpecularModel};
+use crate::shading::{Overflow, ShadingMode, SpecularModel};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Features {
     pub point_lights: u32,
     pub directional_lights: u32,
     pub spot_lights: u32,
+    pub warn_lights: u32,
+    /// Some Warn light has a flap (a finite bound on some world axis).
+    pub warn_flaps: bool,
+    /// Some Warn light has a cone narrower than 180°.
+    pub warn_cones: bool,
+    pub depth_cue: bool,
+    pub overflow: Overflow,
     /// Some point or spot light has attenuation other than a = 1, b = c = 0.
     pub attenuation: bool,
     /// Some material has ks > 0 and some light has a specular part: the R or H vector is needed.
     pub specular: bool,
-    /// Some spot light has a falloff exponent other than 0 (cos^0 = 1 inside the cone).
+    /// Some spot or Warn light has a falloff exponent other than 0 (cos^0 = 1 inside the cone).
     pub spot_falloff: bool,
     /// Some material emits (ke > 0).
     pub emission: bool,
@@ -30,7 +37,7 @@ pub struct Features {
 }
 
 /// Specialization constant ids, in the order of `Features::constants` (glsl/scene.glsl).
-pub const CONSTANT_NAMES: [&str; 11] = [
+pub const CONSTANT_NAMES: [&str; 16] = [
     "GENERIC",
     "POINT_LIGHTS",
     "DIRECTIONAL_LIGHTS",
@@ -42,6 +49,11 @@ pub const CONSTANT_NAMES: [&str; 11] = [
     "EMISSION",
     "AMBIENT",
     "LIGHT_CAPACITY",
+    "WARN_LIGHTS",
+    "WARN_FLAPS",
+    "WARN_CONES",
+    "DEPTH_CUE",
+    "OVERFLOW_SCALES",
 ];
 
 impl Features {
@@ -63,15 +75,27 @@ impl Features {
             point_lights: count(|k| matches!(k, LightKind::Point { .. })),
             directional_lights: count(|k| matches!(k, LightKind::Directional { .. })),
             spot_lights: count(|k| matches!(k, LightKind::Spot { .. })),
+            warn_lights: count(|k| matches!(k, LightKind::Warn { .. })),
+            warn_flaps: scene
+                .lights
+                .iter()
+                .any(|l| matches!(l.kind, LightKind::Warn { flaps, .. } if !flaps.is_none())),
+            warn_cones: scene.lights.iter().any(
+                |l| matches!(l.kind, LightKind::Warn { cutoff_deg, .. } if cutoff_deg < 180.0),
+            ),
+            depth_cue: scene.depth_cue.is_some(),
+            overflow: scene.overflow,
             attenuation: positional
                 .clone()
                 .any(|l| l.attenuation != Attenuation::NONE),
             specular: scene.draws.iter().any(|d| any_positive(d.material.ks))
                 && scene.lights.iter().any(|l| any_positive(l.specular)),
-            spot_falloff: scene
-                .lights
-                .iter()
-                .any(|l| matches!(l.kind, LightKind::Spot { exponent, .. } if exponent != 0.0)),
+            spot_falloff: scene.lights.iter().any(|l| match l.kind {
+                LightKind::Spot { exponent, .. } | LightKind::Warn { exponent, .. } => {
+                    exponent != 0.0
+                }
+                _ => false,
+            }),
             emission: scene.draws.iter().any(|d| any_positive(d.material.ke)),
             ambient: scene.draws.iter().any(|d| any_positive(d.material.ka))
                 && (any_positive(scene.global_ambient)
@@ -81,10 +105,10 @@ impl Features {
         }
     }
 
-    /// The specialization constants (ids 0..11, see `CONSTANT_NAMES`), as 32-bit values.
+    /// The specialization constants (ids 0..16, see `CONSTANT_NAMES`), as 32-bit values.
     /// `generic` keeps every feature on and loops over the runtime light count instead;
     /// `light_capacity` sizes the lights array.
-    pub fn constants(&self, generic: bool, light_capacity: u32) -> [u32; 11] {
+    pub fn constants(&self, generic: bool, light_capacity: u32) -> [u32; 16] {
         [
             generic as u32,
             self.point_lights,
@@ -97,6 +121,11 @@ impl Features {
             self.emission as u32,
             self.ambient as u32,
             light_capacity,
+            self.warn_lights,
+            self.warn_flaps as u32,
+            self.warn_cones as u32,
+            self.depth_cue as u32,
+            (self.overflow == Overflow::Scale) as u32,
         ]
     }
 
@@ -116,9 +145,17 @@ impl Features {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "lights:       {} point, {} directional, {} spot",
-            self.point_lights, self.directional_lights, self.spot_lights
+            "lights:       {} point, {} directional, {} spot, {} Warn",
+            self.point_lights, self.directional_lights, self.spot_lights, self.warn_lights
         );
+        if self.warn_lights > 0 {
+            let _ = writeln!(
+                s,
+                "Warn:         flaps {}, cones {}",
+                yes_no(self.warn_flaps),
+                yes_no(self.warn_cones)
+            );
+        }
         let _ = writeln!(s, "attenuation:  {}", yes_no(self.attenuation));
         let model = match self.specular_model {
             SpecularModel::Phong => "Phong (R·V)^e",
@@ -137,6 +174,15 @@ impl Features {
         let _ = writeln!(s, "spot falloff: {}", yes_no(self.spot_falloff));
         let _ = writeln!(s, "emission:     {}", yes_no(self.emission));
         let _ = writeln!(s, "ambient:      {}", yes_no(self.ambient));
+        let _ = writeln!(s, "depth cueing: {}", yes_no(self.depth_cue));
+        let _ = writeln!(
+            s,
+            "overflow:     {}",
+            match self.overflow {
+                Overflow::Clamp => "clamp each channel",
+                Overflow::Scale => "scale by the largest channel",
+            }
+        );
         let names: Vec<_> = self.modes.iter().map(|m| m.name()).collect();
         let _ = writeln!(s, "modes:        {}", names.join(", "));
         s.push_str("left out:\n");
@@ -145,6 +191,7 @@ impl Features {
             (self.point_lights, "point"),
             (self.directional_lights, "directional"),
             (self.spot_lights, "spot"),
+            (self.warn_lights, "Warn"),
         ] {
             if n == 0 {
                 out.push(format!("the {kind}-light loop (no {kind} lights)"));
@@ -166,8 +213,20 @@ impl Features {
                 }
             });
         }
-        if self.spot_lights > 0 && !self.spot_falloff {
-            out.push("the spot falloff pow (every spot exponent is 0)".into());
+        if self.spot_lights + self.warn_lights > 0 && !self.spot_falloff {
+            out.push("the spot falloff pow (every spot and Warn exponent is 0)".into());
+        }
+        if self.warn_lights > 0 && !self.warn_flaps {
+            out.push("Warn's flap test (no Warn light has flaps)".into());
+        }
+        if self.warn_lights > 0 && !self.warn_cones {
+            out.push("Warn's cone test (every Warn cone is 180°)".into());
+        }
+        if !self.depth_cue {
+            out.push("depth cueing (the scene has no [depth_cue])".into());
+        }
+        if self.overflow == Overflow::Clamp {
+            out.push("the overflow scaling (channels are clamped)".into());
         }
         if !self.emission {
             out.push("emission (all ke = 0)".into());

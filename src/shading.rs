@@ -51,3 +51,27 @@ pub enum FlatMethod {
     /// Average the illumination of the three vertices (with their vertex normals).
     VertexAverage,
 }
+
+/// What happens when the summed lights exceed the displayable range in some channel (seed 002).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Overflow {
+    /// Clamp each channel to [0, 1] on its own (a bright colored light turns white).
+    #[default]
+    Clamp,
+    /// Where any channel exceeds 1, divide all three by the largest: hue and saturation are
+    /// kept at the expense of the value.
+    Scale,
+}
+
+/// The form of the distance attenuation factor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AttenuationForm {
+    /// f_att = 1/(a + b·d + c·d²), which exceeds 1 where the denominator is below 1.
+    #[default]
+    Plain,
+    /// f_att = min(1/(a + b·d + c·d²), 1): a light never brightens a surface beyond its
+    /// intensity (seed 002's form).
+    Clamped,
+}

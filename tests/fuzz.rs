@@ -191,11 +191,22 @@ fn check_scene_ok(s: &Scene) -> Result<(), TestCaseError> {
                 direction,
                 cutoff_deg,
                 exponent,
+            }
+            | LightKind::Warn {
+                position,
+                direction,
+                cutoff_deg,
+                exponent,
+                ..
             } => {
                 prop_assert!(position.is_finite() && direction.is_finite());
                 prop_assert!((direction.length() - 1.0).abs() < 1e-9);
                 prop_assert!(cutoff_deg.is_finite() && exponent.is_finite());
             }
+        }
+        if let LightKind::Warn { flaps, .. } = light.kind {
+            prop_assert!(!flaps.lo.is_nan() && !flaps.hi.is_nan());
+            prop_assert!(flaps.lo.cmplt(flaps.hi).all());
         }
         prop_assert!(
             light.ambient.is_finite() && light.diffuse.is_finite() && light.specular.is_finite()
@@ -423,7 +434,7 @@ fn choice_lit(
 }
 
 const SHAPE_KINDS: &[&str] = &["sphere", "torus", "plane", "cube"];
-const LIGHT_KINDS: &[&str] = &["point", "directional", "spot"];
+const LIGHT_KINDS: &[&str] = &["point", "directional", "spot", "warn"];
 const BAD_KINDS: &[&str] = &["Sphere", "cone", "Point", "area", "point ", ""];
 
 /// A value suited to `key`, sometimes of the wrong type. Tessellation counts stay ≤ 512.
@@ -446,8 +457,28 @@ fn value_for(key: &str, dirt: u32) -> BoxedStrategy<String> {
         | "attenuation" => vec3_lit(0.0, 1.0, d),
         "specular" => vec3_lit(0.0, 1.0, d),
         "specular:model" => choice_lit(&["phong", "blinn"], &["Blinn", "phong-blinn"], d),
+        "overflow" => choice_lit(&["clamp", "scale"], &["Scale", "divide"], d),
+        "attenuation:form" => choice_lit(&["plain", "clamped"], &["clamp", "min"], d),
+        "preset" => choice_lit(&["matte", "glossy", "plastic"], &["Matte", "shiny"], d),
+        "ambient:factor" | "diffuse:factor" | "specular:factor" | "front_scale"
+        | "back_scale" => scalar_lit(0.0, 1.0, d),
+        "front" => scalar_lit(0.0, 5.0, d),
+        "back" => scalar_lit(3.0, 50.0, d),
+        "color" | "specular_color" => vec3_lit(0.0, 1.0, d),
+        "range" => prop_oneof![
+            4 => (-10.0..0.0f64, 0.0..10.0f64).prop_map(|(a, b)| format!("[{a}, {b}]")),
+            d => (-10.0..10.0f64, -10.0..10.0f64).prop_map(|(a, b)| format!("[{a}, {b}]")),
+            d => odd_value(),
+        ]
+        .boxed(),
+        "flaps" => prop_oneof![
+            6 => inline_table(&[("x:range", 0.5), ("y:range", 0.5), ("z:range", 0.5)], d),
+            d => odd_value(),
+        ]
+        .boxed(),
         "scale" => prop_oneof![scalar_lit(0.1, 3.0, d), vec3_lit(0.1, 3.0, d)].boxed(),
         "fov_y_deg" | "cutoff_deg" => scalar_lit(1.0, 179.0, d),
+        "x:range" | "y:range" | "z:range" => value_for("range", d),
         "near" => scalar_lit(0.001, 1.0, d),
         "far" => scalar_lit(1.0, 1000.0, d),
         "size" | "major_radius" | "minor_radius" | "shininess" | "exponent" => {
@@ -546,6 +577,16 @@ fn material_table(dirt: u32) -> BoxedStrategy<String> {
             ("ke", 0.3),
             ("shininess", 0.5),
         ], dirt),
+        4 => inline_table(&[
+            ("preset", 0.5),
+            ("color", 0.6),
+            ("ambient:factor", 0.3),
+            ("diffuse:factor", 0.3),
+            ("specular:factor", 0.3),
+            ("specular_color", 0.3),
+            ("ke", 0.2),
+            ("shininess", 0.2),
+        ], dirt),
         dirt => odd_value(),
     ]
     .boxed()
@@ -587,6 +628,19 @@ fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
             ("specular:model", 0.5),
             ("flat_method", 0.5),
             ("global_ambient", 0.5),
+            ("overflow", 0.3),
+            ("attenuation:form", 0.3),
+        ],
+        dirt,
+    );
+    let depth_cue = section(
+        "[depth_cue]",
+        &[
+            ("color", 0.95),
+            ("front", 0.95),
+            ("back", 0.95),
+            ("front_scale", 0.5),
+            ("back_scale", 0.5),
         ],
         dirt,
     );
@@ -626,6 +680,17 @@ fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
             dirt,
         ),
         section(
+            "[[lights]]\nkind = \"warn\"",
+            &[
+                ("position", 0.95),
+                ("direction", 0.95),
+                ("cutoff_deg", 0.3),
+                ("exponent", 0.5),
+                ("flaps", 0.6),
+            ],
+            dirt,
+        ),
+        section(
             "[[lights]]",
             &[
                 ("kind:light", 0.9),
@@ -645,13 +710,15 @@ fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
         prop::option::weighted(0.6, image),
         camera,
         prop::option::weighted(0.5, shading),
+        prop::option::weighted(0.2, depth_cue),
         prop::collection::vec(object, 0..4),
         prop::collection::vec(light, 0..4),
     )
-        .prop_map(|(image, camera, shading, objects, lights)| {
+        .prop_map(|(image, camera, shading, depth_cue, objects, lights)| {
             let mut text = image.unwrap_or_default();
             text += &camera;
             text += &shading.unwrap_or_default();
+            text += &depth_cue.unwrap_or_default();
             text += &objects.concat();
             text += &lights.concat();
             text

@@ -432,8 +432,16 @@ fn unknown_object_field() {
 #[test]
 fn unknown_material_field() {
     assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ gloss = 3 }}")),
+        &["line 6", "unknown field `gloss`", "`kd`", "`preset`"],
+    );
+}
+
+#[test]
+fn material_factor_given_as_a_color() {
+    assert_error(
         &object(&format!("{SPHERE}\nmaterial = {{ diffuse = [1, 0, 0] }}")),
-        &["line 6", "unknown field `diffuse`", "`kd`"],
+        &["line 6", "a factor must be one number", "use ka, kd or ks"],
     );
 }
 
@@ -754,4 +762,191 @@ fn huge_shape_size_is_rejected() {
         &object("shape = { kind = \"cube\", size = 1e39 }"),
         &["objects[0].shape.size", "too large"],
     );
+}
+
+// ---- the fuller classic model: Warn lights, depth cueing, overflow, materials --------------
+
+const WARN: &str = "kind = \"warn\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]";
+
+#[test]
+fn warn_flap_min_not_below_max() {
+    assert_error(
+        &light(&format!("{WARN}\nflaps = {{ x = [1.0, -1.0] }}")),
+        &["lights[0].flaps.x", "min < max"],
+    );
+}
+
+#[test]
+fn warn_flap_nan() {
+    assert_error(
+        &light(&format!("{WARN}\nflaps = {{ z = [nan, 1.0] }}")),
+        &["lights[0].flaps.z", "min < max"],
+    );
+}
+
+#[test]
+fn warn_flap_unknown_axis() {
+    assert_error(
+        &light(&format!("{WARN}\nflaps = {{ w = [0, 1] }}")),
+        &["unknown field `w`", "`x`"],
+    );
+}
+
+#[test]
+fn flaps_on_a_plain_spot() {
+    assert_error(
+        &light(
+            "kind = \"spot\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]\nflaps = { x = [0, 1] }",
+        ),
+        &["lights[0].flaps", "kind = \"warn\""],
+    );
+}
+
+#[test]
+fn flaps_on_a_point_light() {
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 3, 0]\nflaps = { x = [0, 1] }"),
+        &["lights[0].flaps", "remove it"],
+    );
+}
+
+#[test]
+fn warn_defaults_have_no_cone_and_no_flaps() {
+    let scene = parse(&light(WARN)).expect("valid");
+    let vkshade::scene::LightKind::Warn {
+        cutoff_deg,
+        exponent,
+        flaps,
+        ..
+    } = scene.lights[0].kind
+    else {
+        panic!("not a Warn light: {:?}", scene.lights[0].kind);
+    };
+    assert_eq!((cutoff_deg, exponent), (180.0, 1.0));
+    assert!(flaps.is_none());
+    let scene = parse(&light(&format!("{WARN}\nflaps = {{ y = [-1, 2.5] }}"))).expect("valid");
+    let vkshade::scene::LightKind::Warn { flaps, .. } = scene.lights[0].kind else {
+        panic!("not a Warn light");
+    };
+    assert_eq!((flaps.lo.y, flaps.hi.y), (-1.0, 2.5));
+    assert_eq!((flaps.lo.x, flaps.hi.z), (f64::NEG_INFINITY, f64::INFINITY));
+}
+
+#[test]
+fn depth_cue_back_not_beyond_front() {
+    assert_error(
+        &with_camera("[depth_cue]\ncolor = [0, 0, 0]\nfront = 5.0\nback = 5.0"),
+        &["depth_cue.back", "greater than depth_cue.front"],
+    );
+}
+
+#[test]
+fn depth_cue_scale_out_of_range() {
+    assert_error(
+        &with_camera("[depth_cue]\ncolor = [0, 0, 0]\nfront = 1\nback = 5\nback_scale = 1.5"),
+        &["depth_cue.back_scale", "outside [0, 1]"],
+    );
+}
+
+#[test]
+fn depth_cue_missing_color() {
+    assert_error(
+        &with_camera("[depth_cue]\nfront = 1\nback = 5"),
+        &["missing field `color`"],
+    );
+}
+
+#[test]
+fn unknown_overflow_mode() {
+    assert_error(
+        &with_camera("[shading]\noverflow = \"wrap\""),
+        &["unknown variant `wrap`", "`clamp`", "`scale`"],
+    );
+}
+
+#[test]
+fn unknown_attenuation_form() {
+    assert_error(
+        &with_camera("[shading]\nattenuation = \"min\""),
+        &["unknown variant `min`", "`clamped`"],
+    );
+}
+
+#[test]
+fn material_coefficient_given_twice() {
+    assert_error(
+        &object(&format!(
+            "{SPHERE}\nmaterial = {{ color = [1, 0, 0], diffuse = 0.5, kd = [1, 1, 1] }}"
+        )),
+        &["objects[0].material.kd", "diffuse", "keep one"],
+    );
+}
+
+#[test]
+fn material_color_unused() {
+    assert_error(
+        &object(&format!(
+            "{SPHERE}\nmaterial = {{ color = [1, 0, 0], ka = [0, 0, 0], kd = [1, 1, 1] }}"
+        )),
+        &["objects[0].material.color", "unused"],
+    );
+}
+
+#[test]
+fn material_negative_factor() {
+    assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ specular = -0.3 }}")),
+        &["objects[0].material.specular", "≥ 0"],
+    );
+}
+
+#[test]
+fn unknown_material_preset() {
+    assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ preset = \"chrome\" }}")),
+        &[
+            "unknown variant `chrome`",
+            "`matte`",
+            "`glossy`",
+            "`plastic`",
+        ],
+    );
+}
+
+/// Seed 000's example: color (1.0, 0.8, 0.0), factors 0.2 / 0.8 / 0.3.
+#[test]
+fn material_from_color_and_factors() {
+    let scene = parse(&object(&format!(
+        "{SPHERE}\nmaterial = {{ color = [1.0, 0.8, 0.0], ambient = 0.2, diffuse = 0.8, specular = 0.3, shininess = 1 }}"
+    )))
+    .expect("valid");
+    let m = scene.objects[0].parts[0].material;
+    let close =
+        |a: glam::DVec3, b: [f64; 3]| (a - glam::DVec3::from(b)).abs().max_element() < 1e-15;
+    assert!(close(m.ka, [0.2, 0.16, 0.0]), "{}", m.ka);
+    assert!(close(m.kd, [0.8, 0.64, 0.0]), "{}", m.kd);
+    assert!(close(m.ks, [0.3, 0.3, 0.3]), "{}", m.ks);
+    assert_eq!(m.shininess, 1.0);
+}
+
+#[test]
+fn material_presets_are_the_seed_table() {
+    for (preset, ka, kd, ks, e) in [
+        ("matte", 0.1, 1.0, 0.0, 1.0),
+        ("glossy", 0.1, 0.0, 1.0, 500.0),
+        ("plastic", 0.1, 0.5, 0.3, 10.0),
+    ] {
+        let scene = parse(&object(&format!(
+            "{SPHERE}\nmaterial = {{ preset = \"{preset}\", color = [1.0, 0.5, 0.25], specular_color = [0.5, 1.0, 1.0], ke = [0.1, 0, 0] }}"
+        )))
+        .expect("valid");
+        let m = scene.objects[0].parts[0].material;
+        let od = glam::DVec3::new(1.0, 0.5, 0.25);
+        let os = glam::DVec3::new(0.5, 1.0, 1.0);
+        assert_eq!(m.ka, ka * od, "{preset} ka");
+        assert_eq!(m.kd, kd * od, "{preset} kd");
+        assert_eq!(m.ks, ks * os, "{preset} ks");
+        assert_eq!(m.shininess, e, "{preset} e");
+        assert_eq!(m.ke, glam::DVec3::new(0.1, 0.0, 0.0), "{preset} emission");
+    }
 }

@@ -33,64 +33,139 @@ const MATERIALS: [(&str, &str); 4] = [
 ];
 
 fn scene_text(lights: &str, material: &str, specular: &str) -> String {
+    scene_text_with("", "", lights, material, specular)
+}
+
+/// With `shading` lines added to [shading] and `tables` (e.g. [depth_cue]) at the end.
+fn scene_text_with(
+    shading: &str,
+    tables: &str,
+    lights: &str,
+    material: &str,
+    specular: &str,
+) -> String {
     format!(
         "[image]\nwidth = 64\nheight = 48\n[camera]\neye = [0.0, 0.3, 3.0]\ntarget = [0.0, 0.0, 0.0]\n\
-         [shading]\nspecular = \"{specular}\"\n\
-         [[objects]]\nshape = {{ kind = \"sphere\", segments = 16 }}\nmaterial = {material}\n{lights}"
+         [shading]\nspecular = \"{specular}\"\n{shading}\
+         [[objects]]\nshape = {{ kind = \"sphere\", segments = 16 }}\nmaterial = {material}\n{lights}{tables}"
     )
+}
+
+/// Renders `text` with specialised and with generic pipelines in every mode and asserts the
+/// images agree within 1/255 and are not black.
+fn assert_specialised_matches_generic(ctx: &vkshade::gpu::Context, text: &str, name: &str) {
+    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
+    let scene = common::scene_from(text, None);
+    let eye = EyeScene::new(&scene);
+    let render = |generic| {
+        let mut r = Renderer::with_options(
+            ctx,
+            &eye,
+            &programs,
+            &RenderOptions {
+                generic,
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        programs
+            .iter()
+            .map(|&p| r.render_program(p).unwrap_or_else(|e| panic!("{e}")))
+            .collect::<Vec<_>>()
+    };
+    let (special, generic) = (render(false), render(true));
+    for (i, (a, b)) in special.iter().zip(&generic).enumerate() {
+        let name = format!("{name}/{}", programs[i].name());
+        let diff = a
+            .pixels
+            .iter()
+            .zip(&b.pixels)
+            .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0, f32::max);
+        assert!(
+            diff <= 1.0 / 255.0,
+            "{name}: specialised and generic differ by {diff}"
+        );
+        let (_, mean) = common::coverage_and_mean(a);
+        assert!(mean > 0.01, "{name}: black image");
+    }
 }
 
 #[test]
 fn specialised_and_generic_pipelines_agree() {
     let ctx = common::context();
-    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
     let mut combos = 0;
     for (light_name, lights) in LIGHT_SETS {
         for (material_name, material) in MATERIALS {
             for specular in ["phong", "blinn"] {
-                let scene = common::scene_from(&scene_text(lights, material, specular), None);
-                let eye = EyeScene::new(&scene);
-                let render = |generic| {
-                    let mut r = Renderer::with_options(
-                        &ctx,
-                        &eye,
-                        &programs,
-                        &RenderOptions {
-                            generic,
-                            ..Default::default()
-                        },
-                    )
-                    .unwrap_or_else(|e| panic!("{e}"));
-                    programs
-                        .iter()
-                        .map(|&p| r.render_program(p).unwrap_or_else(|e| panic!("{e}")))
-                        .collect::<Vec<_>>()
-                };
-                let (special, generic) = (render(false), render(true));
-                for (i, (a, b)) in special.iter().zip(&generic).enumerate() {
-                    let name = format!(
-                        "{light_name}/{material_name}/{specular}/{}",
-                        programs[i].name()
-                    );
-                    let diff = a
-                        .pixels
-                        .iter()
-                        .zip(&b.pixels)
-                        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-                        .fold(0.0, f32::max);
-                    assert!(
-                        diff <= 1.0 / 255.0,
-                        "{name}: specialised and generic differ by {diff}"
-                    );
-                    let (_, mean) = common::coverage_and_mean(a);
-                    assert!(mean > 0.01, "{name}: black image");
-                }
+                assert_specialised_matches_generic(
+                    &ctx,
+                    &scene_text(lights, material, specular),
+                    &format!("{light_name}/{material_name}/{specular}"),
+                );
                 combos += 1;
             }
         }
     }
     common::assert_validation_clean(&ctx);
     assert_eq!(combos, 48);
+}
+
+/// The fuller model's switches (issue 3): Warn lights with and without flaps and cones, depth
+/// cueing, overflow scaling, clamped attenuation, and all of them at once. Each is (name,
+/// [shading] lines, other tables, lights).
+const MODEL_OPTIONS: [(&str, &str, &str, &str); 6] = [
+    (
+        "warn-flaps-cone",
+        "",
+        "",
+        "[[lights]]\nkind = \"warn\"\nposition = [0.5, 2.0, 2.0]\ndirection = [-0.2, -0.6, -1.0]\nexponent = 4.0\ncutoff_deg = 25.0\nflaps = { x = [-0.4, 2.0], y = [-2.0, 0.5] }\n",
+    ),
+    (
+        "warn-plain",
+        "",
+        "",
+        "[[lights]]\nkind = \"warn\"\nposition = [0.5, 2.0, 2.0]\ndirection = [-0.2, -0.6, -1.0]\nexponent = 4.0\n",
+    ),
+    (
+        "depth-cue",
+        "",
+        "[depth_cue]\ncolor = [0.3, 0.3, 0.5]\nfront = 2.0\nback = 4.0\nback_scale = 0.2\n",
+        "[[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\n",
+    ),
+    (
+        "overflow-scale",
+        "overflow = \"scale\"\n",
+        "",
+        "[[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\ndiffuse = [2.0, 0.8, 0.3]\n",
+    ),
+    (
+        "attenuation-clamped",
+        "attenuation = \"clamped\"\n",
+        "",
+        "[[lights]]\nkind = \"point\"\nposition = [1.0, 1.0, 2.0]\nattenuation = [0.2, 0.2, 0.1]\n",
+    ),
+    (
+        "everything",
+        "overflow = \"scale\"\nattenuation = \"clamped\"\n",
+        "[depth_cue]\ncolor = [0.3, 0.3, 0.5]\nfront = 2.0\nback = 4.0\n",
+        "[[lights]]\nkind = \"warn\"\nposition = [0.5, 2.0, 2.0]\ndirection = [-0.2, -0.6, -1.0]\ncutoff_deg = 30.0\nflaps = { y = [-2.0, 0.5] }\n\
+         [[lights]]\nkind = \"point\"\nposition = [2.0, 2.0, 3.0]\nattenuation = [0.3, 0.1, 0.0]\ndiffuse = [1.5, 0.5, 0.5]\n\
+         [[lights]]\nkind = \"spot\"\nposition = [0.0, 0.0, 3.0]\ndirection = [0.0, 0.0, -1.0]\n\
+         [[lights]]\nkind = \"directional\"\ndirection = [0.5, -0.2, -1.0]\ndiffuse = [0.2, 0.2, 0.2]\n",
+    ),
+];
+
+#[test]
+fn model_options_specialised_and_generic_agree() {
+    let ctx = common::context();
+    for (name, shading, tables, lights) in MODEL_OPTIONS {
+        for (material_name, material) in &MATERIALS[..2] {
+            let text = scene_text_with(shading, tables, lights, material, "phong");
+            assert_specialised_matches_generic(&ctx, &text, &format!("{name}/{material_name}"));
+        }
+    }
+    common::assert_validation_clean(&ctx);
 }
 
 #[test]
@@ -182,4 +257,39 @@ fn depth_prepass_changes_nothing_but_cost() {
         .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
         .fold(0.0, f32::max);
     assert!(diff < 1e-6, "the pre-pass changed the image by {diff}");
+}
+
+#[test]
+fn features_describe_the_fuller_model() {
+    let (_, shading, tables, lights) = MODEL_OPTIONS[5];
+    let text = scene_text_with(shading, tables, lights, MATERIALS[0].1, "phong");
+    let scene = common::scene_from(&text, None);
+    let f = Features::of(&EyeScene::new(&scene), &[ShadingMode::Gouraud]);
+    assert_eq!(
+        (
+            f.point_lights,
+            f.directional_lights,
+            f.spot_lights,
+            f.warn_lights
+        ),
+        (1, 1, 1, 1)
+    );
+    assert!(f.warn_flaps && f.warn_cones && f.depth_cue);
+    assert_eq!(f.overflow, vkshade::shading::Overflow::Scale);
+    let plain = common::scene_from(
+        &scene_text(MODEL_OPTIONS[1].3, MATERIALS[0].1, "phong"),
+        None,
+    );
+    let g = Features::of(&EyeScene::new(&plain), &[ShadingMode::Gouraud]);
+    assert!(g.warn_lights == 1 && !g.warn_flaps && !g.warn_cones && !g.depth_cue);
+    let text = g.explain();
+    for needle in [
+        "1 Warn",
+        "Warn's flap test",
+        "Warn's cone test",
+        "depth cueing",
+        "overflow scaling",
+    ] {
+        assert!(text.contains(needle), "explain lacks {needle:?}:\n{text}");
+    }
 }

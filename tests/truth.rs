@@ -77,11 +77,7 @@ fn closed_form_sample(eye: &EyeScene, r: &Reference, x: f64, y: f64) -> Option<D
         return None;
     }
     let p = dir * (m - disc.sqrt());
-    let lighting = Lighting {
-        global_ambient: eye.global_ambient,
-        lights: &eye.lights,
-        specular: eye.specular,
-    };
+    let lighting = Lighting::of(eye);
     Some(lighting.illuminate(p, p - c, (-p).normalize(), &draw.material))
 }
 

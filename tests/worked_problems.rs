@@ -93,11 +93,7 @@ fn hand_derivation_matches_f64_reference() {
         let point = DVec3::from(p.point);
         let v = (DVec3::ZERO - point).normalize();
         for ((term, material, specular), want) in terms().into_iter().zip(expected(&p)) {
-            let lighting = Lighting {
-                global_ambient: DVec3::ZERO,
-                lights: std::slice::from_ref(&light),
-                specular,
-            };
+            let lighting = Lighting::new(DVec3::ZERO, std::slice::from_ref(&light), specular);
             let got = lighting.illuminate(point, DVec3::from(p.normal), v, &material);
             assert!(
                 (got.x - want).abs() < 1e-12,

@@ -4,16 +4,20 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
 use crate::eye::EyeScene;
-use crate::scene::{LightKind, Material};
-use crate::shading::{FlatMethod, SpecularModel};
+use crate::scene::{cone_cos, DepthCue, Flaps, LightKind, Material};
+use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
 
 /// `uniform Frame` (std140).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct GpuFrame {
     pub projection: [[f32; 4]; 4],
+    pub eye_to_world: [[f32; 4]; 4],
     pub global_ambient: [f32; 4],
-    /// x: light count, y: specular model, z: flat method.
+    pub depth_cue_color: [f32; 4],
+    /// Front and back depths, front and back scales.
+    pub depth_cue: [f32; 4],
+    /// x: light count, y: specular model, z: flat method, w: overflow.
     pub params: [u32; 4],
 }
 
@@ -27,6 +31,8 @@ pub struct GpuLight {
     pub diffuse: [f32; 4],
     pub specular: [f32; 4],
     pub attenuation: [f32; 4],
+    pub flap_lo: [f32; 4],
+    pub flap_hi: [f32; 4],
 }
 
 /// `struct Material` (std430).
@@ -76,6 +82,7 @@ pub struct DrawRange {
 pub const LIGHT_POINT: f32 = 0.0;
 pub const LIGHT_DIRECTIONAL: f32 = 1.0;
 pub const LIGHT_SPOT: f32 = 2.0;
+pub const LIGHT_WARN: f32 = 3.0;
 
 /// Everything the pipelines read, as bytes-ready arrays.
 pub struct Packed {
@@ -89,6 +96,13 @@ pub struct Packed {
 
 fn v4(v: DVec3, w: f32) -> [f32; 4] {
     [v.x as f32, v.y as f32, v.z as f32, w]
+}
+
+/// Infinite flap bounds as ±f32::MAX: comparisons stay exact, and no infinity reaches a
+/// shader compiled with fast-math assumptions.
+fn bound(v: DVec3) -> [f32; 4] {
+    let c = v.clamp(DVec3::splat(f32::MIN as f64), DVec3::splat(f32::MAX as f64));
+    v4(c, 0.0)
 }
 
 fn m4(m: &DMat4) -> [[f32; 4]; 4] {
@@ -150,9 +164,18 @@ pub fn pack(scene: &EyeScene) -> Packed {
 }
 
 pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
+    let cue = scene.depth_cue.unwrap_or(DepthCue::NONE);
     let frame = GpuFrame {
         projection: m4(&scene.projection),
+        eye_to_world: m3(&scene.eye_to_world),
         global_ambient: v4(scene.global_ambient, 0.0),
+        depth_cue_color: v4(cue.color, 0.0),
+        depth_cue: [
+            cue.front as f32,
+            cue.back as f32,
+            cue.front_scale as f32,
+            cue.back_scale as f32,
+        ],
         params: [
             scene.lights.len() as u32,
             match scene.specular {
@@ -163,24 +186,37 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                 FlatMethod::Centroid => 0,
                 FlatMethod::VertexAverage => 1,
             },
-            0,
+            match scene.overflow {
+                Overflow::Clamp => 0,
+                Overflow::Scale => 1,
+            },
         ],
     };
-    // Sorted by kind (points, directional, spots): the specialised light loops rely on it.
+    // Sorted by kind (points, directional, spots, Warn's): the specialised light loops rely on it.
     let mut sorted: Vec<_> = scene.lights.iter().collect();
     sorted.sort_by_key(|l| match l.kind {
         LightKind::Point { .. } => 0,
         LightKind::Directional { .. } => 1,
         LightKind::Spot { .. } => 2,
+        LightKind::Warn { .. } => 3,
     });
+    let f_att_max = match scene.attenuation_form {
+        AttenuationForm::Plain => f32::MAX,
+        AttenuationForm::Clamped => 1.0,
+    };
     let lights = sorted
         .into_iter()
         .map(|l| {
-            let (position, direction, exponent) = match l.kind {
-                LightKind::Point { position } => (v4(position, LIGHT_POINT), [0.0; 4], 0.0),
-                LightKind::Directional { direction } => {
-                    ([0.0, 0.0, 0.0, LIGHT_DIRECTIONAL], v4(direction, 0.0), 0.0)
+            let (position, direction, exponent, flaps) = match l.kind {
+                LightKind::Point { position } => {
+                    (v4(position, LIGHT_POINT), [0.0; 4], 0.0, Flaps::NONE)
                 }
+                LightKind::Directional { direction } => (
+                    [0.0, 0.0, 0.0, LIGHT_DIRECTIONAL],
+                    v4(direction, 0.0),
+                    0.0,
+                    Flaps::NONE,
+                ),
                 LightKind::Spot {
                     position,
                     direction,
@@ -188,8 +224,21 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                     exponent,
                 } => (
                     v4(position, LIGHT_SPOT),
-                    v4(direction, cutoff_deg.to_radians().cos() as f32),
+                    v4(direction, cone_cos(cutoff_deg) as f32),
                     exponent as f32,
+                    Flaps::NONE,
+                ),
+                LightKind::Warn {
+                    position,
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    flaps,
+                } => (
+                    v4(position, LIGHT_WARN),
+                    v4(direction, cone_cos(cutoff_deg) as f32),
+                    exponent as f32,
+                    flaps,
                 ),
             };
             let k = l.attenuation;
@@ -199,7 +248,9 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                 ambient: v4(l.ambient, exponent),
                 diffuse: v4(l.diffuse, 0.0),
                 specular: v4(l.specular, 0.0),
-                attenuation: [k.a as f32, k.b as f32, k.c as f32, 0.0],
+                attenuation: [k.a as f32, k.b as f32, k.c as f32, f_att_max],
+                flap_lo: bound(flaps.lo),
+                flap_hi: bound(flaps.hi),
             }
         })
         .collect();

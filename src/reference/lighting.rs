@@ -2,12 +2,14 @@
 //! glsl/lighting.glsl line by line; keep the two in step.
 //!
 //! I = ke + ka·Ia + Σ_i f_att,i · spot_i · (ka·Ia,i + kd·Id,i·max(N·L,0) + ks·Is,i·S)
-//! evaluated in eye space, per RGB channel, clamped to [0, 1].
+//! evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
+//! largest channel) and depth cueing.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
-use crate::scene::{Light, LightKind, Material};
-use crate::shading::SpecularModel;
+use crate::eye::EyeScene;
+use crate::scene::{cone_cos, DepthCue, Light, LightKind, Material};
+use crate::shading::{AttenuationForm, Overflow, SpecularModel};
 
 /// What the model needs besides the surface point: the lights (in eye space) and the choices.
 #[derive(Debug, Clone, Copy)]
@@ -15,6 +17,11 @@ pub struct Lighting<'a> {
     pub global_ambient: DVec3,
     pub lights: &'a [Light],
     pub specular: SpecularModel,
+    pub overflow: Overflow,
+    pub attenuation_form: AttenuationForm,
+    pub depth_cue: Option<DepthCue>,
+    /// Eye-space vectors onto world axes, for Warn's flaps (see `EyeScene::eye_to_world`).
+    pub eye_to_world: DMat3,
 }
 
 /// x^e with the conventions the model needs: e = 0 gives 1 (a constant term, also for x = 0),
@@ -30,59 +37,115 @@ pub fn specular_power(x: f64, e: f64) -> f64 {
     }
 }
 
-impl Lighting<'_> {
+impl<'a> Lighting<'a> {
+    /// The core model: overflow clamped, plain attenuation, no depth cueing.
+    pub fn new(global_ambient: DVec3, lights: &'a [Light], specular: SpecularModel) -> Self {
+        Lighting {
+            global_ambient,
+            lights,
+            specular,
+            overflow: Overflow::Clamp,
+            attenuation_form: AttenuationForm::Plain,
+            depth_cue: None,
+            eye_to_world: DMat3::IDENTITY,
+        }
+    }
+
+    pub fn of(scene: &'a EyeScene) -> Self {
+        Lighting {
+            global_ambient: scene.global_ambient,
+            lights: &scene.lights,
+            specular: scene.specular,
+            overflow: scene.overflow,
+            attenuation_form: scene.attenuation_form,
+            depth_cue: scene.depth_cue,
+            eye_to_world: scene.eye_to_world,
+        }
+    }
+
     /// `p`: eye-space point, `n`: unit normal, `v`: unit vector from `p` to the eye.
     pub fn illuminate(&self, p: DVec3, n: DVec3, v: DVec3, m: &Material) -> DVec3 {
         let mut color = m.ke + m.ka * self.global_ambient;
         for light in self.lights {
-            let l;
-            let mut f_att = 1.0;
-            let mut spot = 1.0;
-            match light.kind {
-                LightKind::Directional { direction } => l = -direction,
-                LightKind::Point { position } | LightKind::Spot { position, .. } => {
-                    let to_light = position - p;
-                    let d = to_light.length();
-                    // A light exactly at P has no direction; treat it as head-on rather than divide by 0.
-                    l = if d > 0.0 { to_light / d } else { n };
-                    let k = light.attenuation;
-                    f_att = 1.0 / (k.a + k.b * d + k.c * d * d);
-                    if let LightKind::Spot {
-                        direction,
-                        cutoff_deg,
-                        exponent,
-                        ..
-                    } = light.kind
-                    {
-                        let cos_angle = (-l).dot(direction);
-                        spot = if cos_angle >= cutoff_deg.to_radians().cos() {
-                            specular_power(cos_angle, exponent)
-                        } else {
-                            0.0
-                        };
+            color += self.light_term(light, p, n, v, m);
+        }
+        if self.overflow == Overflow::Scale {
+            let largest = color.max_element();
+            if largest > 1.0 {
+                color /= largest;
+            }
+        }
+        let color = color.clamp(DVec3::ZERO, DVec3::ONE);
+        match self.depth_cue {
+            Some(cue) => cue.apply(color, -p.z),
+            None => color,
+        }
+    }
+
+    fn light_term(&self, light: &Light, p: DVec3, n: DVec3, v: DVec3, m: &Material) -> DVec3 {
+        let l;
+        let mut f_att = 1.0;
+        let mut spot = 1.0;
+        match light.kind {
+            LightKind::Directional { direction } => l = -direction,
+            LightKind::Point { position }
+            | LightKind::Spot { position, .. }
+            | LightKind::Warn { position, .. } => {
+                let to_light = position - p;
+                let d = to_light.length();
+                // A light exactly at P has no direction; treat it as head-on rather than divide by 0.
+                l = if d > 0.0 { to_light / d } else { n };
+                let k = light.attenuation;
+                f_att = 1.0 / (k.a + k.b * d + k.c * d * d);
+                if self.attenuation_form == AttenuationForm::Clamped {
+                    f_att = f_att.min(1.0);
+                }
+                if let LightKind::Spot {
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    ..
+                }
+                | LightKind::Warn {
+                    direction,
+                    cutoff_deg,
+                    exponent,
+                    ..
+                } = light.kind
+                {
+                    // cos γ, γ the angle between −L and the light's axis.
+                    let cos_angle = (-l).dot(direction);
+                    spot = if cos_angle >= cone_cos(cutoff_deg) {
+                        specular_power(cos_angle, exponent)
+                    } else {
+                        0.0
+                    };
+                }
+                if let LightKind::Warn { flaps, .. } = light.kind {
+                    if !flaps.contains(self.eye_to_world * p) {
+                        spot = 0.0;
                     }
                 }
             }
-            let n_dot_l = n.dot(l);
-            let mut s = 0.0;
-            if n_dot_l > 0.0 {
-                s = match self.specular {
-                    SpecularModel::Blinn => {
-                        let h = (l + v).normalize();
-                        specular_power(n.dot(h), m.shininess)
-                    }
-                    SpecularModel::Phong => {
-                        let r = 2.0 * n_dot_l * n - l;
-                        specular_power(r.dot(v), m.shininess)
-                    }
-                };
-            }
-            color += f_att
-                * spot
-                * (m.ka * light.ambient
-                    + m.kd * light.diffuse * n_dot_l.max(0.0)
-                    + m.ks * light.specular * s);
         }
-        color.clamp(DVec3::ZERO, DVec3::ONE)
+        let n_dot_l = n.dot(l);
+        let mut s = 0.0;
+        if n_dot_l > 0.0 {
+            s = match self.specular {
+                SpecularModel::Blinn => {
+                    let h = (l + v).normalize();
+                    specular_power(n.dot(h), m.shininess)
+                }
+                SpecularModel::Phong => {
+                    let r = 2.0 * n_dot_l * n - l;
+                    specular_power(r.dot(v), m.shininess)
+                }
+            };
+        }
+        f_att
+            * spot
+            * (m.ka * light.ambient
+                + m.kd * light.diffuse * n_dot_l.max(0.0)
+                + m.ks * light.specular * s)
     }
 }

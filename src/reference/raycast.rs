@@ -89,11 +89,7 @@ impl<'a> Reference<'a> {
     }
 
     pub(super) fn lighting(&self) -> Lighting<'_> {
-        Lighting {
-            global_ambient: self.scene.global_ambient,
-            lights: &self.scene.lights,
-            specular: self.scene.specular,
-        }
+        Lighting::of(self.scene)
     }
 
     /// The unit ray direction from the eye through image point (x, y) in pixels (0,0 = top-left

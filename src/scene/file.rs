@@ -8,10 +8,12 @@ use std::path::{Path, PathBuf};
 use glam::{DMat4, DQuat, DVec3, EulerRot};
 use serde::Deserialize;
 
-use super::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
+use super::{
+    Attenuation, Camera, DepthCue, Flaps, Light, LightKind, Material, Object, Part, Scene,
+};
 use crate::error::{Error, Result};
 use crate::mesh::{self, Shape};
-use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+use crate::shading::{AttenuationForm, FlatMethod, Overflow, ShadingMode, SpecularModel};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -21,10 +23,27 @@ struct SceneFile {
     camera: CameraFile,
     #[serde(default)]
     shading: ShadingFile,
+    depth_cue: Option<DepthCueFile>,
     #[serde(default)]
     objects: Vec<ObjectFile>,
     #[serde(default)]
     lights: Vec<LightFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DepthCueFile {
+    color: [f64; 3],
+    front: f64,
+    back: f64,
+    #[serde(default = "default_front_scale")]
+    front_scale: f64,
+    #[serde(default)]
+    back_scale: f64,
+}
+
+fn default_front_scale() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Deserialize)]
@@ -80,6 +99,8 @@ struct ShadingFile {
     specular: SpecularModel,
     flat_method: FlatMethod,
     global_ambient: [f64; 3],
+    overflow: Overflow,
+    attenuation: AttenuationForm,
 }
 
 impl Default for ShadingFile {
@@ -89,6 +110,8 @@ impl Default for ShadingFile {
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,
             global_ambient: [0.1; 3],
+            overflow: Overflow::Clamp,
+            attenuation: AttenuationForm::Plain,
         }
     }
 }
@@ -171,14 +194,58 @@ fn default_cube_size() -> f64 {
 }
 
 /// Every field optional: what is given overrides the mesh's MTL material or the default.
+/// Either the k coefficients directly, or a base color with factors (seed 000), or both where
+/// they do not name the same coefficient.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MaterialFile {
+    preset: Option<Preset>,
+    /// Od: the base color ka and kd derive from.
+    color: Option<[f64; 3]>,
+    /// Factors: ka = ambient·Od, kd = diffuse·Od, ks = specular·Os.
+    ambient: Option<Factor>,
+    diffuse: Option<Factor>,
+    specular: Option<Factor>,
+    /// Os: the specular color (seed 002); white by default, as in Phong's model.
+    specular_color: Option<[f64; 3]>,
     ka: Option<[f64; 3]>,
     kd: Option<[f64; 3]>,
     ks: Option<[f64; 3]>,
     ke: Option<[f64; 3]>,
     shininess: Option<f64>,
+}
+
+/// One number; a wrong type gets a message that points to the RGB fields.
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(
+    untagged,
+    expecting = "a factor must be one number (ka = ambient·color); for an RGB value use ka, kd or ks"
+)]
+enum Factor {
+    Value(f64),
+}
+
+/// The seeds' material table (seed 000): factors ka, kd, ks and the exponent e.
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+enum Preset {
+    /// 0.1 1.0 0.0 1: diffuse only.
+    Matte,
+    /// 0.1 0.0 1.0 500: specular only, a tight highlight.
+    Glossy,
+    /// 0.1 0.5 0.3 10: both, a broad highlight.
+    Plastic,
+}
+
+impl Preset {
+    /// (ambient, diffuse, specular) factors and the exponent.
+    fn factors(self) -> ([f64; 3], f64) {
+        match self {
+            Preset::Matte => ([0.1, 1.0, 0.0], 1.0),
+            Preset::Glossy => ([0.1, 0.0, 1.0], 500.0),
+            Preset::Plastic => ([0.1, 0.5, 0.3], 10.0),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -197,6 +264,16 @@ struct LightFile {
     attenuation: [f64; 3],
     cutoff_deg: Option<f64>,
     exponent: Option<f64>,
+    flaps: Option<FlapsFile>,
+}
+
+/// Warn's flaps: world-space [min, max] ranges; an axis left out is unbounded.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FlapsFile {
+    x: Option<[f64; 2]>,
+    y: Option<[f64; 2]>,
+    z: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
@@ -205,6 +282,7 @@ enum LightKindFile {
     Point,
     Directional,
     Spot,
+    Warn,
 }
 
 fn default_white() -> [f64; 3] {
@@ -381,6 +459,11 @@ impl Validator<'_> {
         let background = self.color("image.background", raw.image.background)?;
         let camera = self.camera(&raw.camera)?;
         let global_ambient = self.color("shading.global_ambient", raw.shading.global_ambient)?;
+        let depth_cue = raw
+            .depth_cue
+            .as_ref()
+            .map(|d| self.depth_cue(d))
+            .transpose()?;
         let objects = raw
             .objects
             .into_iter()
@@ -402,9 +485,54 @@ impl Validator<'_> {
             specular: raw.shading.specular,
             flat_method: raw.shading.flat_method,
             global_ambient,
+            overflow: raw.shading.overflow,
+            attenuation_form: raw.shading.attenuation,
+            depth_cue,
             objects,
             lights,
         })
+    }
+
+    fn depth_cue(&self, d: &DepthCueFile) -> Result<DepthCue> {
+        let color = self.color("depth_cue.color", d.color)?;
+        let front = self.finite_nonnegative("depth_cue.front", d.front)?;
+        let back = self.finite_nonnegative("depth_cue.back", d.back)?;
+        if back <= front {
+            return Err(self.err(
+                "depth_cue.back",
+                format!("{back} must be greater than depth_cue.front ({front}): both are eye-space depths, front the nearer"),
+            ));
+        }
+        let unit = |field: &str, x: f64| {
+            if (0.0..=1.0).contains(&x) {
+                Ok(x)
+            } else {
+                Err(self.err(field, format!("{x} is outside [0, 1]: 1 keeps the computed color, 0 gives depth_cue.color")))
+            }
+        };
+        Ok(DepthCue {
+            color,
+            front,
+            back,
+            front_scale: unit("depth_cue.front_scale", d.front_scale)?,
+            back_scale: unit("depth_cue.back_scale", d.back_scale)?,
+        })
+    }
+
+    fn finite_nonnegative(&self, field: &str, x: f64) -> Result<f64> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(field, format!("{x} must be a finite number ≥ 0")))
+        }
+    }
+
+    /// A factor of the base-color form: finite and ≥ 0.
+    fn factor(&self, field: &str, x: Option<Factor>, default: f64) -> Result<f64> {
+        match x {
+            None => Ok(default),
+            Some(Factor::Value(x)) => self.finite_nonnegative(field, x),
+        }
     }
 
     fn camera(&self, c: &CameraFile) -> Result<Camera> {
@@ -595,17 +723,16 @@ impl Validator<'_> {
     }
 
     fn material(&self, field: &str, m: &MaterialFile, base: Material) -> Result<Material> {
-        let pick = |name: &str, v: Option<[f64; 3]>, old: DVec3| match v {
-            Some(v) => self.color(&format!("{field}.{name}"), v),
+        let name = |n: &str| format!("{field}.{n}");
+        let base = self.base_color_material(field, m, base)?;
+        let pick = |n: &str, v: Option<[f64; 3]>, old: DVec3| match v {
+            Some(v) => self.color(&name(n), v),
             None => Ok(old),
         };
         let shininess = match m.shininess {
             Some(e) if e.is_finite() && e >= 0.0 => e,
             Some(e) => {
-                return Err(self.err(
-                    format!("{field}.shininess"),
-                    format!("{e} must be finite and ≥ 0"),
-                ))
+                return Err(self.err(name("shininess"), format!("{e} must be finite and ≥ 0")))
             }
             None => base.shininess,
         };
@@ -616,6 +743,90 @@ impl Validator<'_> {
             ke: pick("ke", m.ke, base.ke)?,
             shininess,
         })
+    }
+
+    /// The base-color form (seed 000): ka = ambient·Od, kd = diffuse·Od, ks = specular·Os, with
+    /// the factors and e from `preset` (or the default material's) unless given. `base` as it
+    /// is when the form is not used. A coefficient given both ways is an error.
+    fn base_color_material(
+        &self,
+        field: &str,
+        m: &MaterialFile,
+        base: Material,
+    ) -> Result<Material> {
+        let name = |n: &str| format!("{field}.{n}");
+        let used = m.preset.is_some()
+            || m.color.is_some()
+            || m.ambient.is_some()
+            || m.diffuse.is_some()
+            || m.specular.is_some()
+            || m.specular_color.is_some();
+        if !used {
+            return Ok(base);
+        }
+        for (direct, factor, given) in [
+            ("ka", "ambient", m.ka.is_some() && m.ambient.is_some()),
+            ("kd", "diffuse", m.kd.is_some() && m.diffuse.is_some()),
+            ("ks", "specular", m.ks.is_some() && m.specular.is_some()),
+            (
+                "ks",
+                "specular_color",
+                m.ks.is_some() && m.specular_color.is_some(),
+            ),
+        ] {
+            if given {
+                return Err(self.err(
+                    name(direct),
+                    format!("is given with {factor}, which also sets it: keep one of the two"),
+                ));
+            }
+        }
+        if m.color.is_some() && m.ka.is_some() && m.kd.is_some() {
+            return Err(self.err(
+                name("color"),
+                "is unused: ka and kd are both given; remove color or one of them",
+            ));
+        }
+        let defaults = Material::default();
+        let ([fa, fd, fs], e) = match m.preset {
+            Some(p) => p.factors(),
+            None => (
+                [defaults.ka.x, defaults.kd.x, defaults.ks.x],
+                defaults.shininess,
+            ),
+        };
+        let od = match m.color {
+            Some(c) => self.color(&name("color"), c)?,
+            None => DVec3::ONE,
+        };
+        let os = match m.specular_color {
+            Some(c) => self.color(&name("specular_color"), c)?,
+            None => DVec3::ONE,
+        };
+        Ok(Material {
+            ka: self.factor(&name("ambient"), m.ambient, fa)? * od,
+            kd: self.factor(&name("diffuse"), m.diffuse, fd)? * od,
+            ks: self.factor(&name("specular"), m.specular, fs)? * os,
+            ke: base.ke,
+            shininess: e,
+        })
+    }
+
+    fn flaps(&self, field: &str, flaps: &FlapsFile) -> Result<Flaps> {
+        let mut out = Flaps::NONE;
+        for (axis, range) in [(0, flaps.x), (1, flaps.y), (2, flaps.z)] {
+            let Some([lo, hi]) = range else { continue };
+            let name = format!("{field}.{}", ["x", "y", "z"][axis]);
+            if lo.is_nan() || hi.is_nan() || lo >= hi {
+                return Err(self.err(
+                    name,
+                    format!("[{lo}, {hi}] must be [min, max] with min < max (world units)"),
+                ));
+            }
+            out.lo[axis] = lo;
+            out.hi[axis] = hi;
+        }
+        Ok(out)
     }
 
     fn light(&self, i: usize, l: &LightFile) -> Result<Light> {
@@ -644,6 +855,7 @@ impl Validator<'_> {
                 forbid("direction", l.direction.is_some())?;
                 forbid("cutoff_deg", l.cutoff_deg.is_some())?;
                 forbid("exponent", l.exponent.is_some())?;
+                forbid("flaps", l.flaps.is_some())?;
                 LightKind::Point {
                     position: self.finite3(&f("position"), need("position", l.position)?)?,
                 }
@@ -652,12 +864,15 @@ impl Validator<'_> {
                 forbid("position", l.position.is_some())?;
                 forbid("cutoff_deg", l.cutoff_deg.is_some())?;
                 forbid("exponent", l.exponent.is_some())?;
+                forbid("flaps", l.flaps.is_some())?;
                 LightKind::Directional {
                     direction: self.unit(&f("direction"), need("direction", l.direction)?)?,
                 }
             }
-            LightKindFile::Spot => {
-                let cutoff_deg = l.cutoff_deg.unwrap_or(30.0);
+            LightKindFile::Spot | LightKindFile::Warn => {
+                let warn = matches!(l.kind, LightKindFile::Warn);
+                // A plain spot is a cone by definition; Warn's cone is an option.
+                let cutoff_deg = l.cutoff_deg.unwrap_or(if warn { 180.0 } else { 30.0 });
                 if !(0.0..=180.0).contains(&cutoff_deg) {
                     return Err(self.err(
                         f("cutoff_deg"),
@@ -670,11 +885,32 @@ impl Validator<'_> {
                         self.err(f("exponent"), format!("{exponent} must be finite and ≥ 0"))
                     );
                 }
-                LightKind::Spot {
-                    position: self.finite3(&f("position"), need("position", l.position)?)?,
-                    direction: self.unit(&f("direction"), need("direction", l.direction)?)?,
-                    cutoff_deg,
-                    exponent,
+                let position = self.finite3(&f("position"), need("position", l.position)?)?;
+                let direction = self.unit(&f("direction"), need("direction", l.direction)?)?;
+                if warn {
+                    LightKind::Warn {
+                        position,
+                        direction,
+                        cutoff_deg,
+                        exponent,
+                        flaps: match &l.flaps {
+                            Some(flaps) => self.flaps(&f("flaps"), flaps)?,
+                            None => Flaps::NONE,
+                        },
+                    }
+                } else {
+                    if l.flaps.is_some() {
+                        return Err(self.err(
+                            f("flaps"),
+                            "does not apply to a spot light: use kind = \"warn\" for Warn's flaps",
+                        ));
+                    }
+                    LightKind::Spot {
+                        position,
+                        direction,
+                        cutoff_deg,
+                        exponent,
+                    }
                 }
             }
         };

@@ -1,4 +1,5 @@
-//! Light sources: point, directional and spot, each with RGB ambient, diffuse and specular parts.
+//! Light sources: point, directional, spot and Warn's spotlight, each with RGB ambient, diffuse
+//! and specular parts.
 
 use glam::DVec3;
 
@@ -19,6 +20,52 @@ pub enum LightKind {
         cutoff_deg: f64,
         exponent: f64,
     },
+    /// Warn's spotlight (seed 002): a point on a specular reflector aimed along `direction`
+    /// (unit length), with intensity cos^exponent γ, γ the angle between −L and `direction`;
+    /// restricted to a cone of half-angle `cutoff_deg` (180: no cone) and to the world-space
+    /// box of its `flaps`.
+    Warn {
+        position: DVec3,
+        direction: DVec3,
+        cutoff_deg: f64,
+        exponent: f64,
+        flaps: Flaps,
+    },
+}
+
+/// Warn's flaps: the light reaches only points whose coordinates lie in [lo, hi] on every axis
+/// (±infinity where an axis has no flap). World space in a [`Scene`](super::Scene); relative to
+/// the camera, on world axes, in an `EyeScene`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flaps {
+    pub lo: DVec3,
+    pub hi: DVec3,
+}
+
+impl Flaps {
+    pub const NONE: Flaps = Flaps {
+        lo: DVec3::NEG_INFINITY,
+        hi: DVec3::INFINITY,
+    };
+
+    pub fn is_none(&self) -> bool {
+        *self == Flaps::NONE
+    }
+
+    pub fn contains(&self, q: DVec3) -> bool {
+        q.cmpge(self.lo).all() && q.cmple(self.hi).all()
+    }
+}
+
+/// The cosine a cone test compares cos γ with, for a cone of half-angle `cutoff_deg`. A cone of
+/// 180° or more excludes nothing: -2, below any rounded cos γ (which may come out a hair
+/// under -1), rather than cos 180° = -1.
+pub fn cone_cos(cutoff_deg: f64) -> f64 {
+    if cutoff_deg >= 180.0 {
+        -2.0
+    } else {
+        cutoff_deg.to_radians().cos()
+    }
 }
 
 /// f_att = 1 / (a + b·d + c·d²).

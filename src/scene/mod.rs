@@ -1,6 +1,7 @@
 //! The scene: camera, lights, materials and objects, as plain validated data.
 
 mod camera;
+mod depth_cue;
 mod file;
 mod light;
 mod material;
@@ -8,12 +9,13 @@ mod material;
 use glam::{DMat4, DVec3};
 
 pub use camera::Camera;
+pub use depth_cue::DepthCue;
 pub use file::{load, parse};
-pub use light::{Attenuation, Light, LightKind};
+pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 pub use material::Material;
 
 use crate::mesh::{Mesh, Shape};
-use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+use crate::shading::{AttenuationForm, FlatMethod, Overflow, ShadingMode, SpecularModel};
 
 /// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
 #[derive(Debug, Clone)]
@@ -28,6 +30,9 @@ pub struct Scene {
     pub flat_method: FlatMethod,
     /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
     pub global_ambient: DVec3,
+    pub overflow: Overflow,
+    pub attenuation_form: AttenuationForm,
+    pub depth_cue: Option<DepthCue>,
     pub objects: Vec<Object>,
     pub lights: Vec<Light>,
 }

@@ -1,0 +1,220 @@
+//! The fuller classic model of the seeds (issue 3): Warn's spotlight with cones and flaps,
+//! depth cueing, both overflow modes, clamped attenuation, base-color materials with a
+//! specular color and emission. Each feature renders validation-clean in every mode, agrees
+//! with the f64 reference (tolerance as in reference_agreement.rs: 1/1024, a quarter of an
+//! 8-bit step), and visibly changes the image against the same scene without it, so no check
+//! can pass on a scene where the feature does nothing.
+
+mod common;
+
+use vkshade::eye::EyeScene;
+use vkshade::frame::Frame;
+use vkshade::shading::ShadingMode;
+
+const TOLERANCE: f64 = 1.0 / 1024.0;
+
+/// A sphere on a plane seen from above and in front, with `rest` (lights, shading, ...).
+fn stage(rest: &str) -> String {
+    format!(
+        r#"
+[image]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 3.0, 6.0]
+target = [0.0, 0.0, 0.0]
+[shading]
+global_ambient = [0.05, 0.05, 0.05]
+{rest}
+[[objects]]
+shape = {{ kind = "sphere", segments = 32, rings = 16 }}
+material = {{ ka = [0.2, 0.2, 0.2], kd = [0.7, 0.6, 0.5], ks = [0.5, 0.5, 0.5], shininess = 30.0 }}
+[[objects]]
+shape = {{ kind = "plane", size = 12.0, divisions = 24 }}
+translate = [0.0, -1.0, 0.0]
+material = {{ ka = [0.2, 0.2, 0.2], kd = [0.6, 0.7, 0.6], ks = [0.2, 0.2, 0.2], shininess = 10.0 }}
+"#
+    )
+}
+
+/// Renders every mode, checks each against the reference, and returns the frames.
+fn check(text: &str, name: &str) -> Vec<Frame> {
+    let scene = common::scene_from(text, None);
+    let eye = EyeScene::new(&scene);
+    let frames = common::render(&scene, &ShadingMode::ALL);
+    for (&mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+        let label = format!("{name}-{}", mode.name());
+        common::save(frame, &label);
+        let (coverage, mean) = common::coverage_and_mean(frame);
+        assert!(
+            coverage > 0.15 && mean > 0.02,
+            "{label}: empty or black image"
+        );
+        let a = common::assert_agrees(&eye, frame, mode, 3, TOLERANCE, &label);
+        assert!(
+            a.compared >= 500,
+            "{label}: only {} pixels compared",
+            a.compared
+        );
+        eprintln!(
+            "{label:>28}: {} pixels, max error {:.2e}",
+            a.compared, a.max_error
+        );
+    }
+    frames
+}
+
+/// The largest channel difference between two frames of the same scene.
+fn max_difference(a: &Frame, b: &Frame) -> f64 {
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs() as f64))
+        .fold(0.0, f64::max)
+}
+
+/// Both variants agree with the reference, and the feature changes the Phong image by more
+/// than `at_least` somewhere.
+fn check_feature(with: &str, without: &str, name: &str, at_least: f64) {
+    let a = check(with, name);
+    let b = check(without, &format!("{name}-off"));
+    let phong = ShadingMode::ALL
+        .iter()
+        .position(|&m| m == ShadingMode::Phong)
+        .unwrap();
+    let d = max_difference(&a[phong], &b[phong]);
+    assert!(
+        d > at_least,
+        "{name}: the feature changes the image by only {d}"
+    );
+}
+
+const WARN: &str = r#"
+[[lights]]
+kind = "warn"
+position = [0.5, 4.0, 1.0]
+direction = [-0.1, -1.0, -0.2]
+exponent = 8.0
+diffuse = [1.0, 0.9, 0.7]
+specular = [1.0, 1.0, 1.0]
+"#;
+
+#[test]
+fn warn_light_cone_and_flaps() {
+    let cone_and_flaps =
+        format!("{WARN}cutoff_deg = 28.0\nflaps = {{ x = [-2.0, 1.0], z = [-3.0, 1.5] }}\n");
+    check_feature(
+        &stage(&cone_and_flaps),
+        &stage(WARN),
+        "warn-cone-flaps",
+        0.1,
+    );
+    // Flaps alone (no cone), and a cone alone: each leaves out what it need not test.
+    check_feature(
+        &stage(&format!("{WARN}flaps = {{ x = [-0.5, 9.0] }}\n")),
+        &stage(WARN),
+        "warn-flaps",
+        0.1,
+    );
+    check_feature(
+        &stage(&format!("{WARN}cutoff_deg = 20.0\n")),
+        &stage(WARN),
+        "warn-cone",
+        0.1,
+    );
+}
+
+#[test]
+fn depth_cueing() {
+    let light = r#"
+[[lights]]
+kind = "directional"
+direction = [-0.3, -1.0, -0.4]
+"#;
+    let cue = format!(
+        "{light}[depth_cue]\ncolor = [0.4, 0.45, 0.6]\nfront = 4.0\nback = 9.0\nfront_scale = 1.0\nback_scale = 0.1\n"
+    );
+    check_feature(&stage(&cue), &stage(light), "depth-cue", 0.2);
+}
+
+/// Three colored lights whose sum exceeds 1: clamping turns the highlight white, scaling
+/// keeps its hue.
+#[test]
+fn overflow_clamp_and_scale() {
+    let lights = r#"
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 3.0]
+diffuse = [1.6, 0.4, 0.2]
+specular = [1.0, 0.6, 0.3]
+[[lights]]
+kind = "point"
+position = [-2.0, 3.0, 3.0]
+diffuse = [0.3, 1.2, 0.3]
+[[lights]]
+kind = "directional"
+direction = [0.0, -1.0, -0.5]
+diffuse = [0.5, 0.5, 1.4]
+"#;
+    let scaled = stage(&format!("overflow = \"scale\"\n{lights}"));
+    let clamped = stage(&format!("overflow = \"clamp\"\n{lights}"));
+    check_feature(&scaled, &clamped, "overflow", 0.2);
+}
+
+#[test]
+fn clamped_attenuation() {
+    // a = 0.1: the plain form brightens up to 10× near the light; the clamped form caps at 1.
+    let light = r#"
+[[lights]]
+kind = "point"
+position = [0.0, 1.6, 1.0]
+diffuse = [0.3, 0.3, 0.3]
+specular = [0.3, 0.3, 0.3]
+attenuation = [0.1, 0.3, 0.1]
+"#;
+    check_feature(
+        &stage(&format!("attenuation = \"clamped\"\n{light}")),
+        &stage(&format!("attenuation = \"plain\"\n{light}")),
+        "attenuation-clamped",
+        0.2,
+    );
+}
+
+/// Seed 000's base color and factors, a colored specular (Os, seed 002) and emission.
+#[test]
+fn base_color_material_specular_color_and_emission() {
+    let scene = |material: &str| {
+        format!(
+            r#"
+[image]
+width = 200
+height = 150
+[camera]
+eye = [0.0, 0.5, 3.0]
+target = [0.0, 0.0, 0.0]
+[shading]
+global_ambient = [0.6, 0.6, 0.6]  # so the glossy preset (kd = 0) is not black in flat mode
+[[objects]]
+shape = {{ kind = "sphere", segments = 20, rings = 10 }}
+material = {material}
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 4.0]
+"#
+        )
+    };
+    check_feature(
+        &scene("{ color = [1.0, 0.8, 0.0], ambient = 0.2, diffuse = 0.8, specular = 0.3, specular_color = [0.2, 0.5, 1.0], shininess = 20, ke = [0.1, 0.0, 0.15] }"),
+        &scene("{ color = [1.0, 0.8, 0.0], ambient = 0.2, diffuse = 0.8, specular = 0.3, shininess = 20 }"),
+        "material-base-color",
+        0.1,
+    );
+    for preset in ["matte", "glossy", "plastic"] {
+        check(
+            &scene(&format!(
+                "{{ preset = \"{preset}\", color = [0.9, 0.3, 0.2] }}"
+            )),
+            &format!("material-{preset}"),
+        );
+    }
+}
