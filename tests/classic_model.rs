@@ -218,3 +218,81 @@ position = [2.0, 3.0, 4.0]
         );
     }
 }
+
+/// Several objects and materials in one scene: the Cornell box's parts with per-part
+/// overrides (assets/gallery/cornell.toml), plus a second, transformed object.
+#[test]
+fn cornell_box_parts_and_overrides() {
+    if common::shared_models().is_none() {
+        return;
+    }
+    let gallery = common::manifest_dir().join("assets/gallery/cornell.toml");
+    let text = std::fs::read_to_string(&gallery).expect("assets/gallery/cornell.toml");
+    // Smaller, and a torus placed with its own transform and material.
+    let text = text.replace("width = 400\nheight = 400", "width = 200\nheight = 200")
+        + "\n[[objects]]\nshape = { kind = \"torus\", major_radius = 60.0, minor_radius = 20.0 }\n\
+           translate = [420.0, 420.0, 150.0]\nrotate_deg = [60.0, 0.0, 0.0]\n\
+           material = { preset = \"plastic\", color = [0.2, 0.4, 0.9] }\n";
+    let scene = vkshade::scene::parse(&text, &gallery, gallery.parent().unwrap())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let part = |name: &str| {
+        scene.objects[0]
+            .parts
+            .iter()
+            .find(|p| p.name == name)
+            .unwrap_or_else(|| panic!("no part {name}"))
+            .material
+    };
+    assert_eq!(part("light").ke, glam::DVec3::ONE, "light panel emits");
+    assert_eq!(
+        part("back_wall").ke,
+        glam::DVec3::ZERO,
+        "walls do not (the .mtl says Ke 1)"
+    );
+    assert_eq!(part("red_wall").kd, glam::DVec3::new(0.63, 0.07, 0.05));
+    assert_eq!(part("tall_block").shininess, 30.0);
+    let eye = EyeScene::new(&scene);
+    let frames = common::render(&scene, &ShadingMode::ALL);
+    for (&mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+        let label = format!("cornell-{}", mode.name());
+        common::save(frame, &label);
+        let a = common::assert_agrees(&eye, frame, mode, 3, TOLERANCE, &label);
+        assert!(
+            a.compared >= 1000,
+            "{label}: only {} pixels compared",
+            a.compared
+        );
+    }
+    // The red wall is red and the green wall green (left and right of the image centre).
+    let phong = &frames[2];
+    let left = phong.pixel(15, 100);
+    let right = phong.pixel(185, 100);
+    assert!(
+        left[0] > 2.0 * left[1] && left[0] > 0.2,
+        "red wall: {left:?}"
+    );
+    assert!(
+        right[1] > 2.0 * right[0] && right[1] > 0.2,
+        "green wall: {right:?}"
+    );
+}
+
+#[test]
+fn part_materials_name_an_unknown_part() {
+    let Some(models) = common::shared_models() else {
+        return;
+    };
+    let text = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n[[objects]]\nmesh = \"cornell-box/cornell_box.obj\"\n\
+                [objects.part_materials]\nlamp = { ke = [1, 1, 1] }\n";
+    let err = vkshade::scene::parse(text, std::path::Path::new("box.toml"), &models)
+        .expect_err("unknown part accepted")
+        .to_string();
+    for needle in [
+        "box.toml",
+        "objects[0].part_materials.lamp",
+        "names no part",
+        "red_wall",
+    ] {
+        assert!(err.contains(needle), "message lacks {needle:?}: {err}");
+    }
+}

@@ -3,6 +3,7 @@
 //! Every field is documented in README.md. Unknown fields are rejected, and every bad value is
 //! reported with the file, the field and what to do about it.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DQuat, DVec3, EulerRot};
@@ -130,6 +131,9 @@ struct ObjectFile {
     #[serde(default)]
     scale: Scale,
     material: Option<MaterialFile>,
+    /// Per-part overrides, by the OBJ's object or group name, applied after `material`.
+    #[serde(default)]
+    part_materials: BTreeMap<String, MaterialFile>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -632,6 +636,27 @@ impl Validator<'_> {
         if let Some(m) = &o.material {
             for part in &mut parts {
                 part.material = self.material(&f("material"), m, part.material)?;
+            }
+        }
+        for (name, m) in &o.part_materials {
+            let field = f(&format!("part_materials.{name}"));
+            let mut found = false;
+            for part in parts.iter_mut().filter(|p| &p.name == name) {
+                part.material = self.material(&field, m, part.material)?;
+                found = true;
+            }
+            if !found {
+                let names: Vec<_> = parts.iter().map(|p| p.name.as_str()).collect();
+                return Err(self.err(
+                    field,
+                    one_line(
+                        &format!(
+                            "names no part of this object: its parts are {}",
+                            names.join(", ")
+                        ),
+                        300,
+                    ),
+                ));
             }
         }
         let translate = self.finite3(&f("translate"), o.translate)?;
