@@ -3,6 +3,7 @@
 #   scripts/run.sh render [render options]   renders the default scene (or the one you name)
 #   scripts/run.sh test                      runs the whole test suite under the validation layer
 #   scripts/run.sh bench [--quick|--report]   error against run time (see BENCHMARKS.md)
+#   scripts/run.sh gallery                   renders assets/gallery/*.toml to assets/gallery/images/
 #   scripts/run.sh setup                     only installs and configures
 # Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer and
 # Debian's static shaderc), then builds with cargo.
@@ -44,6 +45,17 @@ case "$cmd" in
   render) exec cargo run --release --quiet --bin render -- "$@" ;;
   test) exec cargo test "$@" ;;
   bench) exec cargo run --release --quiet --bin bench -- "$@" ;;
+  gallery)
+    cargo build --release --quiet --bin render
+    mkdir -p assets/gallery/images
+    for scene in assets/gallery/*.toml; do
+      name=$(basename "$scene" .toml)
+      # A scene may ask for render options in a "# render: ..." line (e.g. --mode all).
+      read -r -a extra <<<"$(sed -n 's/^# render: //p' "$scene")"
+      target/release/render "$scene" -o "assets/gallery/images/$name.png" ${extra[@]+"${extra[@]}"} >/dev/null
+      echo "$scene -> assets/gallery/images/$name*.png"
+    done
+    ;;
   setup) ;;
-  *) echo "usage: $0 render [options] | test [cargo test options] | bench [options] | setup" >&2; exit 2 ;;
+  *) echo "usage: $0 render [options] | test [cargo test options] | bench [options] | gallery | setup" >&2; exit 2 ;;
 esac

@@ -1,0 +1,63 @@
+//! Every gallery scene (assets/gallery/*.toml, rendered to the README by
+//! `scripts/run.sh gallery`) parses, renders validation-clean and not black in each mode it is
+//! shown in, and agrees with the f64 reference (1/1024, as in reference_agreement.rs), at a
+//! reduced size so the suite stays quick.
+
+mod common;
+
+use vkshade::eye::EyeScene;
+use vkshade::shading::ShadingMode;
+
+const TOLERANCE: f64 = 1.0 / 1024.0;
+const WIDTH: u32 = 128;
+
+#[test]
+fn gallery_scenes_render_and_agree_with_the_reference() {
+    let dir = common::manifest_dir().join("assets/gallery");
+    let mut scenes: Vec<_> = std::fs::read_dir(&dir)
+        .expect("assets/gallery")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    scenes.sort();
+    assert!(scenes.len() >= 10, "only {} gallery scenes", scenes.len());
+    let have_models = common::shared_models().is_some();
+    let ctx = common::context();
+    for path in &scenes {
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let text = std::fs::read_to_string(path).expect("read scene");
+        if text.contains("shared/models") && !have_models {
+            eprintln!("SKIPPED {name}: it needs ../shared/models");
+            continue;
+        }
+        let mut scene = vkshade::scene::parse(&text, path, &dir).unwrap_or_else(|e| panic!("{e}"));
+        scene.height = (scene.height * WIDTH).div_ceil(scene.width);
+        scene.width = WIDTH;
+        let modes = if text.contains("# render: --mode all") {
+            ShadingMode::ALL.to_vec()
+        } else {
+            vec![scene.mode]
+        };
+        let eye = EyeScene::new(&scene);
+        let frames = common::render_with(&ctx, &scene, &modes);
+        for (&mode, frame) in modes.iter().zip(&frames) {
+            let label = format!("gallery-{name}-{}", mode.name());
+            let (coverage, mean) = common::coverage_and_mean(frame);
+            assert!(
+                coverage > 0.05 && mean > 0.01,
+                "{label}: empty or black image"
+            );
+            let a = common::assert_agrees(&eye, frame, mode, 2, TOLERANCE, &label);
+            assert!(
+                a.compared >= 100,
+                "{label}: only {} pixels compared",
+                a.compared
+            );
+            eprintln!(
+                "{label:>36}: {:>5} pixels, max error {:.2e}",
+                a.compared, a.max_error
+            );
+        }
+    }
+    common::assert_validation_clean(&ctx);
+}
