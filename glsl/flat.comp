@@ -32,9 +32,11 @@ void main() {
         color /= 3.0;
     } else {
         vec3 center = (draw.model_view * vec4((p[0] + p[1] + p[2]) / 3.0, 1.0)).xyz;
-        // Face normal in object space, then through the normal matrix like any normal.
-        vec3 N = normalize(normal_matrix * cross(p[1] - p[0], p[2] - p[0]));
-        color = illuminate(center, N, normalize(-center), draw.material);
+        // Face normal in object space, then through the normal matrix like any normal; a
+        // zero-area triangle (never rasterised) faces the eye rather than store NaN.
+        vec3 V = normalize(-center);
+        vec3 N = unit_or(normal_matrix * cross(p[1] - p[0], p[2] - p[0]), V);
+        color = illuminate(center, N, V, draw.material);
     }
     triangle_colors[pc.first_index / 3u + t] = vec4(color, 1.0);
 }

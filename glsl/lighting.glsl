@@ -8,11 +8,40 @@
 // The USE_* switches and light counts are specialization constants (scene.glsl): a term the
 // scene does not need is a constant `false` and the driver's compiler removes it.
 
-// x^e with the conventions the model needs: e = 0 gives 1 (a constant term, also for x = 0),
-// and x ≤ 0 gives 0 otherwise (GLSL's pow is undefined for x < 0, and for x = 0, e ≤ 0).
-float specular_power(float x, float e) {
+// Guards, mirrored in src/reference/lighting.rs (issue 5, STABILITY.md):
+// Below this N·L the specular term is off. N·L carries f32 rounding (~1e-7, more where a light
+// is close: position error / d), and the term jumps from 0 to full at N·L = 0, so at exactly
+// grazing light its on/off decision would follow rounding noise.
+const float SPECULAR_MIN_N_DOT_L = 1e-4;
+// Smallest attenuation denominator: with a = 0, c·d² → 0 as d → 0 and 1/(a + b·d + c·d²) is
+// infinite; 1e20 keeps every product finite in f32 (colors are capped at 1e6 on load).
+const float ATTENUATION_MIN_DENOMINATOR = 1e-20;
+// A vector shorter than this has no usable direction (a cancelled normal sum, L + V = 0).
+const float MIN_DIRECTION_LENGTH = 1e-6;
+
+// x^e for x = 1 − u, from u ≥ 0, which the callers get without cancellation (u = |A − B|²/2
+// for unit A, B): near x = 1, where a high exponent's highlight lives, x itself is within a
+// few f32 ulps of 1 and pow(x, e) would lose e·ε of its value. Conventions: e = 0 gives 1 (a
+// constant term), x ≤ 0 (u ≥ 1) gives 0 otherwise.
+float power_near_one(float u, float e) {
     if (e == 0.0) return 1.0;
-    return x > 0.0 ? pow(x, e) : 0.0;
+    if (u >= 1.0) return 0.0;
+    // log(1 − u) without cancellation (GLSL has no log1p): its series where u is small.
+    float log_x = u < 1e-3 ? -u * (1.0 + u * (0.5 + u * (1.0 / 3.0))) : log(1.0 - u);
+    return exp(e * log_x);
+}
+
+// |a − b|²/2 = 1 − a·b for unit a and b, computed without cancellation near a·b = 1.
+float gap(vec3 a, vec3 b) {
+    vec3 d = a - b;
+    return 0.5 * dot(d, d);
+}
+
+// `v` scaled to unit length, or `fallback` where `v` is too short to have a direction (normals
+// that cancel across a triangle, the face normal of a zero-area one).
+vec3 unit_or(vec3 v, vec3 fallback) {
+    float len = length(v);
+    return len >= MIN_DIRECTION_LENGTH ? v / len : fallback;
 }
 
 // One light's term; `kind` is a literal in the specialised loops, so its branches fold away.
@@ -29,12 +58,15 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
         L = d > 0.0 ? to_light / d : N;
         if (USE_ATTENUATION) {
             vec4 k = light.attenuation;
-            f_att = min(1.0 / (k.x + k.y * d + k.z * d * d), k.w);
+            float denominator = max(k.x + k.y * d + k.z * d * d, ATTENUATION_MIN_DENOMINATOR);
+            f_att = min(1.0 / denominator, k.w);
         }
         if (kind == LIGHT_SPOT || kind == LIGHT_WARN) {
-            // cos γ, γ the angle between −L and the light's axis.
+            // cos γ, γ the angle between −L and the light's axis; 1 − cos γ = |L + axis|²/2.
             float cos_angle = dot(-L, light.direction.xyz);
-            float falloff = USE_SPOT_FALLOFF ? specular_power(cos_angle, light.ambient.w) : 1.0;
+            float falloff = USE_SPOT_FALLOFF
+                ? power_near_one(gap(-L, light.direction.xyz), light.ambient.w)
+                : 1.0;
             bool cone = kind == LIGHT_SPOT || USE_WARN_CONES;
             spot = !cone || cos_angle >= light.direction.w ? falloff : 0.0;
         }
@@ -50,16 +82,20 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     if (USE_AMBIENT) {
         term += m.ka.rgb * light.ambient.rgb;
     }
-    if (USE_SPECULAR && n_dot_l > 0.0) {
+    if (USE_SPECULAR && n_dot_l > SPECULAR_MIN_N_DOT_L) {
         float shininess = m.ka.w;
         bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
-        float S;
+        float S = 0.0;
         if (blinn) {
-            vec3 H = normalize(L + V);
-            S = specular_power(dot(N, H), shininess);
+            // L = −V (light straight behind the point) leaves H undefined: no highlight.
+            vec3 sum = L + V;
+            float len = length(sum);
+            if (len >= MIN_DIRECTION_LENGTH) {
+                S = power_near_one(gap(N, sum / len), shininess);
+            }
         } else {
             vec3 R = 2.0 * n_dot_l * N - L;
-            S = specular_power(dot(R, V), shininess);
+            S = power_near_one(gap(R, V), shininess);
         }
         term += m.ks.rgb * light.specular.rgb * S;
     }

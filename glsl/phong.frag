@@ -7,7 +7,8 @@ layout(location = 1) in vec3 in_eye_normal;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    vec3 N = normalize(in_eye_normal);  // interpolation shortens normals: renormalise
     vec3 V = normalize(-in_eye_position);
+    // Interpolation shortens normals: renormalise; where they cancel, face the eye.
+    vec3 N = unit_or(in_eye_normal, V);
     out_color = vec4(illuminate(in_eye_position, N, V, draw.material), 1.0);
 }

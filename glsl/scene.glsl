@@ -86,7 +86,7 @@ layout(std140, set = 0, binding = 2) uniform DrawBlock { Draw draw; };
 
 // Object space to clip space. `precise` forbids FMA contraction and reassociation, so the
 // depth pre-pass (floor.vert) and Phong (phong.vert) compute bit-identical depths and the
-// LESS_OR_EQUAL test after the pre-pass keeps exactly the visible surface.
+// GREATER_OR_EQUAL test (reversed Z) after the pre-pass keeps exactly the visible surface.
 vec4 clip_position(vec3 p) {
     precise vec4 clip = frame.projection * (draw.model_view * vec4(p, 1.0));
     return clip;

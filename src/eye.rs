@@ -85,7 +85,8 @@ impl<'a> EyeScene<'a> {
 
 /// The inverse transpose of the upper 3×3, computed as the cofactor matrix times sign(det):
 /// the same direction, but with no division by the determinant, so a near-singular model
-/// matrix still gives finite normals.
+/// matrix still gives finite normals. Scaled so its largest entry is 1 (directions do not
+/// change), so a tiny or huge scale cannot underflow or overflow it in f32.
 pub fn normal_matrix(m: &DMat4) -> DMat3 {
     let a = DMat3::from_mat4(*m);
     let cof = DMat3::from_cols(
@@ -93,10 +94,12 @@ pub fn normal_matrix(m: &DMat4) -> DMat3 {
         a.z_axis.cross(a.x_axis),
         a.x_axis.cross(a.y_axis),
     );
+    let largest = cof.abs().to_cols_array().into_iter().fold(0.0, f64::max);
+    let scale = if largest > 0.0 { 1.0 / largest } else { 1.0 };
     if a.determinant() < 0.0 {
-        -cof
+        cof * -scale
     } else {
-        cof
+        cof * scale
     }
 }
 

@@ -17,4 +17,5 @@ pub mod output;
 pub mod plot;
 pub mod reference;
 pub mod shaders;
+pub mod stability;
 pub mod text;

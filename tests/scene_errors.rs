@@ -69,7 +69,7 @@ const SPHERE: &str = "shape = { kind = \"sphere\" }";
 fn negative_attenuation() {
     assert_error(
         &light("kind = \"point\"\nposition = [0, 1, 0]\nattenuation = [1.0, -0.5, 0.0]"),
-        &["lights[0].attenuation", "≥ 0"],
+        &["lights[0].attenuation", "from 0 to 1e30"],
     );
 }
 
@@ -949,4 +949,20 @@ fn material_presets_are_the_seed_table() {
         assert_eq!(m.shininess, e, "{preset} e");
         assert_eq!(m.ke, glam::DVec3::new(0.1, 0.0, 0.0), "{preset} emission");
     }
+}
+
+#[test]
+fn color_above_the_cap() {
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 1, 0]\ndiffuse = [1e7, 1, 1]"),
+        &["lights[0].diffuse", "above 1e6", "at most 1e6"],
+    );
+}
+
+#[test]
+fn attenuation_above_the_cap() {
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 1, 0]\nattenuation = [1, 0, 1e31]"),
+        &["lights[0].attenuation", "from 0 to 1e30"],
+    );
 }

@@ -29,7 +29,8 @@ use vkshade::shading::ShadingMode;
     after_help = "Examples:\n  \
         bench --quick                 a small sweep (under a minute), checked for consistency\n  \
         bench                         the full sweep -> bench-out/\n  \
-        bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/"
+        bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
+        bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md"
 )]
 struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
@@ -41,6 +42,10 @@ struct Args {
     /// Also write BENCHMARKS.md (project root) and copy its figures into assets/bench/.
     #[arg(long)]
     report: bool,
+    /// Instead of the sweep: run the numerical-stability cases in every mode and write
+    /// STABILITY.md (project root) with each case's max error against the f64 reference.
+    #[arg(long)]
+    stability: bool,
     /// Timed frames per program and case (after warm-up).
     #[arg(long)]
     frames: Option<usize>,
@@ -149,6 +154,9 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<()> {
+    if args.stability {
+        return run_stability(args);
+    }
     let sweep = sweep(args);
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
@@ -601,6 +609,51 @@ fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
         y_label: "interior RMSE vs f64 truth".into(),
         series,
     }
+}
+
+/// The stability cases, each in every mode, against the f64 reference: STABILITY.md.
+fn run_stability(args: &Args) -> Result<()> {
+    let options = ContextOptions {
+        validate: args.validate,
+        device_name: args.device.clone(),
+        gpu_assisted: false,
+    }
+    .validate_from_env();
+    let ctx = Context::new(&options)?;
+    let (driver, driver_info) = ctx.driver_info();
+    let device = format!("{} ({driver}, {driver_info})", ctx.device_name());
+    let cases = vkshade::stability::cases();
+    eprintln!("device: {device}; {} stability cases", cases.len());
+    let mut results = Vec::new();
+    let mut failed = 0;
+    for case in cases {
+        let outcomes = vkshade::stability::run(&ctx, &case)?;
+        for o in &outcomes {
+            let pass = o.passes(vkshade::stability::BOUND);
+            failed += usize::from(!pass);
+            eprintln!(
+                "{} {:<60} {:>8} max error {:.1e}, NaN/Inf {}",
+                if pass { "ok  " } else { "FAIL" },
+                case.name,
+                o.mode.name(),
+                o.max_error,
+                o.non_finite
+            );
+        }
+        results.push((case, outcomes));
+    }
+    let report = ctx.validation_report();
+    if !report.is_clean() {
+        bail!("validation layer: {}", report.messages.join("\n"));
+    }
+    let text = vkshade::stability::report(&results, &device);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("STABILITY.md");
+    output::write_atomically(&path, text.as_bytes())?;
+    eprintln!("wrote {}", path.display());
+    if failed > 0 {
+        bail!("{failed} case/mode results exceed the bound or are not finite (see STABILITY.md)");
+    }
+    Ok(())
 }
 
 fn write_report(

@@ -18,9 +18,9 @@ pub enum VertexInput {
 /// How a pipeline uses the depth buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DepthUse {
-    /// Test LESS and write: the ordinary z-buffer.
+    /// Test GREATER (reversed Z) and write: the ordinary z-buffer.
     TestAndWrite,
-    /// Test LESS_OR_EQUAL without writing, after a depth pre-pass laid down the nearest depth:
+    /// Test GREATER_OR_EQUAL without writing, after a depth pre-pass laid down the nearest depth:
     /// each pixel is shaded once, by the visible surface.
     AfterPrepass,
 }
@@ -136,8 +136,9 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
         .depth_test_enable(true)
         .depth_write_enable(p.depth == DepthUse::TestAndWrite)
         .depth_compare_op(match p.depth {
-            DepthUse::TestAndWrite => vk::CompareOp::LESS,
-            DepthUse::AfterPrepass => vk::CompareOp::LESS_OR_EQUAL,
+            // Reversed Z (Camera::projection): nearer is greater.
+            DepthUse::TestAndWrite => vk::CompareOp::GREATER,
+            DepthUse::AfterPrepass => vk::CompareOp::GREATER_OR_EQUAL,
         });
     let blend_attachments = [
         vk::PipelineColorBlendAttachmentState::default().color_write_mask(if fragment.is_some() {

@@ -79,7 +79,7 @@ pub struct RenderOptions {
     /// pipeline is specialised for the scene's Features.
     pub generic: bool,
     /// Phong mode first lays down depth with a depth-only pass, then shades each pixel once
-    /// (LESS_OR_EQUAL, no depth writes) instead of shading hidden surfaces that are later
+    /// (GREATER_OR_EQUAL under reversed Z, no depth writes) instead of shading hidden surfaces that are later
     /// overwritten.
     pub depth_prepass: bool,
 }
@@ -900,8 +900,9 @@ impl<'c> Renderer<'c> {
                 },
             },
             vk::ClearValue {
+                // Reversed Z: 0 is the far plane.
                 depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
+                    depth: 0.0,
                     stencil: 0,
                 },
             },

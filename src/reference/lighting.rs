@@ -24,16 +24,35 @@ pub struct Lighting<'a> {
     pub eye_to_world: DMat3,
 }
 
-/// x^e with the conventions the model needs: e = 0 gives 1 (a constant term, also for x = 0),
-/// and x ≤ 0 gives 0 otherwise.
-pub fn specular_power(x: f64, e: f64) -> f64 {
+/// Guards, mirrored in glsl/lighting.glsl (see there and STABILITY.md for why each exists).
+pub const SPECULAR_MIN_N_DOT_L: f64 = 1e-4;
+pub const ATTENUATION_MIN_DENOMINATOR: f64 = 1e-20;
+pub const MIN_DIRECTION_LENGTH: f64 = 1e-6;
+
+/// x^e for x = 1 − u, from u ≥ 0 obtained without cancellation ([`gap`]). e = 0 gives 1 (a
+/// constant term), x ≤ 0 (u ≥ 1) gives 0 otherwise.
+pub fn power_near_one(u: f64, e: f64) -> f64 {
     if e == 0.0 {
         return 1.0;
     }
-    if x > 0.0 {
-        x.powf(e)
+    if u >= 1.0 {
+        return 0.0;
+    }
+    (e * (-u).ln_1p()).exp()
+}
+
+/// |a − b|²/2 = 1 − a·b for unit a and b, without cancellation near a·b = 1.
+pub fn gap(a: DVec3, b: DVec3) -> f64 {
+    0.5 * (a - b).length_squared()
+}
+
+/// `v` scaled to unit length, or `fallback` where `v` is too short to have a direction.
+pub fn unit_or(v: DVec3, fallback: DVec3) -> DVec3 {
+    let len = v.length();
+    if len >= MIN_DIRECTION_LENGTH {
+        v / len
     } else {
-        0.0
+        fallback
     }
 }
 
@@ -96,7 +115,7 @@ impl<'a> Lighting<'a> {
                 // A light exactly at P has no direction; treat it as head-on rather than divide by 0.
                 l = if d > 0.0 { to_light / d } else { n };
                 let k = light.attenuation;
-                f_att = 1.0 / (k.a + k.b * d + k.c * d * d);
+                f_att = 1.0 / (k.a + k.b * d + k.c * d * d).max(ATTENUATION_MIN_DENOMINATOR);
                 if self.attenuation_form == AttenuationForm::Clamped {
                     f_att = f_att.min(1.0);
                 }
@@ -116,7 +135,7 @@ impl<'a> Lighting<'a> {
                     // cos γ, γ the angle between −L and the light's axis.
                     let cos_angle = (-l).dot(direction);
                     spot = if cos_angle >= cone_cos(cutoff_deg) {
-                        specular_power(cos_angle, exponent)
+                        power_near_one(gap(-l, direction), exponent)
                     } else {
                         0.0
                     };
@@ -130,15 +149,21 @@ impl<'a> Lighting<'a> {
         }
         let n_dot_l = n.dot(l);
         let mut s = 0.0;
-        if n_dot_l > 0.0 {
+        if n_dot_l > SPECULAR_MIN_N_DOT_L {
             s = match self.specular {
                 SpecularModel::Blinn => {
-                    let h = (l + v).normalize();
-                    specular_power(n.dot(h), m.shininess)
+                    // L = −V leaves H undefined: no highlight.
+                    let sum = l + v;
+                    let len = sum.length();
+                    if len >= MIN_DIRECTION_LENGTH {
+                        power_near_one(gap(n, sum / len), m.shininess)
+                    } else {
+                        0.0
+                    }
                 }
                 SpecularModel::Phong => {
                     let r = 2.0 * n_dot_l * n - l;
-                    specular_power(r.dot(v), m.shininess)
+                    power_near_one(gap(r, v), m.shininess)
                 }
             };
         }

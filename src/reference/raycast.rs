@@ -4,7 +4,7 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::bvh::{Bvh, Hit, Triangle};
-use super::lighting::Lighting;
+use super::lighting::{unit_or, Lighting};
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
 use crate::shading::{FlatMethod, ShadingMode};
@@ -55,7 +55,7 @@ impl<'a> Reference<'a> {
     /// picks (the truth leaves out the draws it intersects exactly); shading works for all.
     pub(super) fn over(scene: &'a EyeScene<'a>, include: impl Fn(usize) -> bool) -> Self {
         let inverse_projection = scene.projection.inverse();
-        // Depth range in eye space, recovered from the projection (z_ndc 0 at near, 1 at far).
+        // Depth range in eye space, recovered from the projection (reversed Z: z_ndc 1 at near, 0 at far).
         let unproject_z = |z: f64| -inverse_projection.project_point3(DVec3::new(0.0, 0.0, z)).z;
         let meshes: Vec<EyeMesh> = scene.draws.iter().map(EyeMesh::new).collect();
         let triangles = scene
@@ -77,8 +77,9 @@ impl<'a> Reference<'a> {
             meshes,
             bvh: Bvh::new(triangles),
             inverse_projection,
-            near: unproject_z(0.0),
-            far: unproject_z(1.0),
+            // Reversed Z: depth 1 is the near plane, 0 the far plane.
+            near: unproject_z(1.0),
+            far: unproject_z(0.0),
         }
     }
 
@@ -128,13 +129,13 @@ impl<'a> Reference<'a> {
         match mode {
             ShadingMode::Phong => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
-                let n = corners
+                let v = (-p).normalize();
+                let sum = corners
                     .iter()
                     .zip(b)
                     .map(|(&i, w)| mesh.normals[i] * w)
-                    .sum::<DVec3>()
-                    .normalize();
-                lighting.illuminate(p, n, (-p).normalize(), &draw.material)
+                    .sum::<DVec3>();
+                lighting.illuminate(p, unit_or(sum, v), v, &draw.material)
             }
             ShadingMode::Gouraud => corners
                 .iter()
@@ -150,8 +151,9 @@ impl<'a> Reference<'a> {
                     // Face normal in object space, then through the normal matrix (as flat.vert).
                     let [o0, o1, o2] =
                         corners.map(|i| DVec3::from_array(draw.mesh.positions[i].map(f64::from)));
-                    let n = (draw.normal_matrix * (o1 - o0).cross(o2 - o0)).normalize();
-                    lighting.illuminate(c, n, (-c).normalize(), &draw.material)
+                    let v = (-c).normalize();
+                    let n = unit_or(draw.normal_matrix * (o1 - o0).cross(o2 - o0), v);
+                    lighting.illuminate(c, n, v, &draw.material)
                 }
             },
         }

@@ -18,9 +18,13 @@ impl Camera {
         DMat4::look_at_rh(self.eye, self.target, self.up)
     }
 
-    /// Eye space to Vulkan clip space: depth in [0, 1], y pointing down in the image.
+    /// Eye space to Vulkan clip space, y pointing down in the image, with reversed Z: depth 1
+    /// at the near plane and 0 at the far plane. Perspective depth crowds towards the far end;
+    /// reversing it puts that crowding where a float depth buffer has its finest steps (near
+    /// 0), so near = 1e-4 with far = 1e6 still separates surfaces 0.5 apart at depth 1000.
     pub fn projection(&self, aspect: f64) -> DMat4 {
-        let mut p = DMat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.near, self.far);
+        // perspective_rh maps its first plane to depth 0: give it the far plane first.
+        let mut p = DMat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.far, self.near);
         p.y_axis.y = -p.y_axis.y;
         p
     }

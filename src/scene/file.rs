@@ -307,6 +307,14 @@ fn unit_vector(d: DVec3) -> Option<DVec3> {
 /// the transform.
 const MAX_SHAPE_EXTENT: f64 = 1e30;
 
+/// Largest color, intensity or reflectance channel, and material factor: with the attenuation
+/// guard (f_att ≤ 1e20) and at most 256 lights, every sum in the shaders stays below f32's
+/// 3.4e38.
+const MAX_COLOR: f64 = 1e6;
+
+/// Largest attenuation coefficient: finite in f32.
+const MAX_ATTENUATION: f64 = 1e30;
+
 /// Largest image side accepted at load; the device may allow less (checked when rendering).
 const MAX_IMAGE_SIDE: i64 = 16384;
 
@@ -407,7 +415,8 @@ impl Validator<'_> {
         }
     }
 
-    /// A color or reflectance: finite and not negative (it may exceed 1: overflow is clamped).
+    /// A color or reflectance: finite, not negative, at most MAX_COLOR (it may exceed 1: see
+    /// `shading.overflow`).
     fn color(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
         let c = self.finite3(field, v)?;
         if c.min_element() < 0.0 {
@@ -415,6 +424,9 @@ impl Validator<'_> {
                 field,
                 format!("{v:?} has a negative channel: use values ≥ 0"),
             ));
+        }
+        if c.max_element() > MAX_COLOR {
+            return Err(self.err(field, format!("{v:?} has a channel above {MAX_COLOR:e}: use at most {MAX_COLOR:e} (sums of such terms must stay finite in f32)")));
         }
         Ok(c)
     }
@@ -535,6 +547,10 @@ impl Validator<'_> {
     fn factor(&self, field: &str, x: Option<Factor>, default: f64) -> Result<f64> {
         match x {
             None => Ok(default),
+            Some(Factor::Value(x)) if x > MAX_COLOR => Err(self.err(
+                field,
+                format!("{x} is above {MAX_COLOR:e}: use at most {MAX_COLOR:e}"),
+            )),
             Some(Factor::Value(x)) => self.finite_nonnegative(field, x),
         }
     }
@@ -940,11 +956,15 @@ impl Validator<'_> {
             }
         };
         let [a, b, c] = l.attenuation;
-        if !l.attenuation.iter().all(|x| x.is_finite() && *x >= 0.0) {
+        if !l
+            .attenuation
+            .iter()
+            .all(|x| x.is_finite() && (0.0..=MAX_ATTENUATION).contains(x))
+        {
             return Err(self.err(
                 f("attenuation"),
                 format!(
-                    "{:?} must be three finite numbers ≥ 0 (a, b, c)",
+                    "{:?} must be three numbers from 0 to {MAX_ATTENUATION:e} (a, b, c)",
                     l.attenuation
                 ),
             ));

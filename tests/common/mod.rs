@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::DVec3;
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
 use vkshade::gpu::{Context, ContextOptions, Renderer};
@@ -96,58 +95,7 @@ pub fn coverage_and_mean(frame: &Frame) -> (f64, f64) {
     (covered.len() as f64 / frame.pixels.len() as f64, mean)
 }
 
-/// Outcome of comparing a frame with the reference on sampled pixels.
-pub struct Agreement {
-    pub compared: usize,
-    pub max_error: f64,
-    pub worst: Option<(u32, u32, DVec3, [f32; 4])>,
-}
-
-/// Compare `frame` with the reference for `mode` at every `step`-th pixel, away from silhouettes
-/// (the reference must hit at the pixel center and ±0.5 px around it) and, in flat mode, away
-/// from triangle edges (all five points on one triangle), where rasterisation decides.
-pub fn agree(eye: &EyeScene, frame: &Frame, mode: ShadingMode, step: u32) -> Agreement {
-    let reference = Reference::new(eye);
-    let mut out = Agreement {
-        compared: 0,
-        max_error: 0.0,
-        worst: None,
-    };
-    for py in (step / 2..frame.height).step_by(step as usize) {
-        for px in (step / 2..frame.width).step_by(step as usize) {
-            let (x, y) = (px as f64 + 0.5, py as f64 + 0.5);
-            let Some(center) = reference.hit(x, y) else {
-                continue;
-            };
-            let around = [(-0.5, 0.0), (0.5, 0.0), (0.0, -0.5), (0.0, 0.5)]
-                .map(|(dx, dy)| reference.hit(x + dx, y + dy));
-            let interior = around.iter().all(|h| {
-                h.is_some_and(|h| {
-                    h.draw == center.draw
-                        && (mode != ShadingMode::Flat || h.triangle == center.triangle)
-                })
-            });
-            if !interior {
-                continue;
-            }
-            let expect = reference.shade(&center, mode);
-            let got = frame.pixel(px, py);
-            assert!(
-                got[3] > 0.5,
-                "pixel ({px}, {py}) is covered in the reference but not on the GPU"
-            );
-            let err = (0..3)
-                .map(|c| (got[c] as f64 - expect[c]).abs())
-                .fold(0.0, f64::max);
-            out.compared += 1;
-            if err > out.max_error {
-                out.max_error = err;
-                out.worst = Some((px, py, expect, got));
-            }
-        }
-    }
-    out
-}
+pub use vkshade::reference::{agree, Agreement};
 
 /// Write a frame under target/test-output/ for a person to look at.
 pub fn save(frame: &Frame, name: &str) -> PathBuf {
@@ -169,6 +117,11 @@ pub fn assert_agrees(
     name: &str,
 ) -> Agreement {
     let a = agree(eye, frame, mode, step);
+    assert_eq!(
+        a.uncovered, 0,
+        "{name}: {} pixels covered in the reference but not on the GPU",
+        a.uncovered
+    );
     if a.max_error > tolerance {
         let dir = manifest_dir().join("target/test-output").join(name);
         std::fs::create_dir_all(&dir).expect("create test output folder");
