@@ -584,6 +584,69 @@ fn nan_translate() {
 }
 
 #[test]
+fn normals_crease_out_of_range() {
+    for crease in ["0.0", "-5.0", "180.5", "nan", "inf"] {
+        assert_error(
+            &object(&format!("{SPHERE}\nnormals = {{ crease_deg = {crease} }}")),
+            &[
+                "objects[0].normals.crease_deg",
+                "outside (0, 180]",
+                "e.g. 30",
+                "leave it out",
+            ],
+        );
+    }
+}
+
+#[test]
+fn normals_crease_180_is_accepted() {
+    let text = object(&format!(
+        "{SPHERE}\nnormals = {{ source = \"generate\", crease_deg = 180.0 }}"
+    ));
+    assert!(parse(&text).is_ok());
+}
+
+#[test]
+fn normals_crease_error_names_the_object() {
+    let text = with_camera(&format!(
+        "[[objects]]\n{SPHERE}\n[[objects]]\n{SPHERE}\nnormals = {{ crease_deg = 200 }}\n"
+    ));
+    assert_error(&text, &["objects[1].normals.crease_deg", "200"]);
+}
+
+#[test]
+fn unknown_normals_field() {
+    assert_error(
+        &object(&format!("{SPHERE}\nnormals = {{ crease = 30.0 }}")),
+        &["line 6", "unknown field `crease`", "`crease_deg`"],
+    );
+}
+
+#[test]
+fn unknown_normals_weighting() {
+    assert_error(
+        &object(&format!("{SPHERE}\nnormals = {{ weighting = \"cosine\" }}")),
+        &["line 6", "cosine", "uniform", "area", "angle"],
+    );
+}
+
+#[test]
+fn unknown_normals_source() {
+    assert_error(
+        &object(&format!("{SPHERE}\nnormals = {{ source = \"mesh\" }}")),
+        &["line 6", "mesh", "file", "generate"],
+    );
+}
+
+#[test]
+fn wrong_type_normals() {
+    assert_error(
+        &object(&format!("{SPHERE}\nnormals = \"smooth\"")),
+        &["line 6", "normals must be a table", "crease_deg = 30.0"],
+    );
+}
+
+#[test]
 fn second_object_is_indexed() {
     let text = with_camera(&format!(
         "[[objects]]\n{SPHERE}\n[[objects]]\nshape = {{ kind = \"sphere\", segments = 2 }}\n"

@@ -1,52 +1,332 @@
-//! Smooth vertex normals from triangle geometry.
+//! Vertex normals from triangle geometry: weighted sums of face normals, split at creases.
+
+use std::collections::HashMap;
+
+use serde::Deserialize;
+
+use super::Mesh;
 
 /// Face normals shorter than this (before normalising) belong to degenerate triangles.
 const DEGENERATE_CROSS: f64 = 1e-20;
-/// A sum of unit normals shorter than this has no meaningful direction (opposite faces cancel).
+/// A weighted sum of unit normals shorter than this has no meaningful direction (opposite
+/// faces cancel).
 const CANCELLED_SUM: f64 = 1e-6;
 /// The normal given to a vertex that no usable triangle touches: an arbitrary but unit and
 /// deterministic choice, so shading stays finite rather than NaN.
 const FALLBACK: [f32; 3] = [0.0, 0.0, 1.0];
 
-/// One unit normal per position: the normalised sum of the unit face normals of the triangles
-/// that use it, so each face counts the same whatever its area. Faces are counter-clockwise
-/// seen from outside, their normal being `cross(p1 - p0, p2 - p0)`.
-///
-/// Degenerate triangles (zero area or non-finite) and triangles with an index out of range are
-/// skipped. A vertex left with no usable face, or whose face normals cancel, gets `[0, 0, 1]`.
-pub fn vertex_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {
-    let mut sums = vec![[0.0f64; 3]; positions.len()];
-    for tri in indices.chunks_exact(3) {
-        let corner = |k: usize| positions.get(tri[k] as usize).map(|p| p.map(f64::from));
-        let (Some(p0), Some(p1), Some(p2)) = (corner(0), corner(1), corner(2)) else {
-            continue;
-        };
-        let n = cross(sub(p1, p0), sub(p2, p0));
-        let len = length(n);
-        if !len.is_finite() || len <= DEGENERATE_CROSS {
-            continue;
+/// How much each face's unit normal counts in the normal of a vertex it touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Weighting {
+    /// Once per face, whatever its size: the seeds' normalised sum of face normals.
+    #[default]
+    Uniform,
+    /// By the face's area (the sum of the unnormalised cross products).
+    Area,
+    /// By the face's angle at the vertex (Thürmer & Wüthrich 1998), so the result does not
+    /// depend on how a flat region happens to be triangulated.
+    Angle,
+}
+
+/// Where a mesh's normals come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalSource {
+    /// The mesh's own: an OBJ file's normals where it has them (else generated), a procedural
+    /// shape's exact ones.
+    #[default]
+    File,
+    /// Always generated from the triangles.
+    Generate,
+}
+
+/// How a mesh gets its vertex normals.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NormalOptions {
+    pub source: NormalSource,
+    pub weighting: Weighting,
+    /// Faces whose normals differ by this angle or more, in degrees, do not smooth into each
+    /// other across their shared edge; `None` smooths everywhere.
+    pub crease_deg: Option<f64>,
+}
+
+impl NormalOptions {
+    /// Whether generating changes anything over the default (uniform weighting, no crease).
+    pub fn is_custom_generation(&self) -> bool {
+        self.weighting != Weighting::default() || self.crease_deg.is_some()
+    }
+
+    /// `mesh`, whose own normals are exact (a procedural shape's), with normals generated from
+    /// its triangles where the source is [`NormalSource::Generate`].
+    pub fn apply(&self, mesh: Mesh) -> Mesh {
+        match self.source {
+            NormalSource::File => mesh,
+            NormalSource::Generate => generate_normals(
+                &mesh.positions,
+                &mesh.indices,
+                self.weighting,
+                self.crease_deg,
+            ),
         }
-        for &i in tri {
-            let s = &mut sums[i as usize];
-            for axis in 0..3 {
-                s[axis] += n[axis] / len;
+    }
+}
+
+/// One unit normal per position, smooth everywhere with uniform weighting: the normals of
+/// [`generate_normals`] with its defaults (which keeps positions and indices as they are).
+pub fn vertex_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {
+    generate_normals(positions, indices, Weighting::Uniform, None).normals
+}
+
+/// Vertex normals for a triangle mesh: at each vertex, the normalised weighted sum of the unit
+/// normals of the faces around it. Faces are counter-clockwise seen from outside, their normal
+/// being `cross(p1 - p0, p2 - p0)`.
+///
+/// Vertices with exactly the same coordinates are one point here (loaders split vertices at
+/// texture seams; treating the copies apart would show the seam). With `crease_deg`, the faces
+/// around a point fall into smooth groups: two faces sharing an edge there are in one group
+/// when their normals differ by less than `crease_deg`. Each group gets its own vertex: the
+/// first group to use an input vertex keeps it, others get copies appended after the input
+/// positions. Without a crease nothing is split and positions and indices come back as given.
+///
+/// Degenerate triangles (zero area or non-finite) add nothing to any normal and split nothing;
+/// their corners take the normal of a usable face's group at the same point. A vertex with no
+/// usable face, or whose face normals cancel, gets `[0, 0, 1]`. Triangles with an index out of
+/// range are dropped.
+pub fn generate_normals(
+    positions: &[[f32; 3]],
+    indices: &[u32],
+    weighting: Weighting,
+    crease_deg: Option<f64>,
+) -> Mesh {
+    let n = positions.len();
+    let indices: Vec<u32> = indices
+        .chunks_exact(3)
+        .filter(|t| t.iter().all(|&i| (i as usize) < n))
+        .flatten()
+        .copied()
+        .collect();
+    let at = |c: usize| positions[indices[c] as usize].map(f64::from);
+    let faces: Vec<Option<Face>> = (0..indices.len() / 3)
+        .map(|t| Face::new([at(3 * t), at(3 * t + 1), at(3 * t + 2)]))
+        .collect();
+    let (weld, points) = weld(positions);
+    let point: Vec<u32> = indices.iter().map(|&v| weld[v as usize]).collect();
+    let (group, group_count) = match crease_deg {
+        None => (point, points),
+        Some(deg) => crease_groups(&point, points, &faces, deg.to_radians().cos()),
+    };
+
+    let mut sums = vec![[0.0f64; 3]; group_count];
+    for (t, face) in faces.iter().enumerate() {
+        let Some(face) = face else { continue };
+        let weights = match weighting {
+            Weighting::Uniform => [1.0; 3],
+            Weighting::Area => [face.cross_len; 3],
+            Weighting::Angle => {
+                let p = [at(3 * t), at(3 * t + 1), at(3 * t + 2)];
+                let (a0, a1) = (angle(p[0], p[1], p[2]), angle(p[1], p[2], p[0]));
+                [a0, a1, std::f64::consts::PI - a0 - a1]
+            }
+        };
+        for (k, w) in weights.into_iter().enumerate() {
+            let s = &mut sums[group[3 * t + k] as usize];
+            for (sum, n) in s.iter_mut().zip(face.unit) {
+                *sum += w * n;
             }
         }
     }
-    sums.into_iter()
-        .map(|s| {
-            let len = length(s);
-            if len > CANCELLED_SUM {
-                s.map(|c| (c / len) as f32)
-            } else {
-                FALLBACK
-            }
+    let normals: Vec<[f32; 3]> = sums.into_iter().map(unit_or_fallback).collect();
+
+    // Each input vertex keeps its slot for the first group that uses it; a vertex used by
+    // several groups gets one copy per further group.
+    let mut out = Mesh {
+        positions: positions.to_vec(),
+        normals: vec![FALLBACK; n],
+        indices: Vec::with_capacity(indices.len()),
+    };
+    let mut owner = vec![u32::MAX; n];
+    let mut copies: HashMap<(u32, u32), u32> = HashMap::new();
+    for (&v, &g) in indices.iter().zip(&group) {
+        let slot = &mut owner[v as usize];
+        let id = if *slot == u32::MAX || *slot == g {
+            *slot = g;
+            out.normals[v as usize] = normals[g as usize];
+            v
+        } else {
+            *copies.entry((v, g)).or_insert_with(|| {
+                out.positions.push(positions[v as usize]);
+                out.normals.push(normals[g as usize]);
+                (out.positions.len() - 1) as u32
+            })
+        };
+        out.indices.push(id);
+    }
+    out
+}
+
+/// A usable triangle: its unit normal and the length of its cross product (twice its area).
+struct Face {
+    unit: [f64; 3],
+    cross_len: f64,
+}
+
+impl Face {
+    fn new(p: [[f64; 3]; 3]) -> Option<Face> {
+        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        let len = length(n);
+        if !len.is_finite() || len <= DEGENERATE_CROSS {
+            return None;
+        }
+        Some(Face {
+            unit: n.map(|c| c / len),
+            cross_len: len,
         })
-        .collect()
+    }
+}
+
+/// The angle at `p` of the triangle `p`, `q`, `r`, in radians. atan2 stays accurate near 0
+/// and π, where acos of the dot product does not.
+fn angle(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> f64 {
+    let (e1, e2) = (sub(q, p), sub(r, p));
+    length(cross(e1, e2)).atan2(dot(e1, e2))
+}
+
+/// One id per position, equal for positions with the same coordinates (−0 equals +0), and
+/// the number of distinct ids.
+fn weld(positions: &[[f32; 3]]) -> (Vec<u32>, usize) {
+    let mut ids: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
+    let weld = positions
+        .iter()
+        .map(|p| {
+            let next = ids.len() as u32;
+            *ids.entry(p.map(|c| (c + 0.0).to_bits())).or_insert(next)
+        })
+        .collect();
+    (weld, ids.len())
+}
+
+/// The smooth group of every corner (3 per triangle, `point` giving each corner's welded
+/// point, of `points`) and the number of groups. Corners at one point are in one group when
+/// their faces are joined by a chain of edges at that point across which the normals differ
+/// by less than the crease angle (`cos_crease` its cosine).
+fn crease_groups(
+    point: &[u32],
+    points: usize,
+    faces: &[Option<Face>],
+    cos_crease: f64,
+) -> (Vec<u32>, usize) {
+    // The corners at each point, `fan[start[p]..start[p + 1]]`, by a counting sort.
+    let mut start = vec![0usize; points + 1];
+    for &p in point {
+        start[p as usize + 1] += 1;
+    }
+    for p in 0..points {
+        start[p + 1] += start[p];
+    }
+    let mut next = start.clone();
+    let mut fan = vec![0usize; point.len()];
+    for (c, &p) in point.iter().enumerate() {
+        fan[next[p as usize]] = c;
+        next[p as usize] += 1;
+    }
+
+    let mut sets = UnionFind::new(point.len());
+    let unit = |c: usize| faces[c / 3].as_ref().map(|f| f.unit);
+    // One fan's edges: (the point at the edge's other end, the corner), sorted so that the
+    // faces sharing an edge lie together.
+    let mut edges: Vec<(u32, usize)> = Vec::new();
+    for p in 0..points {
+        let corners = &fan[start[p]..start[p + 1]];
+        edges.clear();
+        for &c in corners.iter().filter(|&&c| unit(c).is_some()) {
+            let (first, k) = (c - c % 3, c % 3);
+            // A usable face has three distinct points (equal ones give zero area).
+            edges.push((point[first + (k + 1) % 3], c));
+            edges.push((point[first + (k + 2) % 3], c));
+        }
+        edges.sort_unstable();
+        for run in edges.chunk_by(|x, y| x.0 == y.0) {
+            // Two faces on a manifold edge; every pair where more meet (non-manifold).
+            for (i, &(_, a)) in run.iter().enumerate() {
+                for &(_, b) in &run[i + 1..] {
+                    if let (Some(na), Some(nb)) = (unit(a), unit(b)) {
+                        if dot(na, nb) > cos_crease {
+                            sets.union(a, b);
+                        }
+                    }
+                }
+            }
+        }
+        // A degenerate face's corner joins the first usable corner here (or, where there is
+        // none, the first corner), so it takes a neighbour's normal.
+        let anchor = corners.iter().find(|&&c| unit(c).is_some());
+        if let Some(&anchor) = anchor.or(corners.first()) {
+            for &c in corners.iter().filter(|&&c| unit(c).is_none()) {
+                sets.union(anchor, c);
+            }
+        }
+    }
+    // Number the sets in the order their first corner appears.
+    let mut id = vec![u32::MAX; point.len()];
+    let mut count = 0;
+    let group = (0..point.len())
+        .map(|c| {
+            let root = sets.find(c);
+            if id[root] == u32::MAX {
+                id[root] = count;
+                count += 1;
+            }
+            id[root]
+        })
+        .collect();
+    (group, count as usize)
+}
+
+/// Disjoint sets of corners, with path halving.
+struct UnionFind {
+    parent: Vec<u32>,
+}
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind {
+            parent: (0..n as u32).collect(),
+        }
+    }
+
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] as usize != x {
+            let grandparent = self.parent[self.parent[x] as usize];
+            self.parent[x] = grandparent;
+            x = grandparent as usize;
+        }
+        x
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (a, b) = (self.find(a), self.find(b));
+        // Either root would do: groups are numbered by their first corner afterwards.
+        let (low, high) = (a.min(b), a.max(b));
+        self.parent[high] = low as u32;
+    }
+}
+
+fn unit_or_fallback(s: [f64; 3]) -> [f32; 3] {
+    let len = length(s);
+    if len > CANCELLED_SUM {
+        s.map(|c| (c / len) as f32)
+    } else {
+        FALLBACK
+    }
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -58,15 +338,48 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 fn length(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+    dot(a, a).sqrt()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::sphere;
 
     fn close(a: [f32; 3], b: [f32; 3]) -> bool {
         (0..3).all(|i| (a[i] - b[i]).abs() < 1e-6)
+    }
+
+    fn normalized(v: [f64; 3]) -> [f32; 3] {
+        let len = length(v);
+        v.map(|c| (c / len) as f32)
+    }
+
+    /// A cube of 8 shared corners at ±1, each face two triangles, counter-clockwise outside.
+    fn cube() -> (Vec<[f32; 3]>, Vec<u32>) {
+        let corner = |i: u32| {
+            let c = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
+            [c(1), c(2), c(4)]
+        };
+        let quads = [
+            [0, 4, 6, 2], // -x
+            [1, 3, 7, 5], // +x
+            [0, 1, 5, 4], // -y
+            [2, 6, 7, 3], // +y
+            [0, 2, 3, 1], // -z
+            [4, 5, 7, 6], // +z
+        ];
+        let indices = quads
+            .iter()
+            .flat_map(|q| [q[0], q[1], q[2], q[0], q[2], q[3]])
+            .collect();
+        ((0..8).map(corner).collect(), indices)
+    }
+
+    /// The unit normal of triangle `t` of `mesh`, from its positions.
+    fn face_normal(mesh: &Mesh, t: usize) -> [f32; 3] {
+        let p = mesh.triangle(t).map(|i| mesh.positions[i].map(f64::from));
+        normalized(cross(sub(p[1], p[0]), sub(p[2], p[0])))
     }
 
     #[test]
@@ -82,24 +395,7 @@ mod tests {
     fn closed_cube_normals_point_outward() {
         // 8 shared corners, so each corner averages three faces (some through two triangles):
         // the normal must point into the corner's own octant.
-        let mut p = Vec::new();
-        for i in 0..8 {
-            let c = |bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };
-            p.push([c(1), c(2), c(4)]);
-        }
-        // Each face as a quad, counter-clockwise seen from outside.
-        let quads = [
-            [0, 4, 6, 2], // -x
-            [1, 3, 7, 5], // +x
-            [0, 1, 5, 4], // -y
-            [2, 6, 7, 3], // +y
-            [0, 2, 3, 1], // -z
-            [4, 5, 7, 6], // +z
-        ];
-        let indices: Vec<u32> = quads
-            .iter()
-            .flat_map(|q| [q[0], q[1], q[2], q[0], q[2], q[3]])
-            .collect();
+        let (p, indices) = cube();
         let n = vertex_normals(&p, &indices);
         for (pos, normal) in p.iter().zip(&n) {
             let len = normal.iter().map(|c| c * c).sum::<f32>().sqrt();
@@ -129,6 +425,15 @@ mod tests {
         // Vertices 3 and 4 touch only skipped faces.
         assert_eq!(n[3], FALLBACK);
         assert_eq!(n[4], FALLBACK);
+
+        // With a crease too; the out-of-range triangle is dropped, the rest kept.
+        let m = generate_normals(&p, &indices, Weighting::Angle, Some(30.0));
+        assert_eq!(m.indices, indices[..12]);
+        assert_eq!(m.positions.len(), 5);
+        for v in [0, 1, 2] {
+            assert!(close(m.normals[v], [0.0, 0.0, 1.0]));
+        }
+        assert_eq!(m.normals[3], FALLBACK);
     }
 
     #[test]
@@ -142,5 +447,151 @@ mod tests {
         // The same triangle both ways round: its normals cancel.
         let n = vertex_normals(&p, &[0, 1, 2, 0, 2, 1]);
         assert_eq!(n, vec![FALLBACK; 4]);
+    }
+
+    #[test]
+    fn weightings_on_a_fan() {
+        // Two faces at the origin: A in z = 0 (normal +z, angle 90° there, |cross| 1) and
+        // B in x = 0 (normal +x, angle 45° there, |cross| 4).
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 2.0, 0.0],
+            [0.0, 2.0, 2.0],
+        ];
+        let indices = [0, 1, 2, 0, 3, 4];
+        let at_origin = |w| generate_normals(&p, &indices, w, None).normals[0];
+        let uniform = at_origin(Weighting::Uniform);
+        let area = at_origin(Weighting::Area);
+        let angle = at_origin(Weighting::Angle);
+        assert!(close(uniform, normalized([1.0, 0.0, 1.0])), "{uniform:?}");
+        assert!(close(area, normalized([4.0, 0.0, 1.0])), "{area:?}");
+        // π/4 for B, π/2 for A.
+        assert!(close(angle, normalized([1.0, 0.0, 2.0])), "{angle:?}");
+    }
+
+    #[test]
+    fn cube_splits_at_a_crease() {
+        let (p, indices) = cube();
+        for weighting in [Weighting::Uniform, Weighting::Area, Weighting::Angle] {
+            let m = generate_normals(&p, &indices, weighting, Some(30.0));
+            assert_eq!(m.positions.len(), 24, "{weighting:?}: 8 corners × 3 faces");
+            assert_eq!(m.indices.len(), indices.len());
+            for t in 0..m.triangle_count() {
+                let face = face_normal(&m, t);
+                assert!(face.iter().map(|c| c.abs()).sum::<f32>() == 1.0);
+                for v in m.triangle(t) {
+                    assert_eq!(m.normals[v], face, "{weighting:?}: triangle {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn cube_without_crease_keeps_its_corners() {
+        // Two triangles of a face meet at two of its corners: only angle weighting counts the
+        // face the same at all four (90° each), giving the exact diagonal.
+        let (p, indices) = cube();
+        let m = generate_normals(&p, &indices, Weighting::Angle, None);
+        assert_eq!(m.positions, p);
+        assert_eq!(m.indices, indices);
+        for (pos, n) in p.iter().zip(&m.normals) {
+            let diagonal = normalized(pos.map(f64::from));
+            assert!(close(*n, diagonal), "{pos:?} -> {n:?}");
+        }
+        let uniform = generate_normals(&p, &indices, Weighting::Uniform, None).normals;
+        let off = p
+            .iter()
+            .zip(&uniform)
+            .filter(|(pos, n)| !close(**n, normalized(pos.map(f64::from))));
+        assert!(
+            off.count() > 0,
+            "uniform weighting counts triangles, not faces"
+        );
+    }
+
+    #[test]
+    fn smooth_sphere_is_not_split() {
+        // 32 × 16: neighbouring faces differ by at most ~12°.
+        let s = sphere(32, 16);
+        for weighting in [Weighting::Uniform, Weighting::Area, Weighting::Angle] {
+            let m = generate_normals(&s.positions, &s.indices, weighting, Some(30.0));
+            assert_eq!(m.positions.len(), s.positions.len(), "{weighting:?}");
+            assert_eq!(m.indices, s.indices);
+            let smooth = generate_normals(&s.positions, &s.indices, weighting, None);
+            assert_eq!(m.normals, smooth.normals);
+            // Close to the exact normals (the generated ones lean by at most ~1°).
+            for (n, exact) in m.normals.iter().zip(&s.normals) {
+                let cos: f32 = (0..3).map(|i| n[i] * exact[i]).sum();
+                assert!(cos > 0.999, "{weighting:?}: {n:?} vs {exact:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn duplicated_coordinates_are_welded() {
+        // Two faces sharing an edge, each with its own copies of the edge's two vertices (as a
+        // loader leaves a texture seam): a gentle fold of 10°, then a sharp one of 90°.
+        for (fold_deg, crease_splits) in [(10.0f64, false), (90.0, true)] {
+            let (s, c) = (
+                fold_deg.to_radians().sin() as f32,
+                fold_deg.to_radians().cos() as f32,
+            );
+            let p = [
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.5, 1.0, 0.0], // face A in z = 0
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.5, -c, s], // face B, folded about the x axis
+            ];
+            let indices = [0, 1, 2, 4, 3, 5];
+            let a = [0.0, 0.0, 1.0];
+            let b = normalized([0.0, f64::from(s), f64::from(c)]);
+            let average = normalized([0.0, f64::from(s), 1.0 + f64::from(c)]);
+
+            let smooth = generate_normals(&p, &indices, Weighting::Uniform, None);
+            for v in [0, 1, 3, 4] {
+                assert!(close(smooth.normals[v], average), "{fold_deg}°: vertex {v}");
+            }
+            let m = generate_normals(&p, &indices, Weighting::Uniform, Some(30.0));
+            assert_eq!(m.positions.len(), 6, "copies already exist; nothing to add");
+            let (expect_a, expect_b) = if crease_splits {
+                (a, b)
+            } else {
+                (average, average)
+            };
+            for v in [0, 1] {
+                assert!(close(m.normals[v], expect_a), "{fold_deg}°: vertex {v}");
+            }
+            for v in [3, 4] {
+                assert!(close(m.normals[v], expect_b), "{fold_deg}°: vertex {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn faces_meeting_at_one_point_only_stay_apart() {
+        // Two triangles touching at a vertex, sharing no edge, in one plane: with a crease they
+        // are two fans (two vertices); without one, one smooth vertex.
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+        ];
+        let indices = [0, 1, 2, 0, 3, 4];
+        assert_eq!(
+            generate_normals(&p, &indices, Weighting::Uniform, None)
+                .positions
+                .len(),
+            5
+        );
+        let m = generate_normals(&p, &indices, Weighting::Uniform, Some(30.0));
+        assert_eq!(m.positions.len(), 6);
+        assert_eq!(m.indices, [0, 1, 2, 5, 3, 4]);
+        assert!(m.normals.iter().all(|&n| close(n, [0.0, 0.0, 1.0])));
     }
 }

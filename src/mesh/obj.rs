@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use super::{vertex_normals, Mesh};
+use super::{generate_normals, Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
 use crate::scene::Material;
 
@@ -28,12 +28,20 @@ pub struct LoadedObj {
 
 /// Load an OBJ file: each object with at least one triangle becomes a part, polygons are
 /// triangulated, points and lines dropped. File normals are used (normalised) when every
-/// vertex has a usable one, otherwise normals are generated with [`vertex_normals`].
+/// vertex has a usable one, otherwise normals are generated: [`load_obj_with`] with the
+/// default [`NormalOptions`].
 ///
 /// Materials come from the `mtllib` files, read for Ka, Kd, Ks, Ke and Ns (fields a material
 /// leaves out take [`Material::default`]'s value). Texture maps are not used. A material
 /// library that is missing or broken is a warning, never a failure.
 pub fn load_obj(path: &Path) -> Result<LoadedObj> {
+    load_obj_with(path, &NormalOptions::default())
+}
+
+/// As [`load_obj`], with normals as `normals` asks: the file's, where every vertex has a usable
+/// one and the source is [`NormalSource::File`], else [`generate_normals`] with its weighting
+/// and crease (which may add vertices where it splits).
+pub fn load_obj_with(path: &Path, normals: &NormalOptions) -> Result<LoadedObj> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_owned(),
         source,
@@ -77,6 +85,8 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
         .collect();
 
     let mut parts = Vec::new();
+    // Set when a part keeps its file normals although `normals` asks for custom generation.
+    let mut ignored_options = false;
     for model in models {
         let m = model.mesh;
         if m.indices.len() < 3 {
@@ -91,10 +101,23 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
             let line = find_line(&text, non_finite_vertex);
             return Err(fail(at_line(line, "vertex coordinate is not finite")));
         }
-        let normals = match unit_normals(&m.normals, positions.len()) {
-            Some(normals) => normals,
+        let from_file = match normals.source {
+            NormalSource::File => unit_normals(&m.normals, positions.len()),
+            NormalSource::Generate => None,
+        };
+        let mesh = match from_file {
+            Some(file_normals) => {
+                if normals.is_custom_generation() {
+                    ignored_options = true;
+                }
+                Mesh {
+                    positions,
+                    normals: file_normals,
+                    indices: m.indices,
+                }
+            }
             None => {
-                if !m.normals.is_empty() {
+                if !m.normals.is_empty() && normals.source == NormalSource::File {
                     warnings.push(format!(
                         "{}: part `{}`: file normals are incomplete, zero or not finite; \
                          regenerated from the faces",
@@ -102,21 +125,29 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
                         model.name
                     ));
                 }
-                vertex_normals(&positions, &m.indices)
+                generate_normals(
+                    &positions,
+                    &m.indices,
+                    normals.weighting,
+                    normals.crease_deg,
+                )
             }
         };
         parts.push(ObjPart {
             name: model.name,
             material: m.material_id.and_then(|id| materials.get(id).copied()),
-            mesh: Mesh {
-                positions,
-                normals,
-                indices: m.indices,
-            },
+            mesh,
         });
     }
     if parts.is_empty() {
         return Err(fail("has no triangle faces".to_owned()));
+    }
+    if ignored_options {
+        warnings.push(format!(
+            "{}: the file's normals are used, so the weighting and crease_deg asked for do not \
+             apply: add source = \"generate\" to regenerate them from the faces",
+            path.display()
+        ));
     }
     Ok(LoadedObj { parts, warnings })
 }
@@ -450,6 +481,37 @@ mod tests {
         let text = format!("{TRIANGLE}vn 0 0 0\nf 1//1 2//1 3//1\n");
         let obj = load_text("normals", &text).unwrap();
         assert_eq!(obj.warnings.len(), 1, "{:?}", obj.warnings);
+        assert!(obj.parts[0]
+            .mesh
+            .normals
+            .iter()
+            .all(|n| *n == [0.0, 0.0, 1.0]));
+    }
+
+    #[test]
+    fn file_normals_win_unless_generation_is_asked_for() {
+        // The file's normal disagrees with the winding, so each source shows which was used.
+        let text = format!("{TRIANGLE}vn 1 0 0\nf 1//1 2//1 3//1\n");
+        let file = [1.0, 0.0, 0.0];
+        let obj = load_text("source", &text).unwrap();
+        assert!(obj.parts[0].mesh.normals.iter().all(|n| *n == file));
+
+        // Custom generation options alone keep the file's normals, with a warning.
+        let creased = NormalOptions {
+            crease_deg: Some(30.0),
+            ..NormalOptions::default()
+        };
+        let obj = load_obj_with(&write(&folder("source"), "m.obj", &text), &creased).unwrap();
+        assert!(obj.parts[0].mesh.normals.iter().all(|n| *n == file));
+        assert_eq!(obj.warnings.len(), 1, "{:?}", obj.warnings);
+        assert!(obj.warnings[0].contains("source = \"generate\""));
+
+        let generate = NormalOptions {
+            source: NormalSource::Generate,
+            ..creased
+        };
+        let obj = load_obj_with(&write(&folder("source"), "m.obj", &text), &generate).unwrap();
+        assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
         assert!(obj.parts[0]
             .mesh
             .normals

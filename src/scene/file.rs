@@ -10,7 +10,7 @@ use serde::Deserialize;
 
 use super::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
 use crate::error::{Error, Result};
-use crate::mesh::{self, Shape};
+use crate::mesh::{self, NormalOptions, NormalSource, Shape, Weighting};
 use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
 
 #[derive(Debug, Deserialize)]
@@ -107,6 +107,21 @@ struct ObjectFile {
     #[serde(default)]
     scale: Scale,
     material: Option<MaterialFile>,
+    normals: Option<NormalsFile>,
+}
+
+/// How the object's vertex normals are made; every field optional.
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "normals must be a table, e.g. { weighting = \"angle\", crease_deg = 30.0 }"
+)]
+struct NormalsFile {
+    #[serde(default)]
+    source: NormalSource,
+    #[serde(default)]
+    weighting: Weighting,
+    crease_deg: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -456,12 +471,13 @@ impl Validator<'_> {
 
     fn object(&self, i: usize, o: ObjectFile, base: &Path) -> Result<Object> {
         let f = |name: &str| format!("objects[{i}].{name}");
+        let normals = self.normals(&f("normals"), o.normals.as_ref())?;
         let mut parts = match (&o.mesh, &o.shape) {
             (Some(p), None) => {
                 let path = base.join(p);
                 // The path comes from the scene: escaped and cut, so the message stays one line.
                 let shown = one_line(&path.display().to_string(), 1000);
-                let loaded = mesh::load_obj(&path).map_err(|e| match e {
+                let loaded = mesh::load_obj_with(&path, &normals).map_err(|e| match e {
                     Error::Read { source, .. } => self.err(
                         f("mesh"),
                         format!(
@@ -487,9 +503,17 @@ impl Validator<'_> {
             }
             (None, Some(s)) => {
                 let shape = self.shape(&f("shape"), s)?;
+                if normals.source == NormalSource::File && normals.is_custom_generation() {
+                    log::warn!(
+                        "{}: {}: a shape's normals are exact, so weighting and crease_deg do not \
+                         apply: add source = \"generate\" to generate them from its triangles",
+                        self.file.display(),
+                        f("normals")
+                    );
+                }
                 vec![Part {
                     name: "shape".into(),
-                    mesh: shape.mesh(),
+                    mesh: normals.apply(shape.mesh()),
                     material: Material::default(),
                     shape: Some(shape),
                 }]
@@ -533,6 +557,29 @@ impl Validator<'_> {
             name,
             parts,
             transform,
+        })
+    }
+
+    fn normals(&self, field: &str, n: Option<&NormalsFile>) -> Result<NormalOptions> {
+        let Some(n) = n else {
+            return Ok(NormalOptions::default());
+        };
+        if let Some(deg) = n.crease_deg {
+            if !(deg > 0.0 && deg <= 180.0) {
+                return Err(self.err(
+                    format!("{field}.crease_deg"),
+                    format!(
+                        "{deg} is outside (0, 180]: give the angle between face normals, in \
+                         degrees, at which an edge turns sharp (e.g. 30), or leave it out to \
+                         smooth everywhere"
+                    ),
+                ));
+            }
+        }
+        Ok(NormalOptions {
+            source: n.source,
+            weighting: n.weighting,
+            crease_deg: n.crease_deg,
         })
     }
 
