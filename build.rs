@@ -1,6 +1,6 @@
 //! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
-//! file:line message.
+//! file:line message. Stages that include interpolation.glsl get a screen-linear variant too.
 
 use std::path::{Path, PathBuf};
 
@@ -25,32 +25,46 @@ fn main() {
             _ => continue, // includes and other files are compiled as part of a stage
         };
         let source = std::fs::read_to_string(&path).expect("unreadable shader");
-        let mut options = shaderc::CompileOptions::new().expect("shaderc options");
-        options.set_target_env(
-            shaderc::TargetEnv::Vulkan,
-            shaderc::EnvVersion::Vulkan1_2 as u32,
-        );
-        options.set_optimization_level(shaderc::OptimizationLevel::Performance);
-        options.set_warnings_as_errors();
-        options.set_include_callback(|name, _kind, _from, _depth| {
-            let file = glsl.join(name);
-            let content =
-                std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
-            Ok(shaderc::ResolvedInclude {
-                resolved_name: file.display().to_string(),
-                content,
-            })
-        });
-        let name = path.display().to_string();
-        match compiler.compile_into_spirv(&source, kind, &name, "main", Some(&options)) {
-            Ok(artifact) => {
-                let file = out.join(format!(
-                    "{}.spv",
-                    path.file_name().unwrap().to_string_lossy()
-                ));
-                std::fs::write(&file, artifact.as_binary_u8()).expect("cannot write SPIR-V");
+        let file_name = path.file_name().unwrap().to_string_lossy().into_owned();
+        // A qualifier cannot be a specialization constant: a stage that includes
+        // interpolation.glsl is compiled a second time with SCREEN_LINEAR defined
+        // (gouraud.vert -> gouraud.vert.spv and gouraud-screen-linear.vert.spv).
+        let mut variants = vec![(file_name.clone(), None)];
+        if source.contains("#include \"interpolation.glsl\"") {
+            let (stem, ext) = file_name.split_once('.').expect("a stage has an extension");
+            variants.push((format!("{stem}-screen-linear.{ext}"), Some("SCREEN_LINEAR")));
+        }
+        for (output, define) in variants {
+            let mut options = shaderc::CompileOptions::new().expect("shaderc options");
+            options.set_target_env(
+                shaderc::TargetEnv::Vulkan,
+                shaderc::EnvVersion::Vulkan1_2 as u32,
+            );
+            options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+            options.set_warnings_as_errors();
+            if let Some(name) = define {
+                options.add_macro_definition(name, None);
             }
-            Err(e) => failures.push(e.to_string()),
+            options.set_include_callback(|name, _kind, _from, _depth| {
+                let file = glsl.join(name);
+                let content = std::fs::read_to_string(&file)
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
+                Ok(shaderc::ResolvedInclude {
+                    resolved_name: file.display().to_string(),
+                    content,
+                })
+            });
+            let name = path.display().to_string();
+            match compiler.compile_into_spirv(&source, kind, &name, "main", Some(&options)) {
+                Ok(artifact) => {
+                    let file = out.join(format!("{output}.spv"));
+                    std::fs::write(&file, artifact.as_binary_u8()).expect("cannot write SPIR-V");
+                }
+                Err(e) => failures.push(match define {
+                    Some(d) => format!("{e}(with {d} defined)"),
+                    None => e.to_string(),
+                }),
+            }
         }
     }
     if !failures.is_empty() {

@@ -5,7 +5,7 @@
 // control flow: measured about 5× slower on lavapipe.)
 #include "scene.glsl"
 #include "lighting.glsl"
-#include "flat_common.glsl"
+#include "vertex_pull.glsl"
 
 const uint FLAT_VERTEX_AVERAGE = 1u;
 

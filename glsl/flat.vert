@@ -2,7 +2,7 @@
 // Flat shading, step 2: one color per triangle, from flat.comp. Drawn without an index buffer:
 // vertex i is corner i % 3 of triangle i / 3, pulled from the storage buffers.
 #include "scene.glsl"
-#include "flat_common.glsl"
+#include "vertex_pull.glsl"
 
 layout(std430, set = 0, binding = 5) readonly buffer Colors { vec4 triangle_colors[]; };
 layout(location = 0) flat out vec3 out_color;

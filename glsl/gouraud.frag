@@ -1,5 +1,7 @@
 #version 450
-layout(location = 0) in vec3 in_color;
+#include "interpolation.glsl"
+
+layout(location = 0) INTERPOLATED in vec3 in_color;
 layout(location = 0) out vec4 out_color;
 
 void main() {

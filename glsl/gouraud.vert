@@ -2,10 +2,11 @@
 // Gouraud shading: the lighting model per vertex, colors interpolated across the triangle.
 #include "scene.glsl"
 #include "lighting.glsl"
+#include "interpolation.glsl"
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
-layout(location = 0) out vec3 out_color;
+layout(location = 0) INTERPOLATED out vec3 out_color;
 
 void main() {
     vec4 P = draw.model_view * vec4(in_position, 1.0);

@@ -1,9 +1,10 @@
 #version 450
 #include "scene.glsl"
 #include "lighting.glsl"
+#include "interpolation.glsl"
 
-layout(location = 0) in vec3 in_eye_position;
-layout(location = 1) in vec3 in_eye_normal;
+layout(location = 0) INTERPOLATED in vec3 in_eye_position;
+layout(location = 1) INTERPOLATED in vec3 in_eye_normal;
 layout(location = 0) out vec4 out_color;
 
 void main() {

@@ -36,9 +36,9 @@ layout(std140, set = 0, binding = 0) uniform Frame {
 } frame;
 
 layout(push_constant) uniform PushConstants {
-    uint first_index;     // flat mode: where this draw's triangles start in the index buffer
-    int vertex_offset;    // flat mode: added to every index
-    uint triangle_count;  // flat mode: triangles in this draw
+    uint first_index;     // flat, quadratic: where this draw's triangles start in the index buffer
+    int vertex_offset;    // flat, quadratic: added to every index
+    uint triangle_count;  // flat, quadratic: triangles in this draw
 } pc;
 
 // Specialization constants (src/features.rs): each pipeline is compiled for its scene. The
@@ -70,7 +70,7 @@ layout(std140, set = 0, binding = 1) uniform Lights { Light lights[LIGHT_CAPACIT
 layout(std140, set = 0, binding = 2) uniform DrawBlock { Draw draw; };
 
 // Object space to clip space. `precise` forbids FMA contraction and reassociation, so the
-// depth pre-pass (floor.vert) and Phong (phong.vert) compute bit-identical depths and the
+// depth pre-pass (floor.vert) and Phong and quadratic compute bit-identical depths and the
 // LESS_OR_EQUAL test after the pre-pass keeps exactly the visible surface.
 vec4 clip_position(vec3 p) {
     precise vec4 clip = frame.projection * (draw.model_view * vec4(p, 1.0));

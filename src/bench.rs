@@ -15,20 +15,44 @@ use crate::metrics::{self, ImageErrors, Spread};
 use crate::output;
 use crate::reference::{render_truth, Truth, TruthOptions};
 use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
-use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+use crate::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
 
-/// What the sweep renders: an analytic sphere at a tessellation, or a mesh file.
+/// What the sweep renders: an analytic sphere or torus at a tessellation, or a mesh file.
 #[derive(Debug, Clone)]
 pub enum Geometry {
-    Sphere { segments: u32 },
-    Mesh { name: String, mesh: Mesh },
+    Sphere {
+        segments: u32,
+    },
+    /// Major radius 1, minor 0.35, `segments` × `segments`/2, tilted to show its inner side
+    /// (where normals vary unlike a sphere's, and quadratic interpolation differs from Phong).
+    Torus {
+        segments: u32,
+    },
+    Mesh {
+        name: String,
+        mesh: Mesh,
+    },
 }
+
+/// The bench torus's tilt about x, so the camera sees into the hole.
+const TORUS_TILT_DEG: f64 = 55.0;
+const TORUS_MINOR: f64 = 0.35;
 
 impl Geometry {
     pub fn name(&self) -> String {
         match self {
             Geometry::Sphere { segments } => format!("sphere-{segments}"),
+            Geometry::Torus { segments } => format!("torus-{segments}"),
             Geometry::Mesh { name, .. } => name.clone(),
+        }
+    }
+
+    /// Every tessellation of this shape has the same exact surface (and so the same truth).
+    pub fn analytic(&self) -> Option<&'static str> {
+        match self {
+            Geometry::Sphere { .. } => Some("sphere"),
+            Geometry::Torus { .. } => Some("torus"),
+            Geometry::Mesh { .. } => None,
         }
     }
 
@@ -56,6 +80,15 @@ impl Geometry {
                 let shape = Shape::Sphere {
                     segments: *segments,
                     rings: (*segments / 2).max(2),
+                };
+                (shape.mesh(), Some(shape))
+            }
+            Geometry::Torus { segments } => {
+                let shape = Shape::Torus {
+                    major_radius: 1.0,
+                    minor_radius: TORUS_MINOR,
+                    segments: *segments,
+                    sides: (*segments / 2).max(3),
                 };
                 (shape.mesh(), Some(shape))
             }
@@ -131,6 +164,12 @@ pub fn scene(case: &Case) -> Scene {
     // The analytic sphere is already the unit sphere: keep it exact (the truth ray-casts it).
     let transform = match case.geometry {
         Geometry::Sphere { .. } => DMat4::IDENTITY,
+        // Scaled by its exact extent, not the tessellation's, so every tessellation has the
+        // same exact surface.
+        Geometry::Torus { .. } => {
+            DMat4::from_scale(DVec3::splat(1.0 / (1.0 + TORUS_MINOR)))
+                * DMat4::from_rotation_x(TORUS_TILT_DEG.to_radians())
+        }
         Geometry::Mesh { .. } => {
             DMat4::from_scale(DVec3::splat(1.0 / radius)) * DMat4::from_translation(-center)
         }
@@ -150,6 +189,7 @@ pub fn scene(case: &Case) -> Scene {
         mode: ShadingMode::Phong,
         specular: SpecularModel::Phong,
         flat_method: FlatMethod::Centroid,
+        interpolation: Interpolation::Perspective,
         global_ambient: DVec3::splat(0.1),
         objects: vec![Object {
             name: case.geometry.name(),
@@ -215,8 +255,8 @@ pub struct Images {
     pub frames: Vec<(ShadingMode, Frame)>,
 }
 
-/// The f64 truth of a case. For spheres it is the analytic sphere, the same at every
-/// tessellation, so callers may reuse it across segment counts.
+/// The f64 truth of a case. For the sphere and torus it is the exact surface, the same at every
+/// tessellation, so callers may reuse it across segment counts (see `Geometry::analytic`).
 pub fn truth(case: &Case, samples_per_axis: u32) -> Truth {
     let scene = scene(case);
     render_truth(&EyeScene::new(&scene), &TruthOptions { samples_per_axis })

@@ -7,7 +7,7 @@ use glam::{DMat3, DMat4, DVec3};
 
 use crate::mesh::{Mesh, Shape};
 use crate::scene::{Light, LightKind, Material, Scene};
-use crate::shading::{FlatMethod, SpecularModel};
+use crate::shading::{FlatMethod, Interpolation, SpecularModel};
 
 /// One mesh to draw, with its eye-space transforms.
 #[derive(Debug, Clone, Copy)]
@@ -31,6 +31,7 @@ pub struct EyeScene<'a> {
     pub global_ambient: DVec3,
     pub specular: SpecularModel,
     pub flat_method: FlatMethod,
+    pub interpolation: Interpolation,
     /// Lights with positions and directions in eye space.
     pub lights: Vec<Light>,
     pub draws: Vec<EyeDraw<'a>>,
@@ -67,6 +68,7 @@ impl<'a> EyeScene<'a> {
             global_ambient: scene.global_ambient,
             specular: scene.specular,
             flat_method: scene.flat_method,
+            interpolation: scene.interpolation,
             lights,
             draws,
         }

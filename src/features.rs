@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use crate::eye::EyeScene;
 use crate::scene::{Attenuation, LightKind};
-use crate::shading::{ShadingMode, SpecularModel};
+use crate::shading::{Interpolation, ShadingMode, SpecularModel};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Features {
@@ -26,6 +26,8 @@ pub struct Features {
     /// Some ka·Ia term is non-zero (global ambient or a light's ambient part).
     pub ambient: bool,
     pub specular_model: SpecularModel,
+    /// Picks the SPIR-V variant of the smooth modes (a qualifier, not a constant).
+    pub interpolation: Interpolation,
     pub modes: Vec<ShadingMode>,
 }
 
@@ -77,6 +79,7 @@ impl Features {
                 && (any_positive(scene.global_ambient)
                     || scene.lights.iter().any(|l| any_positive(l.ambient))),
             specular_model: scene.specular,
+            interpolation: scene.interpolation,
             modes: unique_modes,
         }
     }
@@ -100,12 +103,15 @@ impl Features {
         ]
     }
 
-    /// Flat mode reads vertices and indices from storage buffers.
+    /// Flat and quadratic modes read vertices and indices from storage buffers.
     pub fn needs_vertex_storage(&self) -> bool {
-        self.modes.contains(&ShadingMode::Flat)
+        self.modes
+            .iter()
+            .any(|&m| matches!(m, ShadingMode::Flat | ShadingMode::Quadratic))
     }
 
-    /// Gouraud, Phong (and the floor) read vertex attributes through the index buffer.
+    /// Gouraud, Phong, quadratic's depth pre-pass (and the floor) read vertex attributes
+    /// through the index buffer.
     pub fn needs_vertex_input(&self) -> bool {
         self.modes.iter().any(|&m| m != ShadingMode::Flat)
     }
@@ -139,6 +145,15 @@ impl Features {
         let _ = writeln!(s, "ambient:      {}", yes_no(self.ambient));
         let names: Vec<_> = self.modes.iter().map(|m| m.name()).collect();
         let _ = writeln!(s, "modes:        {}", names.join(", "));
+        let _ = writeln!(
+            s,
+            "interpolation: {}",
+            match self.interpolation {
+                Interpolation::Perspective => "perspective-correct",
+                Interpolation::ScreenLinear =>
+                    "screen-linear (noperspective; flat mode is unaffected)",
+            }
+        );
         s.push_str("left out:\n");
         let mut out = Vec::new();
         for (n, kind) in [
@@ -181,7 +196,10 @@ impl Features {
             }
         }
         if !self.needs_vertex_storage() {
-            out.push("the vertex and index storage buffers that only flat mode reads".into());
+            out.push(
+                "the vertex and index storage buffers that only flat and quadratic modes read"
+                    .into(),
+            );
         }
         if !self.needs_vertex_input() {
             out.push(

@@ -1,6 +1,6 @@
 //! SPIR-V compiled from glsl/ by build.rs.
 
-use crate::shading::ShadingMode;
+use crate::shading::{Interpolation, ShadingMode};
 
 macro_rules! spirv {
     ($name:literal) => {
@@ -8,12 +8,27 @@ macro_rules! spirv {
     };
 }
 
-/// The vertex and fragment SPIR-V of a shading mode, as bytes.
-pub fn stages(mode: ShadingMode) -> (&'static [u8], &'static [u8]) {
-    match mode {
-        ShadingMode::Flat => (spirv!("flat.vert"), spirv!("flat.frag")),
-        ShadingMode::Gouraud => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
-        ShadingMode::Phong => (spirv!("phong.vert"), spirv!("phong.frag")),
+/// The vertex and fragment SPIR-V of a shading mode, as bytes. The smooth modes have a
+/// screen-linear (noperspective) variant; flat mode interpolates nothing.
+pub fn stages(mode: ShadingMode, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
+    let screen = interpolation == Interpolation::ScreenLinear;
+    match (mode, screen) {
+        (ShadingMode::Flat, _) => (spirv!("flat.vert"), spirv!("flat.frag")),
+        (ShadingMode::Gouraud, false) => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
+        (ShadingMode::Gouraud, true) => (
+            spirv!("gouraud-screen-linear.vert"),
+            spirv!("gouraud-screen-linear.frag"),
+        ),
+        (ShadingMode::Phong, false) => (spirv!("phong.vert"), spirv!("phong.frag")),
+        (ShadingMode::Phong, true) => (
+            spirv!("phong-screen-linear.vert"),
+            spirv!("phong-screen-linear.frag"),
+        ),
+        (ShadingMode::Quadratic, false) => (spirv!("quadratic.vert"), spirv!("quadratic.frag")),
+        (ShadingMode::Quadratic, true) => (
+            spirv!("quadratic-screen-linear.vert"),
+            spirv!("quadratic-screen-linear.frag"),
+        ),
     }
 }
 

@@ -12,16 +12,24 @@ pub enum ShadingMode {
     Gouraud,
     /// Normals and positions interpolated, lighting per fragment.
     Phong,
+    /// A quadratic normal field per triangle (van Overveld & Wyvill 1997), lighting per fragment.
+    Quadratic,
 }
 
 impl ShadingMode {
-    pub const ALL: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+    pub const ALL: [ShadingMode; 4] = [
+        ShadingMode::Flat,
+        ShadingMode::Gouraud,
+        ShadingMode::Phong,
+        ShadingMode::Quadratic,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             ShadingMode::Flat => "flat",
             ShadingMode::Gouraud => "gouraud",
             ShadingMode::Phong => "phong",
+            ShadingMode::Quadratic => "quadratic",
         }
     }
 
@@ -50,4 +58,17 @@ pub enum FlatMethod {
     Centroid,
     /// Average the illumination of the three vertices (with their vertex normals).
     VertexAverage,
+}
+
+/// How the smooth varyings (Gouraud's colors, Phong's and quadratic's positions, normals and
+/// barycentrics) are interpolated across a triangle's pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interpolation {
+    /// Perspective-correct: linear on the triangle in eye space.
+    #[default]
+    Perspective,
+    /// Linear in screen space, after the perspective divide, as a scanline renderer that
+    /// interpolates in screen coordinates does (the seeds' "perspective distortion").
+    ScreenLinear,
 }

@@ -132,20 +132,26 @@ fn mode_all_writes_each_mode_and_a_sheet() {
         ],
     );
     assert_ok(&o);
-    for mode in ["flat", "gouraud", "phong"] {
+    for mode in ["flat", "gouraud", "phong", "quadratic"] {
         assert_eq!(
             size(&dir.join(format!("b-{mode}.png"))),
             (160, 120),
             "{mode}"
         );
     }
-    assert_eq!(size(&dir.join("b-sheet.png")), (3 * 160 + 2 * 4, 24 + 120));
+    assert_eq!(size(&dir.join("b-sheet.png")), (4 * 160 + 3 * 4, 24 + 120));
     assert_eq!(
         listing(&dir),
-        ["b-flat.png", "b-gouraud.png", "b-phong.png", "b-sheet.png"],
+        [
+            "b-flat.png",
+            "b-gouraud.png",
+            "b-phong.png",
+            "b-quadratic.png",
+            "b-sheet.png"
+        ],
         "only the suffixed files, and no b.png"
     );
-    // The three modes shade differently.
+    // The modes shade differently.
     let flat = decode(&dir.join("b-flat.png"));
     let phong = decode(&dir.join("b-phong.png"));
     assert_ne!(

@@ -453,7 +453,16 @@ fn value_for(key: &str, dirt: u32) -> BoxedStrategy<String> {
         "size" | "major_radius" | "minor_radius" | "shininess" | "exponent" => {
             scalar_lit(0.01, 100.0, d)
         }
-        "mode" => choice_lit(&["flat", "gouraud", "phong"], &["Phong", "smooth"], d),
+        "mode" => choice_lit(
+            &["flat", "gouraud", "phong", "quadratic"],
+            &["Phong", "smooth"],
+            d,
+        ),
+        "interpolation" => choice_lit(
+            &["perspective", "screen-linear"],
+            &["screen_linear", "affine"],
+            d,
+        ),
         "flat_method" => choice_lit(
             &["centroid", "vertex-average"],
             &["average", "vertex_average"],
@@ -586,6 +595,7 @@ fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
             ("mode", 0.5),
             ("specular:model", 0.5),
             ("flat_method", 0.5),
+            ("interpolation", 0.3),
             ("global_ambient", 0.5),
         ],
         dirt,

@@ -123,3 +123,87 @@ material = {{ ka = [0.2, 0.2, 0.25], kd = [0.5, 0.6, 0.8], ks = [0.7, 0.7, 0.7],
     );
     check(&text, Some(&models), "teapot");
 }
+
+/// A floor seen at a grazing angle, two triangles, a point light just above it: interpolating
+/// after the perspective divide visibly shifts the shading there, and both interpolation modes
+/// must still agree with the reference, which models each.
+#[test]
+fn both_interpolation_modes_agree_with_reference_on_a_plane_in_perspective() {
+    let scene_for = |interpolation: &str| {
+        common::scene_from(
+            &format!(
+                r#"
+[image]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 2.0, -0.5]
+target = [0.0, 0.0, -5.0]
+fov_y_deg = 70.0
+[shading]
+interpolation = "{interpolation}"
+[[objects]]
+shape = {{ kind = "plane", size = 6.0, divisions = 1 }}
+translate = [0.0, 0.0, -5.0]
+material = {{ ka = [0.1, 0.1, 0.1], kd = [0.8, 0.7, 0.6], ks = [0.6, 0.6, 0.6], shininess = 20.0 }}
+[[lights]]
+kind = "point"
+position = [-2.0, 0.5, -3.0]
+attenuation = [1.0, 0.0, 0.2]
+"#
+            ),
+            None,
+        )
+    };
+    let modes = [
+        ShadingMode::Flat,
+        ShadingMode::Gouraud,
+        ShadingMode::Phong,
+        ShadingMode::Quadratic,
+    ];
+    let ctx = common::context();
+    let mut frames = Vec::new();
+    for interpolation in ["perspective", "screen-linear"] {
+        let scene = scene_for(interpolation);
+        let eye = EyeScene::new(&scene);
+        let rendered = common::render_with(&ctx, &scene, &modes);
+        for (&mode, frame) in modes.iter().zip(&rendered) {
+            let name = format!("plane-{interpolation}-{}", mode.name());
+            common::save(frame, &name);
+            let a = common::assert_agrees(&eye, frame, mode, 3, TOLERANCE, &name);
+            assert!(
+                a.compared >= 500,
+                "{name}: only {} pixels compared",
+                a.compared
+            );
+            eprintln!(
+                "{name}: {} pixels, max error {:.2e}",
+                a.compared, a.max_error
+            );
+        }
+        frames.push(rendered);
+    }
+    // So that the agreement above cannot hold vacuously: the modes really differ here, by far
+    // more than the tolerance, except flat, which interpolates nothing.
+    for (i, mode) in modes.iter().enumerate() {
+        let diff = frames[0][i]
+            .pixels
+            .iter()
+            .zip(&frames[1][i].pixels)
+            .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0, f32::max);
+        eprintln!(
+            "{}: perspective vs screen-linear differ by {diff:.4}",
+            mode.name()
+        );
+        if *mode == ShadingMode::Flat {
+            assert_eq!(diff, 0.0, "flat mode changed with the interpolation");
+        } else {
+            assert!(
+                f64::from(diff) > 16.0 * TOLERANCE,
+                "{}: the interpolation modes differ by only {diff}",
+                mode.name()
+            );
+        }
+    }
+}

@@ -471,7 +471,15 @@ fn wrong_type_scale() {
 fn unknown_shading_mode() {
     assert_error(
         &with_camera("[shading]\nmode = \"toon\"\n"),
-        &["line 5", "toon", "flat", "gouraud", "phong"],
+        &["line 5", "toon", "flat", "gouraud", "phong", "quadratic"],
+    );
+}
+
+#[test]
+fn unknown_interpolation() {
+    assert_error(
+        &with_camera("[shading]\ninterpolation = \"affine\"\n"),
+        &["line 5", "affine", "perspective", "screen-linear"],
     );
 }
 

@@ -39,7 +39,7 @@ fn thousand_frame_turntable_runs_in_constant_memory() {
             .update(&EyeScene::new(&scene))
             .unwrap_or_else(|e| panic!("{e}"));
         let image = renderer
-            .render(modes[frame % 3])
+            .render(modes[frame % modes.len()])
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(image.non_finite_count(), 0);
         if frame == 100 {

@@ -128,6 +128,24 @@ fn features_describe_the_scene() {
     assert!(!f.attenuation, "directional lights have no distance");
     assert!(f.specular && f.needs_vertex_storage() && !f.needs_vertex_input());
     assert!(f.explain().contains("the point-light loop"));
+
+    // Quadratic pulls its triangle's corners like flat, and its depth pre-pass reads the
+    // vertex attributes; the interpolation mode is named.
+    let f = Features::of(&EyeScene::new(&scene), &[ShadingMode::Quadratic]);
+    assert!(f.needs_vertex_storage() && f.needs_vertex_input());
+    let text = f.explain();
+    assert!(
+        text.contains("interpolation: perspective-correct"),
+        "{text}"
+    );
+    assert!(
+        text.contains("the phong pipeline (not asked for)"),
+        "{text}"
+    );
+    let mut scene = scene;
+    scene.interpolation = vkshade::shading::Interpolation::ScreenLinear;
+    let text = Features::of(&EyeScene::new(&scene), &[ShadingMode::Phong]).explain();
+    assert!(text.contains("interpolation: screen-linear"), "{text}");
 }
 
 #[test]
@@ -147,8 +165,10 @@ fn every_single_mode_renderer_is_validation_clean() {
 
 #[test]
 fn depth_prepass_changes_nothing_but_cost() {
-    // A self-occluding scene: a torus in front of a sphere. With the pre-pass, Phong shades
-    // each pixel once; the image must be the same, with no hole where depths differ.
+    // A self-occluding scene: a torus in front of a sphere. With the pre-pass, Phong and
+    // quadratic shade each pixel once; the image must be the same, with no hole where depths
+    // differ (quadratic draws without an index buffer, the pre-pass with one: its positions
+    // must still be bit-identical).
     let text = "[image]\nwidth = 96\nheight = 72\n[camera]\neye = [0.0, 0.5, 4.0]\ntarget = [0.0, 0.0, 0.0]\n\
         [[objects]]\nshape = { kind = \"sphere\", segments = 24 }\ntranslate = [0.0, 0.0, -1.0]\n\
         [[objects]]\nshape = { kind = \"torus\", segments = 32 }\nrotate_deg = [70.0, 0.0, 0.0]\n\
@@ -156,30 +176,36 @@ fn depth_prepass_changes_nothing_but_cost() {
     let scene = common::scene_from(text, None);
     let eye = EyeScene::new(&scene);
     let ctx = common::context();
-    let programs = [Program::Shade(ShadingMode::Phong)];
-    let render = |depth_prepass| {
-        let options = RenderOptions {
-            depth_prepass,
-            ..Default::default()
+    for mode in [ShadingMode::Phong, ShadingMode::Quadratic] {
+        let programs = [Program::Shade(mode)];
+        let render = |depth_prepass| {
+            let options = RenderOptions {
+                depth_prepass,
+                ..Default::default()
+            };
+            let mut r = Renderer::with_options(&ctx, &eye, &programs, &options)
+                .unwrap_or_else(|e| panic!("{e}"));
+            r.render(mode).unwrap_or_else(|e| panic!("{e}"))
         };
-        let mut r = Renderer::with_options(&ctx, &eye, &programs, &options)
-            .unwrap_or_else(|e| panic!("{e}"));
-        r.render(ShadingMode::Phong)
-            .unwrap_or_else(|e| panic!("{e}"))
-    };
-    let (with, without) = (render(true), render(false));
-    common::assert_validation_clean(&ctx);
-    let covered = |f: &vkshade::frame::Frame| f.pixels.iter().filter(|p| p[3] > 0.5).count();
-    assert_eq!(
-        covered(&with),
-        covered(&without),
-        "the pre-pass changed coverage"
-    );
-    let diff = with
-        .pixels
-        .iter()
-        .zip(&without.pixels)
-        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-        .fold(0.0, f32::max);
-    assert!(diff < 1e-6, "the pre-pass changed the image by {diff}");
+        let (with, without) = (render(true), render(false));
+        common::assert_validation_clean(&ctx);
+        let covered = |f: &vkshade::frame::Frame| f.pixels.iter().filter(|p| p[3] > 0.5).count();
+        assert_eq!(
+            covered(&with),
+            covered(&without),
+            "{}: the pre-pass changed coverage",
+            mode.name()
+        );
+        let diff = with
+            .pixels
+            .iter()
+            .zip(&without.pixels)
+            .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0, f32::max);
+        assert!(
+            diff < 1e-6,
+            "{}: the pre-pass changed the image by {diff}",
+            mode.name()
+        );
+    }
 }

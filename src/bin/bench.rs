@@ -1,7 +1,7 @@
 //! `bench`: error against run time for every shading mode, measured side by side on one device.
 //!
-//! Sweeps geometry (an analytic sphere at many tessellations, and real meshes) × light count ×
-//! resolution; for each case it times the floor (geometry only) and the three modes in one
+//! Sweeps geometry (an analytic sphere and torus at many tessellations, and real meshes) × light
+//! count × resolution; for each case it times the floor (geometry only) and the four modes in one
 //! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
 //! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
 
@@ -25,7 +25,7 @@ use vkshade::shading::ShadingMode;
 #[derive(Parser)]
 #[command(
     version,
-    about = "Benchmark: error against run time for flat, Gouraud and Phong shading",
+    about = "Benchmark: error against run time for flat, Gouraud, Phong and quadratic shading",
     after_help = "Examples:\n  \
         bench --quick                 a small sweep (under a minute), checked for consistency\n  \
         bench                         the full sweep -> bench-out/\n  \
@@ -47,13 +47,19 @@ struct Args {
     /// Sphere tessellations to sweep (segments), replacing the default list, e.g. 16,64,256.
     #[arg(long, value_delimiter = ',')]
     segments: Option<Vec<u32>>,
+    /// Torus tessellations to sweep (segments), replacing the default list, e.g. 8,32.
+    #[arg(long, value_delimiter = ',')]
+    torus: Option<Vec<u32>>,
+    /// Leave out the torus.
+    #[arg(long)]
+    no_torus: bool,
     /// Light counts to sweep, replacing the default list, e.g. 1,8.
     #[arg(long, value_delimiter = ',')]
     lights: Option<Vec<usize>>,
     /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080.
     #[arg(long, value_delimiter = ',', value_parser = parse_size)]
     size: Option<Vec<(u32, u32)>>,
-    /// Shade Phong without its depth pre-pass.
+    /// Shade Phong and quadratic without their depth pre-pass.
     #[arg(long)]
     no_depth_prepass: bool,
     /// Leave out the meshes (teapot, bunny).
@@ -69,6 +75,7 @@ struct Args {
 
 struct Sweep {
     segments: Vec<u32>,
+    tori: Vec<u32>,
     meshes: Vec<(&'static str, &'static str)>,
     lights: Vec<usize>,
     resolutions: Vec<(u32, u32)>,
@@ -94,6 +101,12 @@ fn sweep(args: &Args) -> Sweep {
     if let Some(s) = &args.segments {
         sweep.segments = s.clone();
     }
+    if let Some(t) = &args.torus {
+        sweep.tori = t.clone();
+    }
+    if args.no_torus {
+        sweep.tori.clear();
+    }
     if let Some(l) = &args.lights {
         sweep.lights = l.clone();
     }
@@ -110,6 +123,7 @@ fn default_sweep(args: &Args) -> Sweep {
     if args.quick {
         Sweep {
             segments: vec![8, 32, 128],
+            tori: vec![16],
             meshes: vec![],
             lights: vec![1, 4],
             resolutions: vec![(192, 192)],
@@ -123,6 +137,7 @@ fn default_sweep(args: &Args) -> Sweep {
     } else {
         Sweep {
             segments: vec![8, 16, 32, 64, 128, 256, 512, 1024],
+            tori: vec![8, 16, 32, 64, 128],
             meshes: vec![("teapot", "teapot.obj"), ("bunny", "stanford-bunny.obj")],
             lights: vec![1, 4, 8, 16, 64],
             resolutions: vec![(512, 512), (1920, 1080)],
@@ -156,6 +171,12 @@ fn run(args: &Args) -> Result<()> {
         .segments
         .iter()
         .map(|&segments| Geometry::Sphere { segments })
+        .chain(
+            sweep
+                .tori
+                .iter()
+                .map(|&segments| Geometry::Torus { segments }),
+        )
         .collect();
     let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
     for (name, file) in &sweep.meshes {
@@ -202,8 +223,9 @@ fn run(args: &Args) -> Result<()> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed_precise} eta {eta} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    // The sphere's truth is the analytic sphere: one per (lights, resolution), whatever the tessellation.
-    let mut sphere_truths: HashMap<(usize, u32, u32), Truth> = HashMap::new();
+    // The sphere's and torus's truth is the exact surface: one per (shape, lights, resolution),
+    // whatever the tessellation.
+    let mut analytic_truths: HashMap<(&str, usize, u32, u32), Truth> = HashMap::new();
     let mut results = Vec::new();
     let mut heat_case = None;
     for case in &cases {
@@ -215,11 +237,11 @@ fn run(args: &Args) -> Result<()> {
             case.height
         ));
         let mesh_truth;
-        let truth = match case.geometry {
-            Geometry::Sphere { .. } => &*sphere_truths
-                .entry((case.lights, case.width, case.height))
+        let truth = match case.geometry.analytic() {
+            Some(shape) => &*analytic_truths
+                .entry((shape, case.lights, case.width, case.height))
                 .or_insert_with(|| bench::truth(case, sweep.truth_samples)),
-            Geometry::Mesh { .. } => {
+            None => {
                 mesh_truth = bench::truth(case, sweep.truth_samples);
                 &mesh_truth
             }
@@ -565,10 +587,11 @@ fn to_markdown(results: &[CaseResult]) -> String {
     out
 }
 
-const MODE_COLORS: [(ShadingMode, [u8; 3]); 3] = [
+const MODE_COLORS: [(ShadingMode, [u8; 3]); 4] = [
     (ShadingMode::Flat, [214, 96, 77]),
     (ShadingMode::Gouraud, [67, 147, 195]),
     (ShadingMode::Phong, [77, 172, 38]),
+    (ShadingMode::Quadratic, [152, 78, 163]),
 ];
 
 /// Interior RMSE against median frame time over the sphere tessellations, one curve per mode.
@@ -590,7 +613,7 @@ fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
                             label: format!("{segments}"),
                         })
                     }
-                    Geometry::Mesh { .. } => None,
+                    Geometry::Torus { .. } | Geometry::Mesh { .. } => None,
                 })
                 .collect(),
         })
@@ -622,7 +645,7 @@ fn write_report(
         }
     }
     if let Some(g) = &heat {
-        for m in ["flat", "gouraud", "phong"] {
+        for m in ShadingMode::ALL.map(ShadingMode::name) {
             std::fs::copy(
                 out.join(format!("heat-{g}-{m}.png")),
                 assets.join(format!("heat-{g}-{m}.png")),
@@ -689,8 +712,18 @@ fn report_text(
             s,
             "## Error heat maps ({g}, against the truth; black = 0, red ≥ 8/255)\n"
         );
-        let _ = writeln!(s, "| flat | gouraud | phong |\n|---|---|---|");
-        let _ = writeln!(s, "| ![](assets/bench/heat-{g}-flat.png) | ![](assets/bench/heat-{g}-gouraud.png) | ![](assets/bench/heat-{g}-phong.png) |\n");
+        let names = ShadingMode::ALL.map(ShadingMode::name);
+        let _ = writeln!(
+            s,
+            "| {} |\n|{}",
+            names.join(" | "),
+            "---|".repeat(names.len())
+        );
+        let cells: Vec<String> = names
+            .iter()
+            .map(|m| format!("![](assets/bench/heat-{g}-{m}.png)"))
+            .collect();
+        let _ = writeln!(s, "| {} |\n", cells.join(" | "));
     }
     s.push_str(special_table);
     s.push_str("\n## All results\n\n");
@@ -713,7 +746,7 @@ fn budgets(results: &[CaseResult]) -> String {
     groups.dedup();
     groups.sort();
     groups.dedup();
-    let mut wins = [0usize; 3];
+    let mut wins = [0usize; ShadingMode::ALL.len()];
     for (lights, w, h) in groups {
         let mut points: Vec<(f64, f64, ShadingMode, u32)> = Vec::new();
         for r in results
@@ -751,11 +784,12 @@ fn budgets(results: &[CaseResult]) -> String {
             let _ = writeln!(s, "- {lights} light(s), {w}×{h}: {}", front.join(" → "));
         }
     }
-    let _ = writeln!(
-        s,
-        "\nPoints on the fronts: flat {}, Gouraud {}, Phong {}.\n",
-        wins[0], wins[1], wins[2]
-    );
+    let counts: Vec<String> = ShadingMode::ALL
+        .iter()
+        .zip(wins)
+        .map(|(m, n)| format!("{} {n}", m.name()))
+        .collect();
+    let _ = writeln!(s, "\nPoints on the fronts: {}.\n", counts.join(", "));
     s
 }
 
@@ -784,6 +818,14 @@ fn findings(results: &[CaseResult]) -> String {
         )
     });
     let _ = writeln!(s, "- **Gouraud is closer than flat**: in {a} of {n} cases.");
+    // On the sphere the quadratic field is Phong's (the mid-edge correction vanishes there),
+    // so the claim is counted where it can differ.
+    let (a, n) = count(&|r| {
+        let closer = mode(r, ShadingMode::Quadratic)?.errors.interior.rmse
+            < mode(r, ShadingMode::Phong)?.errors.interior.rmse;
+        (!matches!(r.case.geometry, Geometry::Sphere { .. })).then_some(closer)
+    });
+    let _ = writeln!(s, "- **Quadratic normal interpolation is closer than Phong at equal tessellation** (torus and meshes; on the sphere the two fields are the same): interior RMSE lower in {a} of {n} cases.");
     let worst = results
         .iter()
         .filter_map(|r| {
@@ -846,7 +888,7 @@ fn findings(results: &[CaseResult]) -> String {
     );
     s.push_str(&budgets(results));
     // Targets at 1080p.
-    s.push_str("\n**Targets at 1920×1080, as median frame time over the floor's in the same run:**\n\n| geometry | tris | lights | flat (≤ 1.3) | gouraud (≤ 1.3) | phong (≤ 1.6 at 1 light, ≤ 3 at 8) |\n|---|---:|---:|---:|---:|---:|\n");
+    s.push_str("\n**Targets at 1920×1080, as median frame time over the floor's in the same run:**\n\n| geometry | tris | lights | flat (≤ 1.3) | gouraud (≤ 1.3) | phong (≤ 1.6 at 1 light, ≤ 3 at 8) | quadratic |\n|---|---:|---:|---:|---:|---:|---:|\n");
     for r in results
         .iter()
         .filter(|r| r.case.width == 1920 && r.triangles <= 200_000)
@@ -854,13 +896,14 @@ fn findings(results: &[CaseResult]) -> String {
         let ratio = |m| mode(r, m).map_or(f64::NAN, |x| r.ratio_to_floor(x));
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.2} | {:.2} | {:.2} |",
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} |",
             r.case.geometry.name(),
             r.triangles,
             r.case.lights,
             ratio(ShadingMode::Flat),
             ratio(ShadingMode::Gouraud),
-            ratio(ShadingMode::Phong)
+            ratio(ShadingMode::Phong),
+            ratio(ShadingMode::Quadratic)
         );
     }
     s

@@ -23,7 +23,7 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
     after_help = "Examples:\n  \
         render                                  the built-in default scene -> out/default.png\n  \
         render scene.toml -o lit.png            one image in the scene's shading mode\n  \
-        render scene.toml --mode all            flat, Gouraud and Phong, plus a side-by-side sheet\n  \
+        render scene.toml --mode all            every mode, plus a side-by-side sheet\n  \
         render scene.toml --validate            under the Vulkan validation layer\n  \
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n\n\
         Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
@@ -35,8 +35,8 @@ struct Args {
     /// Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Shading mode (default: the scene's); all renders the three and a side-by-side sheet.
-    #[arg(long, value_parser = ["flat", "gouraud", "phong", "all"])]
+    /// Shading mode (default: the scene's); all renders the four and a side-by-side sheet.
+    #[arg(long, value_parser = ["flat", "gouraud", "phong", "quadratic", "all"])]
     mode: Option<String>,
     /// Override the image width in pixels.
     #[arg(long)]
@@ -54,7 +54,8 @@ struct Args {
     /// specialised for the scene: for comparison.
     #[arg(long)]
     generic: bool,
-    /// Shade Phong mode without the depth pre-pass (hidden surfaces are then shaded too).
+    /// Shade Phong and quadratic modes without the depth pre-pass (hidden surfaces are then
+    /// shaded too).
     #[arg(long)]
     no_depth_prepass: bool,
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
@@ -112,8 +113,9 @@ fn run(args: &Args) -> Result<()> {
     let modes = match args.mode.as_deref() {
         None => vec![scene.mode],
         Some("all") => ShadingMode::ALL.to_vec(),
-        Some(m) => vec![ShadingMode::from_name(m)
-            .with_context(|| format!("--mode {m:?}: use flat, gouraud, phong or all"))?],
+        Some(m) => vec![ShadingMode::from_name(m).with_context(|| {
+            format!("--mode {m:?}: use flat, gouraud, phong, quadratic or all")
+        })?],
     };
     let base = output_base(args, &name)?;
     // Fail before any work if the output cannot be written there.

@@ -22,7 +22,7 @@ use crate::eye::EyeScene;
 use crate::features::Features;
 use crate::frame::{Frame, FrameTimings};
 use crate::shaders;
-use crate::shading::ShadingMode;
+use crate::shading::{Interpolation, ShadingMode};
 
 const COLOR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
@@ -45,21 +45,25 @@ impl Program {
         }
     }
 
-    fn stages(self) -> (&'static [u8], &'static [u8]) {
+    fn stages(self, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
         match self {
-            Program::Shade(m) => shaders::stages(m),
+            Program::Shade(m) => shaders::stages(m, interpolation),
             Program::Floor => shaders::floor_stages(),
         }
     }
 
     /// Modes that light per fragment, where shading a hidden surface costs the most.
     fn shades_per_fragment(self) -> bool {
-        self == Program::Shade(ShadingMode::Phong)
+        matches!(
+            self,
+            Program::Shade(ShadingMode::Phong | ShadingMode::Quadratic)
+        )
     }
 
     fn vertex_input(self) -> VertexInput {
         match self {
-            Program::Shade(ShadingMode::Flat) => VertexInput::None,
+            // Both fetch their triangle's corners from the storage buffers.
+            Program::Shade(ShadingMode::Flat | ShadingMode::Quadratic) => VertexInput::None,
             Program::Shade(_) => VertexInput::PositionNormal,
             Program::Floor => VertexInput::Position,
         }
@@ -78,9 +82,9 @@ pub struct RenderOptions {
     /// Every feature on, one loop over a runtime light count (for comparison); otherwise each
     /// pipeline is specialised for the scene's Features.
     pub generic: bool,
-    /// Phong mode first lays down depth with a depth-only pass, then shades each pixel once
-    /// (LESS_OR_EQUAL, no depth writes) instead of shading hidden surfaces that are later
-    /// overwritten.
+    /// Phong and quadratic modes first lay down depth with a depth-only pass, then shade each
+    /// pixel once (LESS_OR_EQUAL, no depth writes) instead of shading hidden surfaces that are
+    /// later overwritten.
     pub depth_prepass: bool,
 }
 
@@ -113,11 +117,13 @@ pub struct Renderer<'c> {
     pipelines: Vec<(Program, vk::Pipeline)>,
     /// Flat mode's per-triangle lighting pass (null unless flat is asked for).
     flat_compute: vk::Pipeline,
-    /// Depth-only pass before Phong shading (null unless used).
+    /// Depth-only pass before per-fragment shading (null unless used).
     depth_prepass: vk::Pipeline,
     features: Features,
-    /// Some program pulls vertices from storage buffers (flat mode).
+    /// Some program pulls vertices from storage buffers (flat, quadratic).
     pulls_vertices: bool,
+    /// Flat mode is asked for: its triangle-color buffer and compute pass exist.
+    flat: bool,
     /// Some program reads vertex attributes through the index buffer.
     reads_attributes: bool,
     /// Entries in the lights uniform array (specialization constant LIGHT_CAPACITY).
@@ -223,6 +229,7 @@ impl<'c> Renderer<'c> {
             )));
         }
         let align = limits.min_uniform_buffer_offset_alignment.max(1);
+        let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
         let mut r = Renderer {
             ctx,
             allocator: ManuallyDrop::new(allocator),
@@ -250,9 +257,12 @@ impl<'c> Renderer<'c> {
             pulls_vertices: programs
                 .iter()
                 .any(|p| p.vertex_input() == VertexInput::None),
-            reads_attributes: programs
-                .iter()
-                .any(|p| p.vertex_input() != VertexInput::None),
+            flat: modes.contains(&ShadingMode::Flat),
+            // The depth pre-pass draws indexed, through the vertex input, for every mode.
+            reads_attributes: prepass
+                || programs
+                    .iter()
+                    .any(|p| p.vertex_input() != VertexInput::None),
             light_capacity,
             draw_stride: DRAW_SIZE.div_ceil(align) * align,
             command_pool: vk::CommandPool::null(),
@@ -264,7 +274,6 @@ impl<'c> Renderer<'c> {
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
         let constants = r.features.constants(options.generic, r.light_capacity);
-        let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
         if prepass {
             r.depth_prepass = create_pipeline(
                 &ctx.device,
@@ -281,7 +290,7 @@ impl<'c> Renderer<'c> {
         }
         for &program in programs {
             if !r.pipelines.iter().any(|(p, _)| *p == program) {
-                let (vertex_spirv, fragment_spirv) = program.stages();
+                let (vertex_spirv, fragment_spirv) = program.stages(r.features.interpolation);
                 let depth = if prepass && program.shades_per_fragment() {
                     DepthUse::AfterPrepass
                 } else {
@@ -302,7 +311,7 @@ impl<'c> Renderer<'c> {
                 r.pipelines.push((program, pipeline));
             }
         }
-        if r.pulls_vertices {
+        if r.flat {
             r.flat_compute = create_compute_pipeline(
                 &ctx.device,
                 shaders::flat_compute(),
@@ -533,7 +542,7 @@ impl<'c> Renderer<'c> {
             let buffer = memory::upload_buffer(&device, &mut self.allocator, name, bytes, usage)?;
             self.buffers.push(buffer);
         }
-        if self.pulls_vertices {
+        if self.flat {
             // One color per triangle, written by flat.comp, read by flat.vert.
             let colors = memory::create_buffer(
                 &device,
@@ -551,13 +560,13 @@ impl<'c> Renderer<'c> {
 
     fn create_descriptors(&mut self) -> Result<()> {
         let device = self.ctx.device.clone();
-        let compute = if self.pulls_vertices {
+        let compute = if self.flat {
             vk::ShaderStageFlags::COMPUTE
         } else {
             vk::ShaderStageFlags::empty()
         };
         let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | compute;
-        let pulled = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::COMPUTE;
+        let pulled = vk::ShaderStageFlags::VERTEX | compute;
         let binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
             vk::DescriptorSetLayoutBinding::default()
                 .binding(b)
@@ -577,8 +586,13 @@ impl<'c> Renderer<'c> {
             binding(4, ssbo, pulled),
             binding(5, ssbo, pulled),
         ];
-        // Bindings 3 to 5 (vertices, indices, triangle colors) exist only for flat mode.
-        let used = if self.pulls_vertices { 6 } else { 3 };
+        // Bindings 3 and 4 (vertices, indices) exist only for the modes that pull vertices,
+        // binding 5 (triangle colors) only for flat mode.
+        let used = match (self.pulls_vertices, self.flat) {
+            (_, true) => 6,
+            (true, false) => 5,
+            (false, false) => 3,
+        };
         let bindings = &all_bindings[..used];
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
         // SAFETY: plain object creation on a live device; all destroyed in Drop.
@@ -597,7 +611,7 @@ impl<'c> Renderer<'c> {
         if used > 3 {
             sizes.push(vk::DescriptorPoolSize {
                 ty: ssbo,
-                descriptor_count: 2,
+                descriptor_count: used as u32 - 3,
             });
         }
         let info = vk::DescriptorPoolCreateInfo::default()
@@ -823,7 +837,7 @@ impl<'c> Renderer<'c> {
 
     fn push_stages(&self) -> vk::ShaderStageFlags {
         let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        if self.pulls_vertices {
+        if self.flat {
             stages |= vk::ShaderStageFlags::COMPUTE;
         }
         stages
@@ -952,7 +966,9 @@ impl<'c> Renderer<'c> {
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
             let indexed = program.vertex_input() != VertexInput::None;
-            if indexed {
+            let prepass =
+                program.shades_per_fragment() && self.depth_prepass != vk::Pipeline::null();
+            if indexed || prepass {
                 device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
                 device.cmd_bind_index_buffer(
                     cb,
@@ -961,7 +977,7 @@ impl<'c> Renderer<'c> {
                     vk::IndexType::UINT32,
                 );
             }
-            if program.shades_per_fragment() && self.depth_prepass != vk::Pipeline::null() {
+            if prepass {
                 device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, self.depth_prepass);
                 self.draw_all(cb, true);
             }

@@ -3,6 +3,7 @@
 mod analytic;
 mod bvh;
 mod lighting;
+mod quadratic;
 mod raycast;
 mod truth;
 

@@ -5,9 +5,10 @@ use glam::{DMat4, DVec3, DVec4};
 
 use super::bvh::{Bvh, Hit, Triangle};
 use super::lighting::Lighting;
+use super::quadratic;
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
-use crate::shading::{FlatMethod, ShadingMode};
+use crate::shading::{FlatMethod, Interpolation, ShadingMode};
 
 /// One mesh in eye space: vertex positions and unit normals.
 struct EyeMesh {
@@ -117,8 +118,19 @@ impl<'a> Reference<'a> {
             .nearest(DVec3::ZERO, dir, |h| self.in_depth_range(dir, h.distance))
     }
 
-    /// The color that `mode` gives at `hit`, unquantised.
+    /// The color that `mode` gives at `hit`, unquantised, interpolated as the scene says.
     pub fn shade(&self, hit: &Hit, mode: ShadingMode) -> DVec3 {
+        self.shade_with(hit, mode, self.scene.interpolation)
+    }
+
+    /// As `shade`, with the varyings interpolated as `interpolation` says (the truth is always
+    /// perspective-correct).
+    pub(super) fn shade_with(
+        &self,
+        hit: &Hit,
+        mode: ShadingMode,
+        interpolation: Interpolation,
+    ) -> DVec3 {
         let draw = &self.scene.draws[hit.draw];
         let mesh = &self.meshes[hit.draw];
         let corners = draw.mesh.triangle(hit.triangle);
@@ -128,7 +140,12 @@ impl<'a> Reference<'a> {
             let p = mesh.positions[i];
             lighting.illuminate(p, mesh.normals[i], (-p).normalize(), &draw.material)
         };
-        let b = hit.barycentric;
+        let b = match interpolation {
+            Interpolation::Perspective => hit.barycentric,
+            Interpolation::ScreenLinear => {
+                screen_linear(hit.barycentric, [p0, p1, p2], &self.scene.projection)
+            }
+        };
         match mode {
             ShadingMode::Phong => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
@@ -139,6 +156,11 @@ impl<'a> Reference<'a> {
                     .sum::<DVec3>()
                     .normalize();
                 lighting.illuminate(p, n, (-p).normalize(), &draw.material)
+            }
+            ShadingMode::Quadratic => {
+                let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
+                let field = quadratic::Field::new([p0, p1, p2], corners.map(|i| mesh.normals[i]));
+                lighting.illuminate(p, field.normal(b), (-p).normalize(), &draw.material)
             }
             ShadingMode::Gouraud => corners
                 .iter()
@@ -188,6 +210,17 @@ impl<'a> Reference<'a> {
     }
 }
 
+/// The barycentrics that screen-linear interpolation uses at the point with perspective-correct
+/// (ray-hit) barycentrics `b` on the eye-space triangle `corners`: the 2D barycentrics of that
+/// point's projection in the projected triangle. The rasteriser's perspective-correct value is
+/// Σ(βᵢaᵢ/wᵢ) / Σ(βᵢ/wᵢ) for 2D barycentrics β and clip-space wᵢ; with aᵢ the corner indicators
+/// that says bᵢ ∝ βᵢ/wᵢ, so βᵢ = bᵢwᵢ / Σ bⱼwⱼ.
+fn screen_linear(b: [f64; 3], corners: [DVec3; 3], projection: &DMat4) -> [f64; 3] {
+    let w = corners.map(|p| (*projection * p.extend(1.0)).w);
+    let sum: f64 = (0..3).map(|i| b[i] * w[i]).sum();
+    std::array::from_fn(|i| b[i] * w[i] / sum)
+}
+
 #[cfg(test)]
 mod tests {
     use std::path::Path;
@@ -218,6 +251,31 @@ mod tests {
             }
         }
         best
+    }
+
+    #[test]
+    fn screen_linear_barycentrics_are_those_of_the_projected_triangle() {
+        let projection = DMat4::perspective_rh(0.8, 1.3, 0.1, 100.0);
+        let corners = [
+            DVec3::new(-1.0, -0.5, -2.0),
+            DVec3::new(2.0, 0.0, -9.0),
+            DVec3::new(0.0, 1.5, -4.0),
+        ];
+        let b = [0.2, 0.5, 0.3];
+        let point = corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
+        let s = screen_linear(b, corners, &projection);
+        // The same screen point, from the projected corners.
+        let ndc = |p: DVec3| projection.project_point3(p).truncate();
+        let [a, c, d] = corners.map(ndc);
+        let screen = a * s[0] + c * s[1] + d * s[2];
+        assert!(
+            (screen - ndc(point)).length() < 1e-12,
+            "{screen} vs {}",
+            ndc(point)
+        );
+        assert!((s.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        // Strong perspective squeezes the far part on screen: its corner's share grows.
+        assert!(s[1] > b[1] + 0.1, "{s:?}");
     }
 
     #[test]

@@ -14,7 +14,7 @@ use super::bvh::Hit;
 use super::raycast::Reference;
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::shading::ShadingMode;
+use crate::shading::{Interpolation, ShadingMode};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TruthOptions {
@@ -179,7 +179,11 @@ impl<'a> Tracer<'a> {
             }
         }
         match best? {
-            Nearest::Mesh(hit) => Some(self.meshes.shade(&hit, ShadingMode::Phong)),
+            Nearest::Mesh(hit) => Some(self.meshes.shade_with(
+                &hit,
+                ShadingMode::Phong,
+                Interpolation::Perspective,
+            )),
             Nearest::Surface(hit) => {
                 let draw = &self.scene.draws[hit.draw];
                 let p = dir * hit.distance;

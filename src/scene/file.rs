@@ -11,7 +11,7 @@ use serde::Deserialize;
 use super::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
 use crate::error::{Error, Result};
 use crate::mesh::{self, Shape};
-use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+use crate::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,6 +79,7 @@ struct ShadingFile {
     mode: ShadingMode,
     specular: SpecularModel,
     flat_method: FlatMethod,
+    interpolation: Interpolation,
     global_ambient: [f64; 3],
 }
 
@@ -88,6 +89,7 @@ impl Default for ShadingFile {
             mode: ShadingMode::Phong,
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,
+            interpolation: Interpolation::Perspective,
             global_ambient: [0.1; 3],
         }
     }
@@ -401,6 +403,7 @@ impl Validator<'_> {
             mode: raw.shading.mode,
             specular: raw.shading.specular,
             flat_method: raw.shading.flat_method,
+            interpolation: raw.shading.interpolation,
             global_ambient,
             objects,
             lights,

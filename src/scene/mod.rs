@@ -13,7 +13,7 @@ pub use light::{Attenuation, Light, LightKind};
 pub use material::Material;
 
 use crate::mesh::{Mesh, Shape};
-use crate::shading::{FlatMethod, ShadingMode, SpecularModel};
+use crate::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
 
 /// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
 #[derive(Debug, Clone)]
@@ -26,6 +26,7 @@ pub struct Scene {
     pub mode: ShadingMode,
     pub specular: SpecularModel,
     pub flat_method: FlatMethod,
+    pub interpolation: Interpolation,
     /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
     pub global_ambient: DVec3,
     pub objects: Vec<Object>,

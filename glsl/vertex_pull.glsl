@@ -1,4 +1,5 @@
-// Flat shading's data: vertices and indices as storage buffers, and one color per triangle.
+// Vertices and indices as storage buffers, for the modes that fetch their triangle's corners
+// themselves (flat, quadratic) and draw without an index buffer.
 
 const uint VERTEX_FLOATS = 6u;  // position xyz, normal xyz
 
