@@ -7,7 +7,7 @@ use glam::{DMat3, DMat4, DVec3};
 
 use crate::mesh::{Mesh, Shape};
 use crate::scene::{DepthCue, Flaps, Light, LightKind, Material, Scene};
-use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
+use crate::shading::{AttenuationForm, FlatMethod, Interpolation, Overflow, SpecularModel};
 
 /// One mesh to draw, with its eye-space transforms.
 #[derive(Debug, Clone, Copy)]
@@ -37,6 +37,7 @@ pub struct EyeScene<'a> {
     /// Rotates eye-space vectors onto the world axes: with it, Warn's flaps (stored relative to
     /// the camera) are tested without leaving camera-relative coordinates.
     pub eye_to_world: DMat3,
+    pub interpolation: Interpolation,
     /// Lights with positions and directions in eye space.
     pub lights: Vec<Light>,
     pub draws: Vec<EyeDraw<'a>>,
@@ -77,6 +78,7 @@ impl<'a> EyeScene<'a> {
             attenuation_form: scene.attenuation_form,
             depth_cue: scene.depth_cue,
             eye_to_world: DMat3::from_mat4(view).transpose(),
+            interpolation: scene.interpolation,
             lights,
             draws,
         }

@@ -4,6 +4,7 @@ mod agreement;
 mod analytic;
 mod bvh;
 mod lighting;
+mod quadratic;
 mod raycast;
 mod truth;
 

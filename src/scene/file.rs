@@ -14,7 +14,9 @@ use super::{
 };
 use crate::error::{Error, Result};
 use crate::mesh::{self, NormalOptions, NormalSource, Shape, Weighting};
-use crate::shading::{AttenuationForm, FlatMethod, Overflow, ShadingMode, SpecularModel};
+use crate::shading::{
+    AttenuationForm, FlatMethod, Interpolation, Overflow, ShadingMode, SpecularModel,
+};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -99,6 +101,7 @@ struct ShadingFile {
     mode: ShadingMode,
     specular: SpecularModel,
     flat_method: FlatMethod,
+    interpolation: Interpolation,
     global_ambient: [f64; 3],
     overflow: Overflow,
     attenuation: AttenuationForm,
@@ -110,6 +113,7 @@ impl Default for ShadingFile {
             mode: ShadingMode::Phong,
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,
+            interpolation: Interpolation::Perspective,
             global_ambient: [0.1; 3],
             overflow: Overflow::Clamp,
             attenuation: AttenuationForm::Plain,
@@ -515,6 +519,7 @@ impl Validator<'_> {
             mode: raw.shading.mode,
             specular: raw.shading.specular,
             flat_method: raw.shading.flat_method,
+            interpolation: raw.shading.interpolation,
             global_ambient,
             overflow: raw.shading.overflow,
             attenuation_form: raw.shading.attenuation,

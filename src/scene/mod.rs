@@ -15,7 +15,9 @@ pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 pub use material::Material;
 
 use crate::mesh::{Mesh, Shape};
-use crate::shading::{AttenuationForm, FlatMethod, Overflow, ShadingMode, SpecularModel};
+use crate::shading::{
+    AttenuationForm, FlatMethod, Interpolation, Overflow, ShadingMode, SpecularModel,
+};
 
 /// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
 #[derive(Debug, Clone)]
@@ -28,6 +30,7 @@ pub struct Scene {
     pub mode: ShadingMode,
     pub specular: SpecularModel,
     pub flat_method: FlatMethod,
+    pub interpolation: Interpolation,
     /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
     pub global_ambient: DVec3,
     pub overflow: Overflow,
