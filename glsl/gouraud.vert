@@ -1,6 +1,7 @@
 #version 450
 // Gouraud shading: the lighting model per vertex, colors interpolated across the triangle.
 #include "scene.glsl"
+#define LIGHTING_IN_VERTEX_STAGE  // see power_near_one in lighting.glsl
 #include "lighting.glsl"
 #include "interpolation.glsl"
 

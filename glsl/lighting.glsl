@@ -26,9 +26,17 @@ const float MIN_DIRECTION_LENGTH = 1e-6;
 float power_near_one(float u, float e) {
     if (e == 0.0) return 1.0;
     if (u >= 1.0) return 0.0;
+#ifdef LIGHTING_IN_VERTEX_STAGE
+    // Mesa 22.3's lavapipe leaks ~270 KB per frame when a vertex shader evaluates the series
+    // below (tests/soak.rs measures it); vertex lighting (Gouraud) uses pow(1 − u, e), whose
+    // rounding of 1 − u costs up to e·3e-8 of the value, only at vertices that sit in a
+    // highlight of e ≥ 1e4 (STABILITY.md).
+    return pow(1.0 - u, e);
+#else
     // log(1 − u) without cancellation (GLSL has no log1p): its series where u is small.
     float log_x = u < 1e-3 ? -u * (1.0 + u * (0.5 + u * (1.0 / 3.0))) : log(1.0 - u);
     return exp(e * log_x);
+#endif
 }
 
 // |a − b|²/2 = 1 − a·b for unit a and b, computed without cancellation near a·b = 1.

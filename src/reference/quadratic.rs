@@ -61,6 +61,7 @@ impl Field {
     }
 
     /// The unit normal at barycentrics `b`.
+    #[cfg(test)]
     pub fn normal(&self, b: [f64; 3]) -> DVec3 {
         self.value(b).normalize()
     }
