@@ -519,6 +519,14 @@ fn value_for(key: &str, dirt: u32) -> BoxedStrategy<String> {
         .prop_map(|p| format!("\"{p}\""))
         .boxed(),
         "shape" => shape_table(d),
+        "normals" => prop_oneof![
+            6 => inline_table(&[("source:normals", 0.5), ("weighting", 0.5), ("crease_deg", 0.5)], d),
+            d => odd_value(),
+        ]
+        .boxed(),
+        "source:normals" => choice_lit(&["file", "generate"], &["File", "smooth"], d),
+        "weighting" => choice_lit(&["uniform", "area", "angle"], &["Area", "cotangent"], d),
+        "crease_deg" => scalar_lit(1.0, 180.0, d),
         "material" => material_table(d),
         _ => odd_value(),
     }
@@ -663,8 +671,9 @@ fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
             ("rotate_deg", 0.4),
             ("scale", 0.4),
             ("material", 0.5),
+            ("normals", 0.2),
         ]),
-        1 + dirt => object(&[("mesh", 1.0), ("translate", 0.5), ("material", 0.5)]),
+        1 + dirt => object(&[("mesh", 1.0), ("translate", 0.5), ("material", 0.5), ("normals", 0.3)]),
         dirt => object(&[("name", 0.5), ("shape", 0.5), ("mesh", 0.5), ("scale", 0.5)]),
     ];
     let light = prop_oneof![

@@ -11,6 +11,22 @@ use vkshade::shading::ShadingMode;
 const TOLERANCE: f64 = 1.0 / 1024.0;
 const WIDTH: u32 = 128;
 
+/// The modes a scene's `# render: ... --mode LIST` line asks for (scripts/run.sh gallery).
+fn render_modes(text: &str) -> Option<Vec<ShadingMode>> {
+    let line = text.lines().find_map(|l| l.strip_prefix("# render: "))?;
+    let mut words = line.split_whitespace();
+    words.find(|&w| w == "--mode")?;
+    let list = words.next()?;
+    if list == "all" {
+        return Some(ShadingMode::ALL.to_vec());
+    }
+    Some(
+        list.split(',')
+            .map(|m| ShadingMode::from_name(m).unwrap_or_else(|| panic!("bad mode {m:?}")))
+            .collect(),
+    )
+}
+
 #[test]
 fn gallery_scenes_render_and_agree_with_the_reference() {
     let dir = common::manifest_dir().join("assets/gallery");
@@ -33,11 +49,7 @@ fn gallery_scenes_render_and_agree_with_the_reference() {
         let mut scene = vkshade::scene::parse(&text, path, &dir).unwrap_or_else(|e| panic!("{e}"));
         scene.height = (scene.height * WIDTH).div_ceil(scene.width);
         scene.width = WIDTH;
-        let modes = if text.contains("# render: --mode all") {
-            ShadingMode::ALL.to_vec()
-        } else {
-            vec![scene.mode]
-        };
+        let modes = render_modes(&text).unwrap_or_else(|| vec![scene.mode]);
         let eye = EyeScene::new(&scene);
         let frames = common::render_with(&ctx, &scene, &modes);
         for (&mode, frame) in modes.iter().zip(&frames) {

@@ -24,6 +24,7 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render                                  the built-in default scene -> out/default.png\n  \
         render scene.toml -o lit.png            one image in the scene's shading mode\n  \
         render scene.toml --mode all            every mode, plus a side-by-side sheet\n  \
+        render scene.toml --mode phong,quadratic  two modes and their sheet\n  \
         render scene.toml --validate            under the Vulkan validation layer\n  \
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n\n\
         Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
@@ -35,9 +36,10 @@ struct Args {
     /// Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Shading mode (default: the scene's); all renders the four and a side-by-side sheet.
-    #[arg(long, value_parser = ["flat", "gouraud", "phong", "quadratic", "all"])]
-    mode: Option<String>,
+    /// Shading mode: flat, gouraud, phong or quadratic (default: the scene's); a
+    /// comma-separated list (e.g. phong,quadratic) or all renders each and a side-by-side sheet.
+    #[arg(long, value_parser = parse_modes)]
+    mode: Option<Modes>,
     /// Override the image width in pixels.
     #[arg(long)]
     width: Option<u32>,
@@ -110,12 +112,9 @@ fn run(args: &Args) -> Result<()> {
         }
     };
     apply_overrides(&mut scene, args)?;
-    let modes = match args.mode.as_deref() {
+    let modes = match &args.mode {
         None => vec![scene.mode],
-        Some("all") => ShadingMode::ALL.to_vec(),
-        Some(m) => vec![ShadingMode::from_name(m).with_context(|| {
-            format!("--mode {m:?}: use flat, gouraud, phong, quadratic or all")
-        })?],
+        Some(Modes(list)) => list.clone(),
     };
     let base = output_base(args, &name)?;
     // Fail before any work if the output cannot be written there.
@@ -228,6 +227,26 @@ fn run(args: &Args) -> Result<()> {
         println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
     }
     Ok(())
+}
+
+/// The modes `--mode` asks for, in order, without repeats.
+#[derive(Debug, Clone)]
+struct Modes(Vec<ShadingMode>);
+
+fn parse_modes(text: &str) -> std::result::Result<Modes, String> {
+    if text == "all" {
+        return Ok(Modes(ShadingMode::ALL.to_vec()));
+    }
+    let mut modes = Vec::new();
+    for name in text.split(',') {
+        let mode = ShadingMode::from_name(name.trim()).ok_or_else(|| {
+            format!("{name:?} is not a mode: use flat, gouraud, phong, quadratic, a comma-separated list of them, or all")
+        })?;
+        if !modes.contains(&mode) {
+            modes.push(mode);
+        }
+    }
+    Ok(Modes(modes))
 }
 
 fn apply_overrides(scene: &mut Scene, args: &Args) -> Result<()> {

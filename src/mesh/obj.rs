@@ -228,8 +228,13 @@ fn unit_normals(raw: &[f32], count: usize) -> Option<Vec<[f32; 3]>> {
         .collect()
 }
 
-/// An MTL material as the classic model's coefficients. A non-finite or negative value makes
-/// the whole material fall back to the default, with a warning, so no NaN reaches shading.
+/// Largest MTL coefficient accepted, as for scene colors (see `MAX_COLOR` in scene/file.rs):
+/// sums of such terms stay finite in f32.
+const MAX_COEFFICIENT: f64 = 1e6;
+
+/// An MTL material as the classic model's coefficients. A non-finite, negative or too large
+/// value makes the whole material fall back to the default, with a warning, so no NaN or Inf
+/// reaches shading.
 fn material(m: &tobj::Material, path: &Path, warnings: &mut Vec<String>) -> Material {
     let d = Material::default();
     let rgb = |c: Option<[f32; 3]>, default: DVec3| {
@@ -242,15 +247,17 @@ fn material(m: &tobj::Material, path: &Path, warnings: &mut Vec<String>) -> Mate
         ke: rgb(m.emissive, d.ke),
         shininess: m.shininess.map_or(d.shininess, f64::from),
     };
-    let values = [out.ka, out.kd, out.ks, out.ke, DVec3::splat(out.shininess)];
-    if values
+    let colors = [out.ka, out.kd, out.ks, out.ke];
+    if colors
         .iter()
-        .all(|v| v.is_finite() && v.min_element() >= 0.0)
+        .all(|v| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COEFFICIENT)
+        && out.shininess.is_finite()
+        && out.shininess >= 0.0
     {
         return out;
     }
     warnings.push(format!(
-        "{}: material `{}` has a negative or non-finite value; the default material is used",
+        "{}: material `{}` has a negative, non-finite or above-1e6 value; the default material is used",
         path.display(),
         m.name
     ));
