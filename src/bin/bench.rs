@@ -212,13 +212,7 @@ fn run(args: &Args) -> Result<()> {
     if cases.is_empty() {
         bail!("the sweep is empty: give at least one of --segments or a mesh, and --lights and --size");
     }
-    let options = ContextOptions {
-        validate: args.validate,
-        device_name: args.device.clone(),
-        gpu_assisted: false,
-    }
-    .validate_from_env();
-    let ctx = Context::new(&options)?;
+    let ctx = context(args)?;
     let (driver, driver_info) = ctx.driver_info();
     eprintln!(
         "device: {} ({driver}, {driver_info}); {} cases",
@@ -634,15 +628,20 @@ fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
     }
 }
 
-/// The stability cases, each in every mode, against the f64 reference: STABILITY.md.
-fn run_stability(args: &Args) -> Result<()> {
+/// The Vulkan context the command line asks for (device, validation).
+fn context(args: &Args) -> Result<Context> {
     let options = ContextOptions {
         validate: args.validate,
         device_name: args.device.clone(),
         gpu_assisted: false,
     }
     .validate_from_env();
-    let ctx = Context::new(&options)?;
+    Ok(Context::new(&options)?)
+}
+
+/// The stability cases, each in every mode, against the f64 reference: STABILITY.md.
+fn run_stability(args: &Args) -> Result<()> {
+    let ctx = context(args)?;
     let (driver, driver_info) = ctx.driver_info();
     let device = format!("{} ({driver}, {driver_info})", ctx.device_name());
     let cases = vkshade::stability::cases();
