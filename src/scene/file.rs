@@ -327,7 +327,7 @@ fn unit_vector(d: DVec3) -> Option<DVec3> {
 const MAX_SHAPE_EXTENT: f64 = 1e30;
 
 /// Largest color, intensity or reflectance channel, and material factor: with the attenuation
-/// guard (f_att ≤ 1e20) and at most 256 lights, every sum in the shaders stays below f32's
+/// guard (f_att ≤ 1e20) and the few hundred lights a uniform block holds (512 on lavapipe), every sum in the shaders stays below f32's
 /// 3.4e38.
 const MAX_COLOR: f64 = 1e6;
 
