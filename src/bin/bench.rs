@@ -870,14 +870,15 @@ fn findings(results: &[CaseResult]) -> String {
         )
     });
     let _ = writeln!(s, "- **Gouraud is closer than flat**: in {a} of {n} cases.");
-    // On the sphere the quadratic field is Phong's (the mid-edge correction vanishes there),
-    // so the claim is counted where it can differ.
+    // Counted on the torus only: on the sphere the quadratic field is Phong's (the mid-edge
+    // correction vanishes there), and a mesh's truth is itself Phong's interpolated normal, so
+    // there quadratic's difference measures how far it departs from Phong, not from a surface.
     let (a, n) = count(&|r| {
         let closer = mode(r, ShadingMode::Quadratic)?.errors.interior.rmse
             < mode(r, ShadingMode::Phong)?.errors.interior.rmse;
-        (!matches!(r.case.geometry, Geometry::Sphere { .. })).then_some(closer)
+        matches!(r.case.geometry, Geometry::Torus { .. }).then_some(closer)
     });
-    let _ = writeln!(s, "- **Quadratic normal interpolation is closer than Phong at equal tessellation** (torus and meshes; on the sphere the two fields are the same): interior RMSE lower in {a} of {n} cases.");
+    let _ = writeln!(s, "- **Quadratic normal interpolation is closer than Phong at equal tessellation** against the exact torus: interior RMSE lower in {a} of {n} cases. (On the sphere the two fields are the same; a mesh's truth uses Phong's interpolated normals, so the meshes' rows say how far quadratic departs from Phong, not which is right.)");
     let worst = results
         .iter()
         .filter_map(|r| {
