@@ -7,6 +7,7 @@ pub mod scene;
 pub mod shading;
 
 pub use error::{Error, Result};
+pub mod batch;
 pub mod bench;
 pub mod eye;
 pub mod features;

@@ -30,7 +30,8 @@ use vkshade::shading::ShadingMode;
         bench --quick                 a small sweep (under a minute), checked for consistency\n  \
         bench                         the full sweep -> bench-out/\n  \
         bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
-        bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md"
+        bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
+        bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md"
 )]
 struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
@@ -76,6 +77,14 @@ struct Args {
     /// Use the first Vulkan device whose name contains this.
     #[arg(long)]
     device: Option<String>,
+    /// Instead of the sweep: time `render --batch` against one `render` process per image,
+    /// and the first frame with Mesa's shader cache cold and warm. With --report, also write
+    /// assets/bench/batch.md (BENCHMARKS.md includes it).
+    #[arg(long)]
+    batch_cost: bool,
+    /// With --batch-cost: images per batch, and processes per round.
+    #[arg(long, default_value_t = 16)]
+    images: usize,
 }
 
 struct Sweep {
@@ -171,6 +180,9 @@ fn main() -> ExitCode {
 fn run(args: &Args) -> Result<()> {
     if args.stability {
         return run_stability(args);
+    }
+    if args.batch_cost {
+        return run_batch_cost(args);
     }
     let sweep = sweep(args);
     std::fs::create_dir_all(&args.out)
@@ -679,6 +691,59 @@ fn run_stability(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// Rounds of `--batch-cost`: each a batch run and as many single-image processes.
+const BATCH_COST_ROUNDS: usize = 5;
+
+fn run_batch_cost(args: &Args) -> Result<()> {
+    use vkshade::batch::cost::{measure, CostOptions};
+    let exe = std::env::current_exe().context("cannot find this executable's folder")?;
+    let render = exe.with_file_name(format!("render{}", std::env::consts::EXE_SUFFIX));
+    if !render.is_file() {
+        bail!(
+            "{} not found: build it beside bench first (cargo build --release)",
+            render.display()
+        );
+    }
+    let ctx = Context::new(&ContextOptions {
+        device_name: args.device.clone(),
+        ..ContextOptions::default()
+    })?;
+    let (driver, info) = ctx.driver_info();
+    let device = ctx_line(&driver, &info);
+    drop(ctx);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let options = CostOptions {
+        render,
+        scene: root.join("assets/scenes/default.toml"),
+        images: args.images.max(1),
+        rounds: BATCH_COST_ROUNDS,
+        work: args.out.join("batch-cost"),
+    };
+    eprintln!(
+        "{} images × {BATCH_COST_ROUNDS} rounds: render --batch against a process per image, on {device}",
+        options.images
+    );
+    let cost = measure(&options)?;
+    let build = if cfg!(debug_assertions) {
+        "debug build"
+    } else {
+        "release build"
+    };
+    let setup = format!(
+        "the default scene, 800×600 Phong, {build}; {device}, {} with {} threads",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let text = cost.markdown(&setup);
+    println!("{text}");
+    if args.report {
+        let path = root.join("assets/bench/batch.md");
+        output::write_atomically(&path, text.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 fn write_report(
     results: &[CaseResult],
     special_table: &str,
@@ -754,6 +819,8 @@ fn report_text(
     s.push_str(include_str!("../../assets/bench/reading.md"));
     s.push('\n');
     s.push_str(include_str!("../../assets/bench/analysis.md"));
+    s.push('\n');
+    s.push_str(include_str!("../../assets/bench/batch.md"));
     s.push_str("\n## Findings, measured in this run\n\n");
     s.push_str(&findings(results));
     s.push_str("\n## Plots\n\n");

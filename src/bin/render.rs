@@ -26,7 +26,8 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render scene.toml --mode all            every mode, plus a side-by-side sheet\n  \
         render scene.toml --mode phong,quadratic  two modes and their sheet\n  \
         render scene.toml --validate            under the Vulkan validation layer\n  \
-        render scene.toml --explain             what the scene needs and what the pipelines leave out\n\n\
+        render scene.toml --explain             what the scene needs and what the pipelines leave out\n  \
+        render --batch jobs.toml --shard 0/4    the first of four shares of a jobs file\n\n\
         Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
 )]
 struct Args {
@@ -63,6 +64,13 @@ struct Args {
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
     #[arg(long)]
     device: Option<String>,
+    /// Render every image of a jobs file (TOML, see README) in this one process, skipping
+    /// outputs that already exist.
+    #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain"])]
+    batch: Option<PathBuf>,
+    /// With --batch: render only shard I of N (images k with k mod N = I), e.g. 0/4.
+    #[arg(long, value_name = "I/N", requires = "batch")]
+    shard: Option<vkshade::batch::Shard>,
 }
 
 fn main() -> ExitCode {
@@ -90,6 +98,9 @@ fn ms(since: Instant) -> f64 {
 }
 
 fn run(args: &Args) -> Result<()> {
+    if let Some(jobs) = &args.batch {
+        return run_batch(args, jobs);
+    }
     let t = Instant::now();
     let (mut scene, name) = match &args.scene {
         Some(path) => {
@@ -226,6 +237,36 @@ fn run(args: &Args) -> Result<()> {
         output::write_png(&path, &output::sheet(&labelled))?;
         println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
     }
+    Ok(())
+}
+
+fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
+    let t = Instant::now();
+    let mut batch = vkshade::batch::load(jobs)?;
+    let options = vkshade::batch::Options {
+        context: ContextOptions {
+            validate: args.validate,
+            device_name: args.device.clone(),
+            gpu_assisted: false,
+        }
+        .validate_from_env(),
+        render: RenderOptions {
+            generic: args.generic,
+            depth_prepass: !args.no_depth_prepass,
+        },
+        shard: args.shard,
+    };
+    let s = vkshade::batch::run(&mut batch, &options, &mut |line| println!("{line}"))?;
+    println!(
+        "batch     {:>9.1} ms  {} images in shard {}: {} rendered, {} skipped; {} Vulkan context(s), {} renderer(s)",
+        ms(t),
+        s.images,
+        args.shard.unwrap_or(vkshade::batch::Shard::ALL),
+        s.rendered,
+        s.skipped,
+        s.contexts,
+        s.renderers
+    );
     Ok(())
 }
 

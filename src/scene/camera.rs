@@ -2,6 +2,8 @@
 
 use glam::{DMat4, DVec3};
 
+use super::file::unit_vector;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
     pub eye: DVec3,
@@ -27,5 +29,67 @@ impl Camera {
         let mut p = DMat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.far, self.near);
         p.y_axis.y = -p.y_axis.y;
         p
+    }
+
+    /// Why this camera cannot be used, as the field (named as in a scene file's `[camera]`) and
+    /// a message that says the fix; None when it can. `up` need not be unit length.
+    pub fn problem(&self) -> Option<(&'static str, String)> {
+        let not_finite = |v: DVec3| {
+            format!(
+                "{:?} is not finite: give three ordinary numbers",
+                v.to_array()
+            )
+        };
+        for (field, v) in [("eye", self.eye), ("target", self.target), ("up", self.up)] {
+            if !v.is_finite() {
+                return Some((field, not_finite(v)));
+            }
+        }
+        let Some(up) = unit_vector(self.up) else {
+            return Some((
+                "up",
+                "is zero-length: give the direction as a non-zero vector".into(),
+            ));
+        };
+        let offset = self.target - self.eye;
+        if !offset.is_finite() {
+            return Some((
+                "target",
+                "is too far from camera.eye to subtract in f64: bring them closer".into(),
+            ));
+        }
+        let Some(forward) = unit_vector(offset) else {
+            return Some((
+                "target",
+                "equals camera.eye: move the target away from the eye".into(),
+            ));
+        };
+        if forward.cross(up).length() < 1e-9 {
+            return Some((
+                "up",
+                "is parallel to the view direction: pick another up".into(),
+            ));
+        }
+        if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
+            return Some((
+                "fov_y_deg",
+                format!("{} is outside (0, 180): use e.g. 45", self.fov_y_deg),
+            ));
+        }
+        for (field, x) in [("near", self.near), ("far", self.far)] {
+            if !(x.is_finite() && x > 0.0) {
+                return Some((field, format!("{x} must be a finite number > 0")));
+            }
+        }
+        if self.far <= self.near {
+            return Some((
+                "far",
+                format!(
+                    "{} must be greater than camera.near ({})",
+                    self.far, self.near
+                ),
+            ));
+        }
+        None
     }
 }

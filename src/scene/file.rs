@@ -317,7 +317,7 @@ fn default_attenuation() -> [f64; 3] {
 
 /// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
 /// first keeps huge (1e300) and tiny (1e-300) vectors from overflowing or underflowing `length`.
-fn unit_vector(d: DVec3) -> Option<DVec3> {
+pub(crate) fn unit_vector(d: DVec3) -> Option<DVec3> {
     let largest = d.abs().max_element();
     (largest > 0.0).then(|| (d / largest).normalize())
 }
@@ -356,7 +356,7 @@ pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
 
 /// A TOML or serde error as `line L, column C`, with the offending line quoted when the error
 /// lies within one line (e.g. a wrong type: toml's message does not name the key).
-fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
+pub(crate) fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
     let message = one_line(&e.message().trim().replace('\n', "; "), 300);
     let span = match e.span() {
         // A top-level field is missing: there is no line to point at.
@@ -576,50 +576,21 @@ impl Validator<'_> {
     }
 
     fn camera(&self, c: &CameraFile) -> Result<Camera> {
-        let eye = self.finite3("camera.eye", c.eye)?;
-        let target = self.finite3("camera.target", c.target)?;
-        let up = self.unit("camera.up", c.up)?;
-        let offset = target - eye;
-        if !offset.is_finite() {
-            return Err(self.err(
-                "camera.target",
-                "is too far from camera.eye to subtract in f64: bring them closer",
-            ));
-        }
-        let Some(forward) = unit_vector(offset) else {
-            return Err(self.err(
-                "camera.target",
-                "equals camera.eye: move the target away from the eye",
-            ));
-        };
-        if forward.cross(up).length() < 1e-9 {
-            return Err(self.err(
-                "camera.up",
-                "is parallel to the view direction: pick another up",
-            ));
-        }
-        if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
-            return Err(self.err(
-                "camera.fov_y_deg",
-                format!("{} is outside (0, 180): use e.g. 45", c.fov_y_deg),
-            ));
-        }
-        let near = self.positive("camera.near", c.near)?;
-        let far = self.positive("camera.far", c.far)?;
-        if far <= near {
-            return Err(self.err(
-                "camera.far",
-                format!("{far} must be greater than camera.near ({near})"),
-            ));
-        }
-        Ok(Camera {
-            eye,
-            target,
-            up,
+        let camera = Camera {
+            eye: DVec3::from_array(c.eye),
+            target: DVec3::from_array(c.target),
+            up: DVec3::from_array(c.up),
             fov_y_deg: c.fov_y_deg,
-            near,
-            far,
-        })
+            near: c.near,
+            far: c.far,
+        };
+        match camera.problem() {
+            Some((field, message)) => Err(self.err(format!("camera.{field}"), message)),
+            None => Ok(Camera {
+                up: unit_vector(camera.up).unwrap_or(DVec3::Y), // problem() refused a zero up
+                ..camera
+            }),
+        }
     }
 
     fn object(&self, i: usize, o: ObjectFile, base: &Path) -> Result<Object> {

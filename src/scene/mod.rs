@@ -11,6 +11,7 @@ use glam::{DMat4, DVec3};
 pub use camera::Camera;
 pub use depth_cue::DepthCue;
 pub use file::{load, parse};
+pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 pub use material::Material;
 

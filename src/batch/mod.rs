@@ -1,0 +1,174 @@
+//! `render --batch`: many images in one process, one Vulkan context for all of them, and a
+//! renderer (uploaded meshes, pipelines, targets) reused for every image of the same scene
+//! file and size, moved with `Renderer::update`.
+//!
+//! Each image is independent and idempotent: an output that exists is skipped (outputs are
+//! written to a temporary file and renamed, so an existing one is complete), and `--shard I/N`
+//! takes a deterministic share. Together those let Slurm arrays, Kubernetes indexed Jobs or GNU
+//! parallel spread a batch over processes and machines, and rerun it after a failure.
+
+mod camera_path;
+pub mod cost;
+mod jobs;
+mod shard;
+
+use std::path::Path;
+use std::time::Instant;
+
+pub use camera_path::{CameraPath, Orbit};
+pub use jobs::{load, parse, Batch, Image, Job};
+pub use shard::Shard;
+
+use crate::error::{Error, Result};
+use crate::eye::EyeScene;
+use crate::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
+use crate::output;
+use crate::shading::ShadingMode;
+
+/// Renderers kept at once: each holds its meshes and full-size targets on the device, so a
+/// batch over many scenes or sizes must not keep one per kind forever.
+const MAX_RENDERERS: usize = 4;
+
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    pub context: ContextOptions,
+    pub render: RenderOptions,
+    pub shard: Option<Shard>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Summary {
+    /// Images in this shard.
+    pub images: usize,
+    pub rendered: usize,
+    /// Images whose output already existed.
+    pub skipped: usize,
+    /// Vulkan contexts (instance and device) created: 1, or 0 when nothing was left to render.
+    pub contexts: usize,
+    /// Renderers created (mesh upload, pipelines, targets).
+    pub renderers: usize,
+}
+
+/// A renderer and the scene file and image size it was built for.
+struct Kept<'c> {
+    key: (usize, u32, u32),
+    renderer: Renderer<'c>,
+}
+
+/// Render this shard's images of `batch` whose outputs do not exist yet; `log` gets one line
+/// per image. Stops at the first failure: images written until then stay, and a rerun
+/// continues where this one stopped.
+pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> Result<Summary> {
+    let shard = options.shard.unwrap_or(Shard::ALL);
+    let mine: Vec<usize> = (0..batch.images.len())
+        .filter(|&k| shard.contains(k))
+        .collect();
+    let mut summary = Summary {
+        images: mine.len(),
+        ..Summary::default()
+    };
+    let mut todo = Vec::new();
+    for k in mine {
+        let image = &batch.images[k];
+        if image.output.is_file() {
+            log(&format!("exists              {}", image.output.display()));
+            summary.skipped += 1;
+        } else {
+            todo.push(k);
+        }
+    }
+    if todo.is_empty() {
+        return Ok(summary);
+    }
+    let ctx = Context::new(&options.context)?;
+    summary.contexts = 1;
+    let mut kept: Vec<Kept> = Vec::new();
+    for k in todo {
+        let t = Instant::now();
+        let image = &batch.images[k];
+        let job = &batch.jobs[image.job];
+        let key = (job.scene, job.width, job.height);
+        // Name the job in a failure the scene file could not foresee (e.g. too large for the device).
+        let in_job = |e: Error| {
+            Error::Invalid(format!(
+                "{}: jobs[{}]: {e}",
+                batch.file.display(),
+                image.job
+            ))
+        };
+        let scene = &mut batch.scenes[job.scene];
+        scene.camera = image.camera;
+        scene.lights.clone_from(&job.lights);
+        scene.width = job.width;
+        scene.height = job.height;
+        let eye = EyeScene::new(scene);
+        let slot = match kept.iter().position(|r| r.key == key) {
+            Some(i) => {
+                kept[i].renderer.update(&eye).map_err(in_job)?;
+                i
+            }
+            None => {
+                if kept.len() == MAX_RENDERERS {
+                    kept.remove(0);
+                }
+                // Every mode the batch uses with this scene at this size, so one renderer
+                // serves them all.
+                let programs: Vec<Program> = modes_for(&batch.jobs, &batch.images, key)
+                    .into_iter()
+                    .map(Program::from)
+                    .collect();
+                let renderer = Renderer::with_options(&ctx, &eye, &programs, &options.render)
+                    .map_err(in_job)?;
+                summary.renderers += 1;
+                kept.push(Kept { key, renderer });
+                kept.len() - 1
+            }
+        };
+        let frame = kept[slot].renderer.render(job.mode).map_err(in_job)?;
+        // Check before writing, so an image rendered with a validation error is never kept.
+        let report = ctx.validation_report();
+        if !report.is_clean() {
+            return Err(Error::Invalid(format!(
+                "validation layer reported {} error(s) and {} warning(s) rendering {}; it was not written:\n{}",
+                report.errors,
+                report.warnings,
+                image.output.display(),
+                report.messages.join("\n")
+            )));
+        }
+        create_parent(&image.output)?;
+        output::write_png(&image.output, &output::to_rgb8(&frame))?;
+        summary.rendered += 1;
+        log(&format!(
+            "image     {:>9.1} ms  -> {}",
+            t.elapsed().as_secs_f64() * 1e3,
+            image.output.display()
+        ));
+    }
+    Ok(summary)
+}
+
+/// The modes of the images of scene `key.0` at size `key.1`×`key.2`, in first-use order.
+fn modes_for(jobs: &[Job], images: &[Image], key: (usize, u32, u32)) -> Vec<ShadingMode> {
+    let mut modes = Vec::new();
+    for image in images {
+        let job = &jobs[image.job];
+        if (job.scene, job.width, job.height) == key && !modes.contains(&job.mode) {
+            modes.push(job.mode);
+        }
+    }
+    modes
+}
+
+fn create_parent(path: &Path) -> Result<()> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+        _ => Ok(()),
+    }
+}
