@@ -6,12 +6,13 @@ use std::time::Instant;
 
 use glam::{DMat4, DVec3};
 
+use crate::antialias::Antialias;
 use crate::error::Result;
 use crate::eye::EyeScene;
 use crate::frame::Frame;
 use crate::gpu::{Context, Program, Renderer};
 use crate::mesh::{self, Mesh, Shape};
-use crate::metrics::{self, ImageErrors, Spread};
+use crate::metrics::{self, ErrorStats, ImageErrors, Spread};
 use crate::output;
 use crate::reference::{render_truth, Truth, TruthOptions};
 use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
@@ -104,6 +105,8 @@ pub struct Case {
     pub lights: usize,
     pub width: u32,
     pub height: u32,
+    /// Multisampling and supersampling (the truth is the same whatever this is).
+    pub antialias: Antialias,
 }
 
 /// A glossy material with a tight highlight, so that the modes differ.
@@ -178,6 +181,8 @@ pub fn scene(case: &Case) -> Scene {
         width: case.width,
         height: case.height,
         background: DVec3::new(0.05, 0.05, 0.07),
+        antialias: case.antialias,
+        encoding: Default::default(),
         camera: Camera {
             eye: DVec3::new(0.0, 0.5, 3.2),
             target: DVec3::ZERO,
@@ -220,14 +225,27 @@ pub struct Timing {
     pub readback_ms: Spread,
     /// PNG encoding of the frame (fast compression).
     pub png_ms: Spread,
+    /// Filtering a supersampled frame down, on the CPU (0 without supersampling).
+    pub downsample_ms: Spread,
 }
 
 #[derive(Debug, Clone)]
 pub struct ModeResult {
     pub mode: ShadingMode,
     pub timing: Timing,
+    /// The float frame against the truth.
     pub errors: ImageErrors,
+    /// The same frame quantised to 8 bits (linear encoding) against the same truth: interior
+    /// and silhouette. The difference from `errors` is what 8-bit output adds.
+    pub errors_8bit: (ErrorStats, ErrorStats),
     pub non_finite: usize,
+}
+
+impl ModeResult {
+    /// The share of the 8-bit frame's interior squared error that quantisation adds.
+    pub fn interior_quantisation_share(&self) -> f64 {
+        metrics::quantisation_share(&self.errors.interior, &self.errors_8bit.0)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -296,7 +314,7 @@ pub fn run_case(
             renderer.render_program(p)?;
         }
     }
-    let mut samples = vec![(Vec::new(), Vec::new(), Vec::new()); programs.len()];
+    let mut samples = vec![(Vec::new(), Vec::new(), Vec::new(), Vec::new()); programs.len()];
     for _ in 0..options.frames {
         for (i, &p) in programs.iter().enumerate() {
             let frame = renderer.render_program(p)?;
@@ -304,6 +322,7 @@ pub fn run_case(
             samples[i].0.push(t.submit_to_fence_ms);
             samples[i].1.push(t.gpu_draw_ms.unwrap_or(f64::NAN));
             samples[i].2.push(t.readback_ms);
+            samples[i].3.push(t.downsample_ms);
             last[i] = Some(frame);
         }
     }
@@ -327,6 +346,7 @@ pub fn run_case(
             gpu_ms: Spread::of(&samples[i].1),
             readback_ms: Spread::of(&samples[i].2),
             png_ms: Spread::of(&png),
+            downsample_ms: Spread::of(&samples[i].3),
         });
     }
     let truth_frame = truth.to_frame();
@@ -339,6 +359,7 @@ pub fn run_case(
             mode,
             timing: timings[i],
             errors: metrics::compare_prepared(&frame, truth, &truth_frame),
+            errors_8bit: metrics::pixel_errors(&metrics::quantised(&frame), truth),
             non_finite: frame.non_finite_count(),
         });
         frames.push((mode, frame));
@@ -360,6 +381,7 @@ pub fn specialization_scenes(width: u32, height: u32) -> Vec<(&'static str, Scen
         lights: 1,
         width,
         height,
+        antialias: Antialias::default(),
     });
     let with = |lights: Vec<Light>, material: Material| {
         let mut s = base.clone();

@@ -5,6 +5,7 @@
 
 use glam::{DMat3, DMat4, DVec3};
 
+use crate::antialias::Antialias;
 use crate::mesh::{Mesh, Shape};
 use crate::scene::{DepthCue, Flaps, Light, LightKind, Material, Scene};
 use crate::shading::{AttenuationForm, FlatMethod, Interpolation, Overflow, SpecularModel};
@@ -27,6 +28,7 @@ pub struct EyeScene<'a> {
     pub width: u32,
     pub height: u32,
     pub background: DVec3,
+    pub antialias: Antialias,
     pub projection: DMat4,
     pub global_ambient: DVec3,
     pub specular: SpecularModel,
@@ -70,6 +72,7 @@ impl<'a> EyeScene<'a> {
             width: scene.width,
             height: scene.height,
             background: scene.background,
+            antialias: scene.antialias,
             projection: scene.camera.projection(scene.aspect()),
             global_ambient: scene.global_ambient,
             specular: scene.specular,

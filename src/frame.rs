@@ -1,7 +1,8 @@
 //! A rendered image as linear float RGBA, with how long it took.
 
 /// Linear float RGBA, row-major from the top-left. Alpha is 1 where an object covers the pixel
-/// and 0 on the background, so coverage is known exactly.
+/// and 0 on the background, so coverage is known exactly; with anti-aliasing it is the covered
+/// share of the pixel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     pub width: u32,
@@ -18,6 +19,8 @@ pub struct FrameTimings {
     pub submit_to_fence_ms: f64,
     /// Copying the pixels out of mapped memory into `pixels`.
     pub readback_ms: f64,
+    /// Filtering a supersampled frame down to the scene's size, on the CPU (0 without).
+    pub downsample_ms: f64,
 }
 
 impl Frame {

@@ -7,7 +7,9 @@ pub mod scene;
 pub mod shading;
 
 pub use error::{Error, Result};
+pub mod antialias;
 pub mod bench;
+pub mod encoding;
 pub mod eye;
 pub mod features;
 pub mod frame;

@@ -23,11 +23,11 @@ pub struct ErrorStats {
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ImageErrors {
-    /// Pixels the truth covers fully (every subsample hits an object) and the frame covers too:
-    /// the shading error.
+    /// Pixels the truth covers fully (every subsample hits an object) and the frame covers fully
+    /// too (alpha 1): the shading error.
     pub interior: ErrorStats,
-    /// Every other pixel that either covers: edges the truth covers partly (rasterisation and
-    /// anti-aliasing) and pixels where the tessellated silhouette departs from the true one.
+    /// Every other pixel that either covers at all: edges the truth covers partly (rasterisation
+    /// and anti-aliasing) and pixels where the tessellated silhouette departs from the true one.
     pub silhouette: ErrorStats,
     /// Structural similarity (mean SSIM over 8×8 windows, smallest over R, G, B) of the two
     /// 8-bit images, whole frame: 1 is identical.
@@ -52,25 +52,68 @@ pub fn compare_prepared(frame: &Frame, truth: &Truth, truth_frame: &Frame) -> Im
         (truth.width, truth.height),
         "frame and truth differ in size"
     );
+    let (interior, silhouette) = pixel_errors(frame, truth);
+    ImageErrors {
+        interior,
+        silhouette,
+        ssim: ssim(frame, truth_frame),
+        false_steps: false_steps(frame, truth),
+    }
+}
+
+/// The frame covers the whole pixel. Without anti-aliasing alpha is 0 or 1; with it, a pixel
+/// the outline crosses has a fractional alpha and its color is part background, so it counts
+/// as silhouette (alpha is an average of ones there: allow its rounding).
+fn fully_covered(pixel: &[f32; 4]) -> bool {
+    pixel[3] >= 0.999
+}
+
+/// The interior and silhouette statistics of `compare` alone (no SSIM, no steps).
+pub fn pixel_errors(frame: &Frame, truth: &Truth) -> (ErrorStats, ErrorStats) {
+    assert_eq!(
+        (frame.width, frame.height),
+        (truth.width, truth.height),
+        "frame and truth differ in size"
+    );
     let mut interior = Accumulator::default();
     let mut silhouette = Accumulator::default();
     for (i, (got, want)) in frame.pixels.iter().zip(&truth.color).enumerate() {
         let coverage = truth.coverage[i];
-        let covered = got[3] > 0.5;
-        let class = if coverage >= 1.0 && covered {
+        let class = if coverage >= 1.0 && fully_covered(got) {
             &mut interior
-        } else if coverage > 0.0 || covered {
+        } else if coverage > 0.0 || got[3] > 0.0 {
             &mut silhouette
         } else {
             continue;
         };
         class.add(std::array::from_fn(|c| got[c] as f64 - want[c]));
     }
-    ImageErrors {
-        interior: interior.stats(),
-        silhouette: silhouette.stats(),
-        ssim: ssim(frame, truth_frame),
-        false_steps: false_steps(frame, truth),
+    (interior.stats(), silhouette.stats())
+}
+
+/// The frame as an 8-bit linear PNG holds it (clamped, rounded to k/255), alpha kept: compared
+/// with the truth, it shows what quantisation adds to the float frame's error.
+pub fn quantised(frame: &Frame) -> Frame {
+    let q = |v: f32| f32::from(output::to_u8(v)) / 255.0;
+    Frame {
+        width: frame.width,
+        height: frame.height,
+        pixels: frame
+            .pixels
+            .iter()
+            .map(|p| [q(p[0]), q(p[1]), q(p[2]), p[3]])
+            .collect(),
+        timings: frame.timings,
+    }
+}
+
+/// The share of the squared 8-bit error that quantisation adds: 1 − RMSE_float² / RMSE_8bit²
+/// (0 where quantisation changes nothing, near 1 where it is nearly all the error).
+pub fn quantisation_share(float: &ErrorStats, eight_bit: &ErrorStats) -> f64 {
+    if eight_bit.rmse > 0.0 {
+        (1.0 - (float.rmse / eight_bit.rmse).powi(2)).max(0.0)
+    } else {
+        0.0
     }
 }
 
@@ -81,7 +124,7 @@ fn luminance(c: [f64; 3]) -> f64 {
 /// See `ImageErrors::false_steps`.
 pub fn false_steps(frame: &Frame, truth: &Truth) -> f64 {
     let (w, h) = (frame.width as usize, frame.height as usize);
-    let interior = |i: usize| truth.coverage[i] >= 1.0 && frame.pixels[i][3] > 0.5;
+    let interior = |i: usize| truth.coverage[i] >= 1.0 && fully_covered(&frame.pixels[i]);
     let lum_frame = |i: usize| luminance(std::array::from_fn(|c| frame.pixels[i][c] as f64));
     let (mut pairs, mut steps) = (0usize, 0usize);
     for y in 0..h {
@@ -222,6 +265,25 @@ mod tests {
         assert!((s.max_abs - 0.2).abs() < 1e-12);
         assert_eq!(s.over_1_255, 0.5);
         assert_eq!(s.over_8_255, 0.5);
+    }
+
+    #[test]
+    fn quantised_rounds_to_eight_bit_steps() {
+        let f = Frame {
+            width: 2,
+            height: 1,
+            pixels: vec![[0.5, 1.7, -0.2, 1.0], [0.1, 0.002, 0.998, 0.0]],
+            timings: Default::default(),
+        };
+        let q = quantised(&f);
+        assert_eq!(q.pixels[0], [128.0 / 255.0, 1.0, 0.0, 1.0]);
+        assert_eq!(q.pixels[1], [26.0 / 255.0, 1.0 / 255.0, 254.0 / 255.0, 0.0]);
+        let stats = |rmse| ErrorStats {
+            rmse,
+            ..Default::default()
+        };
+        assert!((quantisation_share(&stats(0.6), &stats(1.0)) - 0.64).abs() < 1e-12);
+        assert_eq!(quantisation_share(&stats(1.0), &stats(0.9)), 0.0);
     }
 
     #[test]

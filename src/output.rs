@@ -1,25 +1,200 @@
-//! Image files: 8-bit PNG from the linear float frame, side-by-side sheets, written atomically.
+//! Image files from the linear float frame: 8- and 16-bit PNG (through a colour encoding),
+//! float OpenEXR and PFM (the unclamped, unquantised values), side-by-side sheets, written
+//! atomically.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-use image::{ImageEncoder, RgbImage};
+use image::{ImageBuffer, ImageEncoder, Rgb, RgbImage};
 
+use crate::encoding::Encoding;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::text;
 
-/// Quantise a linear [0, 1] value to 8 bits (round to nearest; out-of-range clamps).
+/// Quantise a [0, 1] value to 8 bits (round to nearest; out-of-range clamps).
 pub fn to_u8(v: f32) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
-/// The frame as 8-bit RGB (the model's values are display values: no transfer curve).
+/// Quantise a [0, 1] value to 16 bits (round to nearest; out-of-range clamps).
+pub fn to_u16(v: f32) -> u16 {
+    (v.clamp(0.0, 1.0) * 65535.0 + 0.5) as u16
+}
+
+/// The frame as 8-bit RGB, linear encoding (the model's values are the display values).
 pub fn to_rgb8(frame: &Frame) -> RgbImage {
+    to_rgb8_encoded(frame, Encoding::Linear)
+}
+
+/// The frame as 8-bit RGB through `encoding`.
+pub fn to_rgb8_encoded(frame: &Frame, encoding: Encoding) -> RgbImage {
     RgbImage::from_fn(frame.width, frame.height, |x, y| {
         let p = frame.pixel(x, y);
-        image::Rgb([to_u8(p[0]), to_u8(p[1]), to_u8(p[2])])
+        Rgb([0, 1, 2].map(|c| to_u8(encoding.encode(p[c]))))
+    })
+}
+
+pub type Rgb16Image = ImageBuffer<Rgb<u16>, Vec<u16>>;
+
+/// The frame as 16-bit RGB through `encoding`.
+pub fn to_rgb16(frame: &Frame, encoding: Encoding) -> Rgb16Image {
+    Rgb16Image::from_fn(frame.width, frame.height, |x, y| {
+        let p = frame.pixel(x, y);
+        Rgb([0, 1, 2].map(|c| to_u16(encoding.encode(p[c]))))
+    })
+}
+
+/// What a frame is written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// 8 bits per channel, through the scene's encoding.
+    Png8,
+    /// 16 bits per channel, through the scene's encoding.
+    Png16,
+    /// OpenEXR: RGBA as f32 (alpha the coverage), unclamped and unquantised (linear: no
+    /// encoding), losslessly compressed.
+    Exr,
+    /// Portable float map: RGB as f32, unclamped and unquantised (linear: no encoding).
+    Pfm,
+}
+
+impl ImageFormat {
+    /// By the file's extension: `.exr` and `.pfm` are float, anything else PNG (16-bit with
+    /// `png16`).
+    pub fn for_path(path: &Path, png16: bool) -> Result<Self> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("exr" | "pfm") if png16 => Err(Error::Invalid(format!(
+                "{}: a float file has no bit depth to choose: drop --png16, or write a .png",
+                path.display()
+            ))),
+            Some("exr") => Ok(ImageFormat::Exr),
+            Some("pfm") => Ok(ImageFormat::Pfm),
+            _ if png16 => Ok(ImageFormat::Png16),
+            _ => Ok(ImageFormat::Png8),
+        }
+    }
+
+    /// The file extension (without the dot) this format is written with.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ImageFormat::Png8 | ImageFormat::Png16 => "png",
+            ImageFormat::Exr => "exr",
+            ImageFormat::Pfm => "pfm",
+        }
+    }
+}
+
+/// Write `frame` to `path` as `format` (atomically, like `write_png`).
+pub fn write_frame(
+    path: &Path,
+    frame: &Frame,
+    format: ImageFormat,
+    encoding: Encoding,
+) -> Result<()> {
+    let image_error = |e: image::ImageError| Error::Image {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let bytes = match format {
+        ImageFormat::Png8 => encode_png(&to_rgb8_encoded(frame, encoding)).map_err(image_error)?,
+        ImageFormat::Png16 => encode_png16(&to_rgb16(frame, encoding)).map_err(image_error)?,
+        ImageFormat::Exr => encode_exr(frame).map_err(image_error)?,
+        ImageFormat::Pfm => encode_pfm(frame),
+    };
+    write_atomically(path, &bytes)
+}
+
+/// OpenEXR of the frame's RGBA, every value as the f32 it is.
+pub fn encode_exr(frame: &Frame) -> std::result::Result<Vec<u8>, image::ImageError> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    OpenExrEncoder::new(&mut bytes).write_image(
+        bytemuck::cast_slice(&frame.pixels),
+        frame.width,
+        frame.height,
+        image::ExtendedColorType::Rgba32F,
+    )?;
+    Ok(bytes.into_inner())
+}
+
+/// Portable float map (PF): a text header, then rows bottom to top of little-endian f32 RGB.
+/// Lossless for the frame's colors; alpha (coverage) is not kept.
+pub fn encode_pfm(frame: &Frame) -> Vec<u8> {
+    // A negative scale marks little-endian data.
+    let mut bytes = format!("PF\n{} {}\n-1.0\n", frame.width, frame.height).into_bytes();
+    bytes.reserve(frame.pixels.len() * 12);
+    for y in (0..frame.height).rev() {
+        for x in 0..frame.width {
+            for v in &frame.pixel(x, y)[..3] {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+    }
+    bytes
+}
+
+/// Read a PF (RGB) portable float map, either byte order; alpha comes back as 1.
+pub fn decode_pfm(bytes: &[u8]) -> std::result::Result<Frame, String> {
+    // Four whitespace-separated header tokens; exactly one whitespace byte ends the last.
+    let mut at = 0;
+    let mut token = || -> std::result::Result<String, String> {
+        while at < bytes.len() && bytes[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        let start = at;
+        while at < bytes.len() && !bytes[at].is_ascii_whitespace() {
+            at += 1;
+        }
+        if at >= bytes.len() {
+            return Err("the header ends early".into());
+        }
+        let t = String::from_utf8_lossy(&bytes[start..at]).into_owned();
+        at += 1;
+        Ok(t)
+    };
+    let magic = token()?;
+    if magic != "PF" {
+        return Err(format!(
+            "starts with {magic:?}, not PF (only RGB float maps are read)"
+        ));
+    }
+    let number = |t: String| t.parse::<u32>().map_err(|_| format!("bad size {t:?}"));
+    let width = number(token()?)?;
+    let height = number(token()?)?;
+    let scale: f32 = token()?.parse().map_err(|_| "bad scale".to_string())?;
+    let data = &bytes[at..];
+    let expected = width as usize * height as usize * 12;
+    if data.len() != expected {
+        return Err(format!(
+            "{} data bytes for {width}×{height}, expected {expected}",
+            data.len()
+        ));
+    }
+    let value = |i: usize| {
+        let b: [u8; 4] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+        if scale < 0.0 {
+            f32::from_le_bytes(b)
+        } else {
+            f32::from_be_bytes(b)
+        }
+    };
+    let mut pixels = vec![[0.0; 4]; width as usize * height as usize];
+    for (row, y) in (0..height as usize).rev().enumerate() {
+        for x in 0..width as usize {
+            let i = (row * width as usize + x) * 12;
+            pixels[y * width as usize + x] = [value(i), value(i + 4), value(i + 8), 1.0];
+        }
+    }
+    Ok(Frame {
+        width,
+        height,
+        pixels,
+        timings: Default::default(),
     })
 }
 
@@ -33,6 +208,11 @@ const LABEL_COLOR: [u8; 3] = [230, 230, 230];
 /// Frames side by side, left to right, with a gap of background grey between them, each under
 /// its label (centred, or from the left edge where the frame is narrower than the label).
 pub fn sheet(frames: &[(&str, &Frame)]) -> RgbImage {
+    sheet_encoded(frames, Encoding::Linear)
+}
+
+/// As `sheet`, each frame through `encoding`.
+pub fn sheet_encoded(frames: &[(&str, &Frame)], encoding: Encoding) -> RgbImage {
     let width = frames.iter().map(|(_, f)| f.width).sum::<u32>()
         + SHEET_GAP * frames.len().saturating_sub(1) as u32;
     let height = LABEL_STRIP + frames.iter().map(|(_, f)| f.height).max().unwrap_or(1);
@@ -45,7 +225,8 @@ pub fn sheet(frames: &[(&str, &Frame)]) -> RgbImage {
         let x = (i64::from(f.width) - i64::from(text::text_width(label))).max(0) / 2;
         text::draw_text(&mut strip, x, 4, label, LABEL_COLOR);
         image::imageops::replace(&mut out, &strip, i64::from(x0), 0);
-        image::imageops::replace(&mut out, &to_rgb8(f), i64::from(x0), i64::from(LABEL_STRIP));
+        let pixels = to_rgb8_encoded(f, encoding);
+        image::imageops::replace(&mut out, &pixels, i64::from(x0), i64::from(LABEL_STRIP));
         x0 += f.width + SHEET_GAP;
     }
     out
@@ -82,6 +263,20 @@ pub fn encode_png(image: &RgbImage) -> std::result::Result<Vec<u8>, image::Image
             image.width(),
             image.height(),
             image::ExtendedColorType::Rgb8,
+        )?;
+    Ok(bytes)
+}
+
+/// Encode 16-bit RGB as PNG with fast compression.
+pub fn encode_png16(image: &Rgb16Image) -> std::result::Result<Vec<u8>, image::ImageError> {
+    let mut bytes = Vec::new();
+    // The encoder takes native-endian u16 samples and writes them big-endian, as PNG wants.
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(
+            bytemuck::cast_slice(image.as_raw()),
+            image.width(),
+            image.height(),
+            image::ExtendedColorType::Rgb16,
         )?;
     Ok(bytes)
 }

@@ -21,6 +21,7 @@ fn case(segments: u32, lights: usize) -> Case {
         lights,
         width: 128,
         height: 128,
+        antialias: Default::default(),
     }
 }
 

@@ -489,6 +489,14 @@ fn value_for(key: &str, dirt: u32) -> BoxedStrategy<String> {
             &["Phong", "smooth"],
             d,
         ),
+        "msaa" | "supersample" => prop_oneof![
+            16 => (0i64..10).prop_map(|i| i.to_string()),
+            2 * d => int_lit(true),
+            d => odd_value(),
+        ]
+        .boxed(),
+        "filter" => choice_lit(&["box", "tent"], &["Box", "gauss"], d),
+        "encoding" => choice_lit(&["linear", "srgb"], &["sRGB", "gamma"], d),
         "interpolation" => choice_lit(
             &["perspective", "screen-linear"],
             &["screen_linear", "affine"],
@@ -623,7 +631,15 @@ fn section(
 fn structured_scene(dirt: u32) -> BoxedStrategy<String> {
     let image = section(
         "[image]",
-        &[("width", 0.5), ("height", 0.5), ("background", 0.5)],
+        &[
+            ("width", 0.5),
+            ("height", 0.5),
+            ("background", 0.5),
+            ("msaa", 0.2),
+            ("supersample", 0.2),
+            ("filter", 0.2),
+            ("encoding", 0.2),
+        ],
         dirt,
     );
     let camera = section(

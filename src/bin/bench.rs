@@ -14,8 +14,9 @@ use anyhow::{bail, Context as _, Result};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use vkshade::antialias::{Antialias, Filter};
 use vkshade::bench::{self, Case, CaseResult, Geometry, RunOptions};
-use vkshade::gpu::{Context, ContextOptions};
+use vkshade::gpu::{msaa_sample_counts, Context, ContextOptions};
 use vkshade::metrics::ErrorStats;
 use vkshade::output;
 use vkshade::plot::{Plot, Point, Series};
@@ -70,6 +71,9 @@ struct Args {
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]
     no_meshes: bool,
+    /// Leave out the anti-aliasing cases.
+    #[arg(long)]
+    no_aa: bool,
     /// Run under the validation layer (slower; timings then mean little).
     #[arg(long)]
     validate: bool,
@@ -86,6 +90,25 @@ struct Sweep {
     resolutions: Vec<(u32, u32)>,
     run: RunOptions,
     truth_samples: u32,
+    /// The anti-aliasing axis: these settings, on `aa_geometries`, at the first light count
+    /// and resolution, beside the same case without anti-aliasing.
+    aa: Vec<Antialias>,
+    aa_geometries: Vec<Geometry>,
+}
+
+fn msaa(n: u32) -> Antialias {
+    Antialias {
+        msaa: n,
+        ..Antialias::default()
+    }
+}
+
+fn supersample(k: u32, filter: Filter) -> Antialias {
+    Antialias {
+        supersample: k,
+        filter,
+        ..Antialias::default()
+    }
 }
 
 fn parse_size(text: &str) -> std::result::Result<(u32, u32), String> {
@@ -121,6 +144,24 @@ fn sweep(args: &Args) -> Sweep {
     if args.no_meshes {
         sweep.meshes.clear();
     }
+    // A fine sphere, so its silhouette error is aliasing more than tessellation, and in the full
+    // sweep a torus too (inner silhouettes), each as tessellated in the sweep where it is.
+    let finest = |list: &[u32], cap: u32| list.iter().copied().filter(|&n| n <= cap).max();
+    sweep.aa_geometries = finest(&sweep.segments, 256)
+        .map(|segments| Geometry::Sphere { segments })
+        .into_iter()
+        .chain(
+            finest(&sweep.tori, 64)
+                .filter(|_| !args.quick)
+                .map(|segments| Geometry::Torus { segments }),
+        )
+        .collect();
+    if args.no_aa {
+        sweep.aa.clear();
+    }
+    if sweep.aa.is_empty() {
+        sweep.aa_geometries.clear();
+    }
     sweep
 }
 
@@ -138,6 +179,8 @@ fn default_sweep(args: &Args) -> Sweep {
                 depth_prepass: !args.no_depth_prepass,
             },
             truth_samples: 4,
+            aa: vec![msaa(4), supersample(2, Filter::Box)],
+            aa_geometries: Vec::new(),
         }
     } else {
         Sweep {
@@ -152,6 +195,18 @@ fn default_sweep(args: &Args) -> Sweep {
                 depth_prepass: !args.no_depth_prepass,
             },
             truth_samples: 4,
+            aa: vec![
+                msaa(4),
+                supersample(2, Filter::Box),
+                supersample(2, Filter::Tent),
+                supersample(4, Filter::Box),
+                Antialias {
+                    msaa: 4,
+                    supersample: 2,
+                    filter: Filter::Box,
+                },
+            ],
+            aa_geometries: Vec::new(),
         }
     }
 }
@@ -204,6 +259,7 @@ fn run(args: &Args) -> Result<()> {
                     lights,
                     width,
                     height,
+                    antialias: Antialias::default(),
                 });
             }
         }
@@ -276,11 +332,79 @@ fn run(args: &Args) -> Result<()> {
     }
     progress.finish_and_clear();
 
+    // The anti-aliasing axis, each setting beside the same case without it.
+    let offered = msaa_sample_counts(&ctx);
+    let mut aa_results: Vec<CaseResult> = Vec::new();
+    for geometry in &sweep.aa_geometries {
+        let (Some(&lights), Some(&(width, height))) =
+            (sweep.lights.first(), sweep.resolutions.first())
+        else {
+            break;
+        };
+        let base = Case {
+            geometry: geometry.clone(),
+            lights,
+            width,
+            height,
+            antialias: Antialias::default(),
+        };
+        let mesh_truth;
+        let truth = match geometry.analytic() {
+            Some(shape) => &*analytic_truths
+                .entry((shape, lights, width, height))
+                .or_insert_with(|| bench::truth(&base, sweep.truth_samples)),
+            None => {
+                mesh_truth = bench::truth(&base, sweep.truth_samples);
+                &mesh_truth
+            }
+        };
+        let same = |r: &&CaseResult| {
+            r.case.geometry.name() == base.geometry.name()
+                && (r.case.lights, r.case.width, r.case.height) == (lights, width, height)
+        };
+        let plain = match results.iter().find(same) {
+            Some(r) => r.clone(),
+            None => bench::run_case(&ctx, &base, truth, &sweep.run)?.0,
+        };
+        aa_results.push(plain);
+        for &antialias in &sweep.aa {
+            if !offered.contains(&antialias.msaa) {
+                eprintln!(
+                    "SKIPPED {}: this device offers {offered:?} samples per pixel",
+                    antialias.label()
+                );
+                continue;
+            }
+            let case = Case {
+                antialias,
+                ..base.clone()
+            };
+            note(&format!(
+                "anti-aliasing: {} {}",
+                geometry.name(),
+                antialias.label()
+            ));
+            aa_results.push(bench::run_case(&ctx, &case, truth, &sweep.run)?.0);
+        }
+    }
+
     check_consistency(&results)?;
+    check_antialiasing(&aa_results)?;
     let csv = args.out.join("results.csv");
-    output::write_atomically(&csv, to_csv(&results).as_bytes())?;
+    let all: Vec<CaseResult> = results
+        .iter()
+        .chain(
+            aa_results
+                .iter()
+                .filter(|r| r.case.antialias != Antialias::default()),
+        )
+        .cloned()
+        .collect();
+    output::write_atomically(&csv, to_csv(&all).as_bytes())?;
     let table = to_markdown(&results);
     output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
+    let aa_table = antialias_markdown(&aa_results);
+    output::write_atomically(&args.out.join("antialias.md"), aa_table.as_bytes())?;
     // Specialised against generic pipelines, side by side, at the sweep's largest resolution.
     let &(sw, sh) = sweep.resolutions.last().unwrap_or(&(512, 512));
     let mut special = Vec::new();
@@ -324,6 +448,19 @@ fn run(args: &Args) -> Result<()> {
             figures.push(stem);
         }
     }
+    let mut aa_figures = Vec::new();
+    for geometry in &sweep.aa_geometries {
+        let stem = format!("silhouette-vs-time-{}", geometry.name());
+        let plot = antialias_plot(&aa_results, &geometry.name());
+        if plot.series.iter().all(|s| s.points.is_empty()) {
+            continue;
+        }
+        plot.write(
+            &args.out.join(format!("{stem}.svg")),
+            &args.out.join(format!("{stem}.png")),
+        )?;
+        aa_figures.push(stem);
+    }
     if let Some((case, truth_frame, images)) = &heat_case {
         for (mode, frame) in &images.frames {
             let path = args
@@ -346,7 +483,7 @@ fn run(args: &Args) -> Result<()> {
             &output::to_rgb8(truth_frame),
         )?;
     }
-    println!("{table}\n{special_table}");
+    println!("{table}\n{aa_table}\n{special_table}");
     println!(
         "wrote {} and plots, heat maps in {}",
         csv.display(),
@@ -356,6 +493,7 @@ fn run(args: &Args) -> Result<()> {
         write_report(
             &results,
             &special_table,
+            (&aa_table, &aa_figures),
             &figures,
             heat_case.as_ref().map(|(c, _, _)| c.geometry.name()),
             &args.out,
@@ -485,6 +623,116 @@ fn check_consistency(results: &[CaseResult]) -> Result<()> {
     Ok(())
 }
 
+/// Every anti-aliasing setting lowers every mode's silhouette error below the same case's
+/// without it (deterministic: no timing involved).
+fn check_antialiasing(aa_results: &[CaseResult]) -> Result<()> {
+    for r in aa_results {
+        let Some(plain) = aa_results.iter().find(|p| {
+            p.case.antialias == Antialias::default()
+                && p.case.geometry.name() == r.case.geometry.name()
+        }) else {
+            continue;
+        };
+        for m in &r.modes {
+            let Some(p) = mode(plain, m.mode) else {
+                continue;
+            };
+            let (with, without) = (m.errors.silhouette.rmse, p.errors.silhouette.rmse);
+            if r.case.antialias != Antialias::default() && (with >= without || with.is_nan()) {
+                bail!(
+                    "{} {} {}: silhouette RMSE {with:.3e} is not below {without:.3e} without anti-aliasing",
+                    r.case.geometry.name(),
+                    r.case.antialias.label(),
+                    m.mode.name()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The anti-aliasing axis: per setting and mode, time and silhouette error beside the same
+/// case without anti-aliasing.
+fn antialias_markdown(aa_results: &[CaseResult]) -> String {
+    if aa_results.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "| geometry | size | anti-aliasing | mode | frame ms | + downsample ms | × time without | silhouette RMSE | × silhouette RMSE without | interior RMSE |\n\
+         |---|---|---|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in aa_results {
+        let plain = aa_results.iter().find(|p| {
+            p.case.antialias == Antialias::default()
+                && p.case.geometry.name() == r.case.geometry.name()
+        });
+        for m in &r.modes {
+            let t = &m.timing;
+            let total = t.frame_ms.median + t.downsample_ms.median;
+            let (time_ratio, error_ratio) =
+                plain
+                    .and_then(|p| mode(p, m.mode))
+                    .map_or((f64::NAN, f64::NAN), |p| {
+                        (
+                            total / (p.timing.frame_ms.median + p.timing.downsample_ms.median),
+                            m.errors.silhouette.rmse / p.errors.silhouette.rmse,
+                        )
+                    });
+            let _ = writeln!(
+                s,
+                "| {} | {}×{} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2e} | {:.2} | {:.2e} |",
+                r.case.geometry.name(),
+                r.case.width,
+                r.case.height,
+                r.case.antialias.label(),
+                m.mode.name(),
+                t.frame_ms.median,
+                t.downsample_ms.median,
+                time_ratio,
+                m.errors.silhouette.rmse,
+                error_ratio,
+                m.errors.interior.rmse
+            );
+        }
+    }
+    s
+}
+
+/// Silhouette RMSE against frame time (with the downsampling), one curve per mode over the
+/// anti-aliasing settings of one geometry.
+fn antialias_plot(aa_results: &[CaseResult], geometry: &str) -> Plot {
+    let series = MODE_COLORS
+        .iter()
+        .map(|&(mode, color)| Series {
+            name: mode.name().into(),
+            color,
+            points: aa_results
+                .iter()
+                .filter(|r| r.case.geometry.name() == geometry)
+                .filter_map(|r| {
+                    let m = r.modes.iter().find(|m| m.mode == mode)?;
+                    Some(Point {
+                        x: m.timing.frame_ms.median + m.timing.downsample_ms.median,
+                        y: m.errors.silhouette.rmse,
+                        label: r.case.antialias.label(),
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    let (w, h) = aa_results
+        .first()
+        .map_or((0, 0), |r| (r.case.width, r.case.height));
+    Plot {
+        title: format!(
+            "{geometry}, {w}x{h}: silhouette error against frame time (labels: anti-aliasing)"
+        ),
+        x_label: "median frame time + downsampling, ms".into(),
+        y_label: "silhouette RMSE vs f64 truth".into(),
+        series,
+    }
+}
+
 fn csv_row(r: &CaseResult) -> Vec<String> {
     let mut rows = Vec::new();
     let stats = |s: &ErrorStats| {
@@ -494,28 +742,30 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
         )
     };
     let base = format!(
-        "{},{},{},{},{}",
+        "{},{},{},{},{},{}",
         r.case.geometry.name(),
         r.triangles,
         r.case.lights,
         r.case.width,
-        r.case.height
+        r.case.height,
+        r.case.antialias.label()
     );
     let f = &r.floor;
     rows.push(format!(
-        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,,",
+        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,,,,,,,",
         f.first_frame_ms,
         f.frame_ms.median,
         f.frame_ms.p25,
         f.frame_ms.p75,
         f.gpu_ms.median,
         f.readback_ms.median,
+        f.downsample_ms.median,
         f.png_ms.median
     ));
     for m in &r.modes {
         let t = &m.timing;
         rows.push(format!(
-            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5},{:.6}",
+            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.4}",
             m.mode.name(),
             t.first_frame_ms,
             t.frame_ms.median,
@@ -523,12 +773,18 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
             t.frame_ms.p75,
             t.gpu_ms.median,
             t.readback_ms.median,
+            t.downsample_ms.median,
             t.png_ms.median,
             r.ratio_to_floor(m),
             stats(&m.errors.interior),
             stats(&m.errors.silhouette),
             m.errors.ssim,
-            m.errors.false_steps
+            m.errors.false_steps,
+            m.errors_8bit.0.rmse,
+            m.errors_8bit.0.max_abs,
+            m.errors_8bit.1.rmse,
+            m.errors_8bit.1.max_abs,
+            m.interior_quantisation_share()
         ));
     }
     rows
@@ -536,10 +792,11 @@ fn csv_row(r: &CaseResult) -> Vec<String> {
 
 fn to_csv(results: &[CaseResult]) -> String {
     let mut out = String::from(
-        "geometry,triangles,lights,width,height,program,first_frame_ms,frame_ms_median,frame_ms_p25,frame_ms_p75,\
-         gpu_ms_median,readback_ms_median,png_ms_median,ratio_to_floor,\
+        "geometry,triangles,lights,width,height,antialias,program,first_frame_ms,frame_ms_median,frame_ms_p25,frame_ms_p75,\
+         gpu_ms_median,readback_ms_median,downsample_ms_median,png_ms_median,ratio_to_floor,\
          interior_pixels,interior_rmse,interior_max,interior_p99,interior_psnr_db,interior_over_1_255,interior_over_8_255,\
-         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim,false_steps\n",
+         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim,false_steps,\
+         interior_rmse_8bit,interior_max_8bit,silhouette_rmse_8bit,silhouette_max_8bit,interior_quantisation_share\n",
     );
     for r in results {
         for row in csv_row(r) {
@@ -552,15 +809,15 @@ fn to_csv(results: &[CaseResult]) -> String {
 
 fn to_markdown(results: &[CaseResult]) -> String {
     let mut out = String::from(
-        "| geometry | tris | lights | size | mode | frame ms (median [p25, p75]) | × floor | first frame ms | interior RMSE | interior max | p99 | > 1/255 | silhouette RMSE | SSIM |\n\
-         |---|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| geometry | tris | lights | size | mode | frame ms (median [p25, p75]) | × floor | first frame ms | interior RMSE | interior max | p99 | > 1/255 | interior RMSE 8-bit | quant. share | silhouette RMSE | SSIM |\n\
+         |---|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in results {
         let size = format!("{}×{}", r.case.width, r.case.height);
         let f = &r.floor;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {size} | floor | {:.2} [{:.2}, {:.2}] | 1.00 | {:.1} | | | | | | |",
+            "| {} | {} | {} | {size} | floor | {:.2} [{:.2}, {:.2}] | 1.00 | {:.1} | | | | | | | | |",
             r.case.geometry.name(),
             r.triangles,
             r.case.lights,
@@ -573,7 +830,7 @@ fn to_markdown(results: &[CaseResult]) -> String {
             let (t, e) = (&m.timing, &m.errors);
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {size} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.1} | {:.2e} | {:.3} | {:.3} | {:.1}% | {:.2e} | {:.4} |",
+                "| {} | {} | {} | {size} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.1} | {:.2e} | {:.3} | {:.3} | {:.1}% | {:.2e} | {:.0}% | {:.2e} | {:.4} |",
                 r.case.geometry.name(),
                 r.triangles,
                 r.case.lights,
@@ -587,6 +844,8 @@ fn to_markdown(results: &[CaseResult]) -> String {
                 e.interior.max_abs,
                 e.interior.p99,
                 100.0 * e.interior.over_1_255,
+                m.errors_8bit.0.rmse,
+                100.0 * m.interior_quantisation_share(),
                 e.silhouette.rmse,
                 e.ssim
             );
@@ -682,6 +941,7 @@ fn run_stability(args: &Args) -> Result<()> {
 fn write_report(
     results: &[CaseResult],
     special_table: &str,
+    (aa_table, aa_figures): (&str, &[String]),
     figures: &[String],
     heat: Option<String>,
     out: &Path,
@@ -689,7 +949,7 @@ fn write_report(
 ) -> Result<()> {
     let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench");
     std::fs::create_dir_all(&assets)?;
-    for stem in figures {
+    for stem in figures.iter().chain(aa_figures) {
         for ext in ["png", "svg"] {
             std::fs::copy(
                 out.join(format!("{stem}.{ext}")),
@@ -705,7 +965,14 @@ fn write_report(
             )?;
         }
     }
-    let text = report_text(results, special_table, figures, heat.as_deref(), driver);
+    let text = report_text(
+        results,
+        special_table,
+        (aa_table, aa_figures),
+        figures,
+        heat.as_deref(),
+        driver,
+    );
     output::write_atomically(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md"),
         text.as_bytes(),
@@ -728,6 +995,7 @@ fn cpu_model() -> String {
 fn report_text(
     results: &[CaseResult],
     special_table: &str,
+    (aa_table, aa_figures): (&str, &[String]),
     figures: &[String],
     heat: Option<&str>,
     driver: &str,
@@ -777,6 +1045,16 @@ fn report_text(
             .map(|m| format!("![](assets/bench/heat-{g}-{m}.png)"))
             .collect();
         let _ = writeln!(s, "| {} |\n", cells.join(" | "));
+    }
+    if !aa_table.is_empty() {
+        s.push_str("## Anti-aliasing: silhouette error against run time\n\n");
+        s.push_str(include_str!("../../assets/bench/antialiasing.md"));
+        s.push('\n');
+        for stem in aa_figures {
+            let _ = writeln!(s, "![{stem}](assets/bench/{stem}.png)\n");
+        }
+        s.push_str(aa_table);
+        s.push('\n');
     }
     s.push_str(special_table);
     s.push_str("\n## All results\n\n");
@@ -843,6 +1121,57 @@ fn budgets(results: &[CaseResult]) -> String {
         .map(|(m, n)| format!("{} {n}", m.name()))
         .collect();
     let _ = writeln!(s, "\nPoints on the fronts: {}.\n", counts.join(", "));
+    s
+}
+
+/// How much of each mode's interior error 8-bit output adds: the float frame and the same frame
+/// quantised, against one truth.
+fn quantisation(results: &[CaseResult]) -> String {
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        vkshade::metrics::percentile(v, 0.5)
+    };
+    let per_mode: Vec<String> = ShadingMode::ALL
+        .iter()
+        .map(|&m| {
+            let mut shares: Vec<f64> = results
+                .iter()
+                .filter_map(|r| mode(r, m))
+                .map(|x| x.interior_quantisation_share())
+                .collect();
+            format!("{} {:.0} %", m.name(), 100.0 * median(&mut shares))
+        })
+        .collect();
+    // The finest sphere's Phong, where shading error is smallest and quantisation shows most.
+    let finest = results
+        .iter()
+        .filter_map(|r| match r.case.geometry {
+            Geometry::Sphere { segments } => Some((segments, r)),
+            _ => None,
+        })
+        .max_by_key(|(segments, r)| (*segments, std::cmp::Reverse(r.case.lights)))
+        .and_then(|(segments, r)| Some((segments, r, mode(r, ShadingMode::Phong)?)));
+    let mut s = format!(
+        "- **8-bit quantisation as a share of the error**: the float frame and the same frame rounded to \
+         8 bits, against the same truth; the share is 1 − RMSE_float² / RMSE_8-bit², the part of the \
+         8-bit image's squared interior error that quantisation adds (rounding alone gives an RMSE of \
+         about 1/(255·√12) = 1.1e-3). Median over all cases: {}.",
+        per_mode.join(", ")
+    );
+    if let Some((segments, r, p)) = finest {
+        let _ = write!(
+            s,
+            " On the {segments}-segment sphere ({} light(s), {}×{}), Phong's interior RMSE is {:.2e} in float and \
+             {:.2e} in 8 bits ({:.0} % quantisation).",
+            r.case.lights,
+            r.case.width,
+            r.case.height,
+            p.errors.interior.rmse,
+            p.errors_8bit.0.rmse,
+            100.0 * p.interior_quantisation_share()
+        );
+    }
+    s.push('\n');
     s
 }
 
@@ -939,6 +1268,7 @@ fn findings(results: &[CaseResult]) -> String {
         100.0 * steps(ShadingMode::Gouraud),
         100.0 * steps(ShadingMode::Phong)
     );
+    s.push_str(&quantisation(results));
     s.push_str(&budgets(results));
     // Targets at 1080p.
     s.push_str("\n**Targets at 1920×1080, as median frame time over the floor's in the same run:**\n\n| geometry | tris | lights | flat (≤ 1.3) | gouraud (≤ 1.3) | phong (≤ 1.6 at 1 light, ≤ 3 at 8) | quadratic |\n|---|---:|---:|---:|---:|---:|---:|\n");

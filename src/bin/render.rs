@@ -7,6 +7,8 @@ use std::time::Instant;
 use anyhow::{bail, Context as _, Result};
 use clap::Parser;
 
+use vkshade::antialias::{self, Filter};
+use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::features::Features;
 use vkshade::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
@@ -26,13 +28,17 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render scene.toml --mode all            every mode, plus a side-by-side sheet\n  \
         render scene.toml --mode phong,quadratic  two modes and their sheet\n  \
         render scene.toml --validate            under the Vulkan validation layer\n  \
+        render scene.toml --msaa 4              4 samples per pixel (smoother silhouettes)\n  \
+        render scene.toml -o lit.exr            the float image, unclamped and unquantised\n  \
+        render scene.toml --png16 --encoding srgb  a 16-bit PNG, sRGB-encoded\n  \
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n\n\
         Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
 )]
 struct Args {
     /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
     scene: Option<PathBuf>,
-    /// Output PNG. With --mode all, the mode name is added before the extension.
+    /// Output image: .exr or .pfm writes the float image (unclamped, unquantised, linear),
+    /// anything else an 8-bit PNG. With several modes, the mode name is added before the extension.
     /// Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -63,6 +69,33 @@ struct Args {
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
     #[arg(long)]
     device: Option<String>,
+    /// Multisampling: samples per pixel (1 off; the device offers a subset, lavapipe 1 and 4).
+    /// Overrides the scene's image.msaa.
+    #[arg(long)]
+    msaa: Option<i64>,
+    /// Supersampling: render K× wider and higher and filter down (1 off, up to 8). Overrides
+    /// the scene's image.supersample.
+    #[arg(long, value_name = "K")]
+    supersample: Option<i64>,
+    /// The supersampling filter: box or tent. Overrides the scene's image.filter.
+    #[arg(long, value_parser = parse_filter)]
+    filter: Option<Filter>,
+    /// How model values become PNG pixel values: linear (the value is the display value) or
+    /// srgb (the value is linear light, sRGB-encoded). Overrides the scene's image.encoding.
+    #[arg(long, value_parser = parse_encoding)]
+    encoding: Option<Encoding>,
+    /// Write 16-bit PNGs instead of 8-bit ones.
+    #[arg(long)]
+    png16: bool,
+}
+
+fn parse_filter(text: &str) -> std::result::Result<Filter, String> {
+    Filter::from_name(text).ok_or_else(|| format!("{text:?} is not a filter: use box or tent"))
+}
+
+fn parse_encoding(text: &str) -> std::result::Result<Encoding, String> {
+    Encoding::from_name(text)
+        .ok_or_else(|| format!("{text:?} is not an encoding: use linear or srgb"))
 }
 
 fn main() -> ExitCode {
@@ -129,9 +162,13 @@ fn run(args: &Args) -> Result<()> {
             folder.display()
         );
     }
+    let format = output::ImageFormat::for_path(&base, args.png16)?;
     let outputs: Vec<PathBuf> = match modes.as_slice() {
         [_] => vec![base.clone()],
-        _ => modes.iter().map(|m| with_suffix(&base, m.name())).collect(),
+        _ => modes
+            .iter()
+            .map(|m| with_suffix(&base, m.name(), format.extension()))
+            .collect(),
     };
     println!(
         "scene     {:>9.1} ms  {} objects, {} triangles, {} lights, {}×{}",
@@ -146,6 +183,14 @@ fn run(args: &Args) -> Result<()> {
     let t = Instant::now();
     let eye = EyeScene::new(&scene);
     println!("eye space {:>9.1} ms", ms(t));
+    let aa = scene.antialias;
+    if aa != Default::default() || scene.encoding != Encoding::Linear {
+        println!(
+            "image                   anti-aliasing {}, encoding {}",
+            aa.label(),
+            scene.encoding.name()
+        );
+    }
     if args.explain {
         print!("{}", Features::of(&eye, &modes).explain());
         return Ok(());
@@ -216,14 +261,20 @@ fn run(args: &Args) -> Result<()> {
 
     for (frame, path) in frames.iter().zip(&outputs) {
         let t = Instant::now();
-        output::write_png(path, &output::to_rgb8(frame))?;
-        println!("png       {:>9.1} ms  -> {}", ms(t), path.display());
+        output::write_frame(path, frame, format, scene.encoding)?;
+        println!(
+            "{:<9} {:>9.1} ms  -> {}",
+            format.extension(),
+            ms(t),
+            path.display()
+        );
     }
     if modes.len() > 1 {
         let t = Instant::now();
-        let path = with_suffix(&base, "sheet");
+        // The sheet is for looking at: always an 8-bit PNG.
+        let path = with_suffix(&base, "sheet", "png");
         let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&frames).collect();
-        output::write_png(&path, &output::sheet(&labelled))?;
+        output::write_png(&path, &output::sheet_encoded(&labelled, scene.encoding))?;
         println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
     }
     Ok(())
@@ -250,6 +301,20 @@ fn parse_modes(text: &str) -> std::result::Result<Modes, String> {
 }
 
 fn apply_overrides(scene: &mut Scene, args: &Args) -> Result<()> {
+    if let Some(n) = args.msaa {
+        scene.antialias.msaa =
+            antialias::check_msaa(n).map_err(|m| anyhow::anyhow!("--msaa {m}"))?;
+    }
+    if let Some(k) = args.supersample {
+        scene.antialias.supersample =
+            antialias::check_supersample(k).map_err(|m| anyhow::anyhow!("--supersample {m}"))?;
+    }
+    if let Some(f) = args.filter {
+        scene.antialias.filter = f;
+    }
+    if let Some(e) = args.encoding {
+        scene.encoding = e;
+    }
     for (flag, value, field) in [
         ("--width", args.width, &mut scene.width),
         ("--height", args.height, &mut scene.height),
@@ -276,10 +341,10 @@ fn output_base(args: &Args, name: &str) -> Result<PathBuf> {
     }
 }
 
-fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+fn with_suffix(path: &Path, suffix: &str, extension: &str) -> PathBuf {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!("{stem}-{suffix}.png"))
+    path.with_file_name(format!("{stem}-{suffix}.{extension}"))
 }

@@ -84,15 +84,22 @@ pub fn destroy_buffer(device: &ash::Device, allocator: &mut Allocator, buffer: B
     let _ = allocator.free(buffer.allocation);
 }
 
+/// What an image is: a 2D render target with one mip level and layer.
+pub struct ImageParams<'a> {
+    pub name: &'a str,
+    pub extent: vk::Extent2D,
+    pub format: vk::Format,
+    pub samples: vk::SampleCountFlags,
+    pub usage: vk::ImageUsageFlags,
+    pub aspect: vk::ImageAspectFlags,
+}
+
 pub fn create_image(
     device: &ash::Device,
     allocator: &mut Allocator,
-    name: &str,
-    extent: vk::Extent2D,
-    format: vk::Format,
-    usage: vk::ImageUsageFlags,
-    aspect: vk::ImageAspectFlags,
+    p: &ImageParams,
 ) -> Result<Image> {
+    let (name, extent, format, aspect) = (p.name, p.extent, p.format, p.aspect);
     let info = vk::ImageCreateInfo::default()
         .image_type(vk::ImageType::TYPE_2D)
         .format(format)
@@ -103,9 +110,9 @@ pub fn create_image(
         })
         .mip_levels(1)
         .array_layers(1)
-        .samples(vk::SampleCountFlags::TYPE_1)
+        .samples(p.samples)
         .tiling(vk::ImageTiling::OPTIMAL)
-        .usage(usage)
+        .usage(p.usage)
         .sharing_mode(vk::SharingMode::EXCLUSIVE)
         .initial_layout(vk::ImageLayout::UNDEFINED);
     // SAFETY: a live device; destroyed by `destroy_image`.

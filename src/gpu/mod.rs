@@ -7,4 +7,4 @@ mod renderer;
 mod upload;
 
 pub use context::{Context, ContextOptions, ValidationReport, FILTERED_MESSAGES, VALIDATE_ENV};
-pub use renderer::{Program, RenderOptions, Renderer};
+pub use renderer::{msaa_sample_counts, Program, RenderOptions, Renderer};

@@ -34,6 +34,8 @@ pub struct PipelineParams<'a> {
     pub vertex_input: VertexInput,
     pub layout: vk::PipelineLayout,
     pub render_pass: vk::RenderPass,
+    /// Samples per pixel of the render pass's attachments.
+    pub samples: vk::SampleCountFlags,
     /// Specialization constant values, constant_id i at index i (see src/features.rs).
     pub constants: &'a [u32],
 }
@@ -130,8 +132,8 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
         .cull_mode(vk::CullModeFlags::NONE)
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(p.samples);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
         .depth_write_enable(p.depth == DepthUse::TestAndWrite)

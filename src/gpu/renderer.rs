@@ -12,11 +12,12 @@ use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
-use super::memory::{self, Buffer, Image};
+use super::memory::{self, Buffer, Image, ImageParams};
 use super::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
 };
 use super::upload::{self, DrawRange, GpuLight, GpuPush, Packed};
+use crate::antialias::{self, Filter};
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
@@ -97,14 +98,53 @@ impl Default for RenderOptions {
     }
 }
 
+/// The multisample counts this device offers for both render targets (float color, float
+/// depth), ascending; always includes 1.
+pub fn msaa_sample_counts(ctx: &Context) -> Vec<u32> {
+    let limits = &ctx.properties.limits;
+    let mut offered =
+        limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
+    for (format, usage) in [
+        (COLOR_FORMAT, vk::ImageUsageFlags::COLOR_ATTACHMENT),
+        (DEPTH_FORMAT, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT),
+    ] {
+        // SAFETY: a plain query on a live physical device.
+        let properties = unsafe {
+            ctx.instance.get_physical_device_image_format_properties(
+                ctx.physical,
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::OPTIMAL,
+                usage,
+                vk::ImageCreateFlags::empty(),
+            )
+        };
+        offered &= properties.map_or(vk::SampleCountFlags::TYPE_1, |p| p.sample_counts);
+    }
+    (0..7)
+        .map(|i| 1u32 << i)
+        .filter(|&n| n == 1 || offered.contains(vk::SampleCountFlags::from_raw(n)))
+        .collect()
+}
+
 pub struct Renderer<'c> {
     ctx: &'c Context,
     allocator: ManuallyDrop<Allocator>,
+    /// The size rendered at: the scene's, times the supersampling factor.
     extent: vk::Extent2D,
+    /// Samples per pixel of the attachments (multisampling).
+    samples: vk::SampleCountFlags,
+    /// Supersampling factor and filter: the frame read back is filtered down by `supersample`.
+    supersample: u32,
+    filter: Filter,
     clear_color: [f32; 4],
     render_pass: vk::RenderPass,
     framebuffer: vk::Framebuffer,
+    /// The single-sample float target the frame is copied from (the resolve target when
+    /// multisampling).
     color: Option<Image>,
+    /// The multisampled color attachment (None without multisampling).
+    color_ms: Option<Image>,
     depth: Option<Image>,
     readback: Option<Buffer>,
     /// Frame uniforms, lights, draws, vertices, indices (in that order).
@@ -181,14 +221,38 @@ impl<'c> Renderer<'c> {
                 scene.width, scene.height
             )));
         }
-        // Color, depth and readback targets: refuse up front what the device's largest memory
-        // heap cannot hold, rather than fail part-way through allocation.
-        let pixels = scene.width as u64 * scene.height as u64;
-        let needed = pixels * (2 * BYTES_PER_PIXEL + 4);
+        let aa = scene.antialias;
+        let k = aa.supersample.max(1);
+        let (width, height) = (
+            scene.width.saturating_mul(k),
+            scene.height.saturating_mul(k),
+        );
+        if width > max || height > max {
+            return Err(Error::Invalid(format!(
+                "image {}×{} with supersample = {k} renders a {width}×{height} target, larger than this device allows ({max} per side): lower image.supersample or image.width/height",
+                scene.width, scene.height
+            )));
+        }
+        let offered = msaa_sample_counts(ctx);
+        if !offered.contains(&aa.msaa) {
+            let list: Vec<String> = offered.iter().map(u32::to_string).collect();
+            return Err(Error::Invalid(format!(
+                "msaa = {} (image.msaa, --msaa): this device ({}) offers {} samples per pixel for float color and depth: use one of those",
+                aa.msaa,
+                ctx.device_name(),
+                list.join(", ")
+            )));
+        }
+        // Color, depth, resolve and readback targets: refuse up front what the device's
+        // largest memory heap cannot hold, rather than fail part-way through allocation.
+        let pixels = width as u64 * height as u64;
+        let samples = u64::from(aa.msaa);
+        let resolve = if aa.msaa > 1 { BYTES_PER_PIXEL } else { 0 };
+        let needed = pixels * (samples * (BYTES_PER_PIXEL + 4) + resolve + BYTES_PER_PIXEL);
         let heap = ctx.largest_heap_bytes();
         if needed > heap {
             return Err(Error::Invalid(format!(
-                "image {}×{} needs {} MiB of render targets, more than this device's largest memory heap ({} MiB): lower image.width/height",
+                "image {}×{} needs {} MiB of render targets, more than this device's largest memory heap ({} MiB): lower image.width/height, image.msaa or image.supersample",
                 scene.width,
                 scene.height,
                 needed >> 20,
@@ -233,15 +297,16 @@ impl<'c> Renderer<'c> {
         let mut r = Renderer {
             ctx,
             allocator: ManuallyDrop::new(allocator),
-            extent: vk::Extent2D {
-                width: scene.width,
-                height: scene.height,
-            },
+            extent: vk::Extent2D { width, height },
+            samples: vk::SampleCountFlags::from_raw(aa.msaa),
+            supersample: k,
+            filter: aa.filter,
             // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
             clear_color: [bg.x, bg.y, bg.z, 0.0],
             render_pass: vk::RenderPass::null(),
             framebuffer: vk::Framebuffer::null(),
             color: None,
+            color_ms: None,
             depth: None,
             readback: None,
             buffers: Vec::new(),
@@ -284,6 +349,7 @@ impl<'c> Renderer<'c> {
                     vertex_input: VertexInput::Position,
                     layout: r.pipeline_layout,
                     render_pass: r.render_pass,
+                    samples: r.samples,
                     constants: &constants,
                 },
             )?;
@@ -305,6 +371,7 @@ impl<'c> Renderer<'c> {
                         vertex_input: program.vertex_input(),
                         layout: r.pipeline_layout,
                         render_pass: r.render_pass,
+                        samples: r.samples,
                         constants: &constants,
                     },
                 )?;
@@ -352,11 +419,17 @@ impl<'c> Renderer<'c> {
                 .zip(&self.ranges)
                 .all(|(d, r)| d.mesh.indices.len() as u32 == r.index_count)
             && Features::of(scene, &self.features.modes) == self.features
-            && (scene.width, scene.height) == (self.extent.width, self.extent.height);
+            && scene.antialias.supersample.max(1) == self.supersample
+            && scene.antialias.msaa == self.samples.as_raw()
+            && scene.antialias.filter == self.filter
+            && (
+                scene.width * self.supersample,
+                scene.height * self.supersample,
+            ) == (self.extent.width, self.extent.height);
         if !same {
             return Err(Error::Invalid(
-                "update needs the same meshes, image size and Features (light kinds and counts, \
-                 attenuation, specular, ...): make a new renderer"
+                "update needs the same meshes, image size, anti-aliasing and Features (light \
+                 kinds and counts, attenuation, specular, ...): make a new renderer"
                     .into(),
             ));
         }
@@ -394,38 +467,59 @@ impl<'c> Renderer<'c> {
     }
 
     fn create_targets(&mut self) -> Result<()> {
-        let attachments = [
+        let multisampled = self.samples != vk::SampleCountFlags::TYPE_1;
+        let attachment = |format: vk::Format, samples: vk::SampleCountFlags| {
             vk::AttachmentDescription::default()
-                .format(COLOR_FORMAT)
-                .samples(vk::SampleCountFlags::TYPE_1)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::STORE)
-                .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
-                .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .initial_layout(vk::ImageLayout::UNDEFINED)
-                .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL),
-            vk::AttachmentDescription::default()
-                .format(DEPTH_FORMAT)
-                .samples(vk::SampleCountFlags::TYPE_1)
+                .format(format)
+                .samples(samples)
                 .load_op(vk::AttachmentLoadOp::CLEAR)
                 .store_op(vk::AttachmentStoreOp::DONT_CARE)
                 .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
                 .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
                 .initial_layout(vk::ImageLayout::UNDEFINED)
-                .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
-        ];
+        };
+        // The single-sample target the frame is copied from.
+        let readable = |a: vk::AttachmentDescription| {
+            a.store_op(vk::AttachmentStoreOp::STORE)
+                .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+        };
+        let color = attachment(COLOR_FORMAT, self.samples);
+        let depth = attachment(DEPTH_FORMAT, self.samples)
+            .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
+        // Attachments 0 color, 1 depth, and with multisampling 2, the single-sample target the
+        // subpass resolves the multisampled color into (its samples averaged).
+        let attachments: Vec<vk::AttachmentDescription> = if multisampled {
+            vec![
+                color.final_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+                depth,
+                readable(
+                    attachment(COLOR_FORMAT, vk::SampleCountFlags::TYPE_1)
+                        .load_op(vk::AttachmentLoadOp::DONT_CARE),
+                ),
+            ]
+        } else {
+            vec![readable(color), depth]
+        };
         let color_ref = [vk::AttachmentReference {
             attachment: 0,
+            layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        }];
+        let resolve_ref = [vk::AttachmentReference {
+            attachment: 2,
             layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
         }];
         let depth_ref = vk::AttachmentReference {
             attachment: 1,
             layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
         };
-        let subpasses = [vk::SubpassDescription::default()
+        let mut subpass = vk::SubpassDescription::default()
             .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
             .color_attachments(&color_ref)
-            .depth_stencil_attachment(&depth_ref)];
+            .depth_stencil_attachment(&depth_ref);
+        if multisampled {
+            subpass = subpass.resolve_attachments(&resolve_ref);
+        }
+        let subpasses = [subpass];
         let fragment_tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS
             | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
         let attachment_writes = vk::AccessFlags::COLOR_ATTACHMENT_WRITE
@@ -463,29 +557,55 @@ impl<'c> Renderer<'c> {
             unsafe { self.device().create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
 
         let device = self.ctx.device.clone();
+        let single = vk::SampleCountFlags::TYPE_1;
         let color = memory::create_image(
             &device,
             &mut self.allocator,
-            "color target",
-            self.extent,
-            COLOR_FORMAT,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-            vk::ImageAspectFlags::COLOR,
+            &ImageParams {
+                name: "color target",
+                extent: self.extent,
+                format: COLOR_FORMAT,
+                samples: single,
+                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                aspect: vk::ImageAspectFlags::COLOR,
+            },
         )?;
         let color_view = color.view;
         self.color = Some(color);
+        if multisampled {
+            let color_ms = memory::create_image(
+                &device,
+                &mut self.allocator,
+                &ImageParams {
+                    name: "multisampled color target",
+                    extent: self.extent,
+                    format: COLOR_FORMAT,
+                    samples: self.samples,
+                    usage: vk::ImageUsageFlags::COLOR_ATTACHMENT,
+                    aspect: vk::ImageAspectFlags::COLOR,
+                },
+            )?;
+            self.color_ms = Some(color_ms);
+        }
         let depth = memory::create_image(
             &device,
             &mut self.allocator,
-            "depth target",
-            self.extent,
-            DEPTH_FORMAT,
-            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-            vk::ImageAspectFlags::DEPTH,
+            &ImageParams {
+                name: "depth target",
+                extent: self.extent,
+                format: DEPTH_FORMAT,
+                samples: self.samples,
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                aspect: vk::ImageAspectFlags::DEPTH,
+            },
         )?;
         let depth_view = depth.view;
         self.depth = Some(depth);
-        let views = [color_view, depth_view];
+        // In attachment order: color (multisampled where used), depth, resolve target.
+        let views = match &self.color_ms {
+            Some(ms) => vec![ms.view, depth_view, color_view],
+            None => vec![color_view, depth_view],
+        };
         let info = vk::FramebufferCreateInfo::default()
             .render_pass(self.render_pass)
             .attachments(&views)
@@ -746,7 +866,7 @@ impl<'c> Renderer<'c> {
         // pod_collect_to_vec copies without assuming the mapped pointer is 16-byte aligned.
         let pixels: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes[..used]);
         let readback_ms = start.elapsed().as_secs_f64() * 1e3;
-        Ok(Frame {
+        let frame = Frame {
             width: self.extent.width,
             height: self.extent.height,
             pixels,
@@ -754,8 +874,16 @@ impl<'c> Renderer<'c> {
                 gpu_draw_ms,
                 submit_to_fence_ms,
                 readback_ms,
+                downsample_ms: 0.0,
             },
-        })
+        };
+        if self.supersample <= 1 {
+            return Ok(frame);
+        }
+        let start = Instant::now();
+        let mut small = antialias::downsample(&frame, self.supersample, self.filter);
+        small.timings.downsample_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(small)
     }
 
     fn gpu_draw_ms(&self) -> Result<Option<f64>> {
@@ -1064,7 +1192,8 @@ impl Drop for Renderer<'_> {
         for b in self.buffers.drain(..).chain(self.readback.take()) {
             memory::destroy_buffer(&device, &mut self.allocator, b);
         }
-        for i in self.color.take().into_iter().chain(self.depth.take()) {
+        let images = [self.color.take(), self.color_ms.take(), self.depth.take()];
+        for i in images.into_iter().flatten() {
             memory::destroy_image(&device, &mut self.allocator, i);
         }
         // SAFETY: every allocation was freed above; the allocator is not used again.

@@ -12,6 +12,8 @@ use serde::Deserialize;
 use super::{
     Attenuation, Camera, DepthCue, Flaps, Light, LightKind, Material, Object, Part, Scene,
 };
+use crate::antialias::{self, Antialias, Filter};
+use crate::encoding::Encoding;
 use crate::error::{Error, Result};
 use crate::mesh::{self, NormalOptions, NormalSource, Shape, Weighting};
 use crate::shading::{
@@ -55,6 +57,10 @@ struct ImageFile {
     width: i64,
     height: i64,
     background: [f64; 3],
+    msaa: i64,
+    supersample: i64,
+    filter: Filter,
+    encoding: Encoding,
 }
 
 impl Default for ImageFile {
@@ -63,6 +69,10 @@ impl Default for ImageFile {
             width: 640,
             height: 480,
             background: [0.0; 3],
+            msaa: 1,
+            supersample: 1,
+            filter: Filter::Box,
+            encoding: Encoding::Linear,
         }
     }
 }
@@ -492,6 +502,7 @@ impl Validator<'_> {
         let width = self.count("image.width", raw.image.width, 1, MAX_IMAGE_SIDE)?;
         let height = self.count("image.height", raw.image.height, 1, MAX_IMAGE_SIDE)?;
         let background = self.color("image.background", raw.image.background)?;
+        let antialias = self.antialias(&raw.image)?;
         let camera = self.camera(&raw.camera)?;
         let global_ambient = self.color("shading.global_ambient", raw.shading.global_ambient)?;
         let depth_cue = raw
@@ -515,6 +526,8 @@ impl Validator<'_> {
             width,
             height,
             background,
+            antialias,
+            encoding: raw.image.encoding,
             camera,
             mode: raw.shading.mode,
             specular: raw.shading.specular,
@@ -526,6 +539,23 @@ impl Validator<'_> {
             depth_cue,
             objects,
             lights,
+        })
+    }
+
+    fn antialias(&self, image: &ImageFile) -> Result<Antialias> {
+        let msaa = antialias::check_msaa(image.msaa).map_err(|m| self.err("image.msaa", m))?;
+        let supersample = antialias::check_supersample(image.supersample)
+            .map_err(|m| self.err("image.supersample", m))?;
+        if supersample == 1 && image.filter != Filter::Box {
+            log::warn!(
+                "{}: image.filter: applies only to supersampling: set image.supersample = 2 or more",
+                self.file.display()
+            );
+        }
+        Ok(Antialias {
+            msaa,
+            supersample,
+            filter: image.filter,
         })
     }
 

@@ -14,6 +14,8 @@ pub use file::{load, parse};
 pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 pub use material::Material;
 
+use crate::antialias::Antialias;
+use crate::encoding::Encoding;
 use crate::mesh::{Mesh, Shape};
 use crate::shading::{
     AttenuationForm, FlatMethod, Interpolation, Overflow, ShadingMode, SpecularModel,
@@ -26,6 +28,10 @@ pub struct Scene {
     pub height: u32,
     /// Color of pixels no object covers.
     pub background: DVec3,
+    /// Multisampling and supersampling.
+    pub antialias: Antialias,
+    /// How the model's values become 8- and 16-bit pixel values (float output is unencoded).
+    pub encoding: Encoding,
     pub camera: Camera,
     pub mode: ShadingMode,
     pub specular: SpecularModel,
