@@ -7,8 +7,10 @@ pub mod scene;
 pub mod shading;
 
 pub use error::{Error, Result};
+pub mod antialias;
 pub mod batch;
 pub mod bench;
+pub mod encoding;
 pub mod eye;
 pub mod features;
 pub mod frame;
