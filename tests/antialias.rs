@@ -180,12 +180,7 @@ fn multisampling_smooths_silhouettes_in_every_mode() {
     let with = render_all(&ctx, &scene_with(msaa), true);
     let without = render_all(&ctx, &scene_with(msaa), false);
     for ((mode, a), (_, b)) in with.iter().zip(&without) {
-        let diff = a
-            .pixels
-            .iter()
-            .zip(&b.pixels)
-            .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-            .fold(0.0, f32::max);
+        let diff = common::max_difference(a, b);
         assert!(
             diff < 1e-5,
             "{}: pre-pass changes the image by {diff}",

@@ -3,6 +3,8 @@
 //! README's example, and clear errors for bad jobs files. GPU runs are validation-clean.
 
 use std::collections::BTreeMap;
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::SystemTime;
@@ -48,13 +50,9 @@ fn write_jobs(dir: &Path, text: &str) -> PathBuf {
     path
 }
 
+/// Run `render` with `args` in `cwd`.
 fn render(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_render"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("VKSHADE_VALIDATE")
-        .output()
-        .expect("run the render binary")
+    common::run_render(cwd, args)
 }
 
 fn text(bytes: &[u8]) -> String {

@@ -2,8 +2,10 @@
 //! input, leaves alone). Rendering tests need Vulkan (lavapipe will do); the others fail before
 //! any device is opened.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// A fresh, empty folder for one test, under the system temp dir.
 fn temp_dir(name: &str) -> PathBuf {
@@ -15,12 +17,7 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// Run `render` with `args` in `cwd`.
 fn render(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_render"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("VKSHADE_VALIDATE")
-        .output()
-        .expect("run the render binary")
+    common::run_render(cwd, args)
 }
 
 fn stdout(o: &Output) -> String {

@@ -1,8 +1,10 @@
 //! Image files: colour encodings (linear, sRGB), 8- and 16-bit PNG and float OpenEXR and PFM
 //! read back to what was written, and the `render` options that choose them.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use vkshade::encoding::Encoding;
 use vkshade::frame::Frame;
@@ -197,12 +199,7 @@ fn scene_encoding_field() {
 
 /// Run `render` with `args` in `cwd`.
 fn render(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_render"))
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("VKSHADE_VALIDATE")
-        .output()
-        .expect("run the render binary")
+    common::run_render(cwd, args)
 }
 
 #[track_caller]

@@ -76,12 +76,7 @@ fn assert_specialised_matches_generic(ctx: &vkshade::gpu::Context, text: &str, n
     let (special, generic) = (render(false), render(true));
     for (i, (a, b)) in special.iter().zip(&generic).enumerate() {
         let name = format!("{name}/{}", programs[i].name());
-        let diff = a
-            .pixels
-            .iter()
-            .zip(&b.pixels)
-            .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-            .fold(0.0, f32::max);
+        let diff = common::max_difference(a, b);
         assert!(
             diff <= 1.0 / 255.0,
             "{name}: specialised and generic differ by {diff}"
@@ -271,12 +266,7 @@ fn depth_prepass_changes_nothing_but_cost() {
             "{}: the pre-pass changed coverage",
             mode.name()
         );
-        let diff = with
-            .pixels
-            .iter()
-            .zip(&without.pixels)
-            .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-            .fold(0.0, f32::max);
+        let diff = common::max_difference(&with, &without);
         assert!(
             diff < 1e-6,
             "{}: the pre-pass changed the image by {diff}",

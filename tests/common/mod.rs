@@ -145,3 +145,24 @@ pub fn assert_agrees(
     }
     a
 }
+
+/// Run the `render` binary with `args` in `cwd`, without inheriting VKSHADE_VALIDATE (a test
+/// that wants validation passes --validate).
+pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("VKSHADE_VALIDATE")
+        .output()
+        .expect("run the render binary")
+}
+
+/// The largest difference between two frames of the same size, over every channel (alpha
+/// included, so a coverage change counts).
+pub fn max_difference(a: &Frame, b: &Frame) -> f32 {
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
+        .fold(0.0, f32::max)
+}
