@@ -61,14 +61,7 @@ fn text(bytes: &[u8]) -> String {
 
 #[track_caller]
 fn assert_ok(o: &Output) -> String {
-    assert!(
-        o.status.success(),
-        "failed with {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        text(&o.stdout),
-        text(&o.stderr)
-    );
-    text(&o.stdout)
+    common::assert_ok(o)
 }
 
 /// The outputs a run's stdout says it wrote (lines `image ... ms  -> PATH`).

@@ -31,13 +31,7 @@ fn stderr(o: &Output) -> String {
 /// Asserts success, printing both streams otherwise.
 #[track_caller]
 fn assert_ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "render failed with {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        stdout(o),
-        stderr(o)
-    );
+    common::assert_ok(o);
 }
 
 /// Asserts exit code 1 and an error message with no panic; returns stderr.

@@ -204,13 +204,7 @@ fn render(cwd: &Path, args: &[&str]) -> Output {
 
 #[track_caller]
 fn assert_ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "render failed with {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_ok(o);
 }
 
 /// Exit 1 with an error line and no panic; returns stderr.

@@ -166,3 +166,17 @@ pub fn max_difference(a: &Frame, b: &Frame) -> f32 {
         .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
         .fold(0.0, f32::max)
 }
+
+/// Asserts a command succeeded, printing both of its streams otherwise; returns its stdout.
+#[track_caller]
+pub fn assert_ok(o: &std::process::Output) -> String {
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    assert!(
+        o.status.success(),
+        "failed with {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    text(&o.stdout)
+}
