@@ -9,9 +9,11 @@ use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageBuffer, ImageEncoder, Rgb, RgbImage};
 
+use crate::antialias::Antialias;
 use crate::encoding::Encoding;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
+use crate::gpu::ColorTarget;
 use crate::text;
 
 /// Quantise a [0, 1] value to 8 bits (round to nearest; out-of-range clamps).
@@ -77,6 +79,23 @@ impl ImageFormat {
             Some("pfm") => Ok(ImageFormat::Pfm),
             _ if png16 => Ok(ImageFormat::Png16),
             _ => Ok(ImageFormat::Png8),
+        }
+    }
+
+    /// The narrowest color target that writes this format as the float target would, within
+    /// one step of the file's bits. An 8-bit step before sRGB encoding is up to 13 steps after
+    /// it (the curve's slope at 0 is 12.92), so sRGB output renders into 16 bits. Anti-aliased
+    /// renders keep the float target: a unorm target clamps each sample before the samples are
+    /// averaged, and multisampling's extrapolated shading leaves [0, 1] at silhouettes (measured:
+    /// Gouraud with msaa 4 then differs by up to 7 steps at 8 bits).
+    pub fn color_target(self, encoding: Encoding, antialias: &Antialias) -> ColorTarget {
+        if *antialias != Antialias::default() {
+            return ColorTarget::Float;
+        }
+        match (self, encoding) {
+            (ImageFormat::Png8, Encoding::Linear) => ColorTarget::Unorm8,
+            (ImageFormat::Png8, Encoding::Srgb) | (ImageFormat::Png16, _) => ColorTarget::Unorm16,
+            (ImageFormat::Exr | ImageFormat::Pfm, _) => ColorTarget::Float,
         }
     }
 
@@ -327,6 +346,32 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_output_renders_into_the_narrowest_target_that_keeps_its_file() {
+        let none = Antialias::default();
+        let pick = |path: &str, png16, encoding| {
+            ImageFormat::for_path(Path::new(path), png16)
+                .unwrap()
+                .color_target(encoding, &none)
+        };
+        assert_eq!(pick("a.png", false, Encoding::Linear), ColorTarget::Unorm8);
+        assert_eq!(pick("a.png", false, Encoding::Srgb), ColorTarget::Unorm16);
+        assert_eq!(pick("a.png", true, Encoding::Linear), ColorTarget::Unorm16);
+        assert_eq!(pick("a.exr", false, Encoding::Linear), ColorTarget::Float);
+        assert_eq!(pick("a.pfm", false, Encoding::Srgb), ColorTarget::Float);
+        let msaa = Antialias { msaa: 4, ..none };
+        let supersample = Antialias {
+            supersample: 2,
+            ..none
+        };
+        for aa in [msaa, supersample] {
+            assert_eq!(
+                ImageFormat::Png8.color_target(Encoding::Linear, &aa),
+                ColorTarget::Float
+            );
+        }
+    }
 
     /// A frame whose every pixel differs, so a misplaced copy shows.
     fn gradient(width: u32, height: u32) -> Frame {

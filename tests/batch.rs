@@ -215,6 +215,24 @@ fn batch_images_match_single_renders() {
 }
 
 #[test]
+fn batch_images_keep_their_scenes_encoding() {
+    let dir = temp_dir("encoding");
+    let srgb = SCENE.replacen("[image]\n", "[image]\nencoding = \"srgb\"\n", 1);
+    std::fs::write(dir.join("srgb.toml"), srgb).expect("write scene");
+    write_jobs(
+        &dir,
+        "scene = \"srgb.toml\"\noutput_dir = \"out\"\n[[jobs]]\noutput = \"srgb.png\"\n",
+    );
+    assert_ok(&render(&dir, &["--batch", "jobs.toml", "--validate"]));
+    assert_ok(&render(&dir, &["srgb.toml", "-o", "single-srgb.png"]));
+    assert_ok(&render(&dir, &["scene.toml", "-o", "linear.png"]));
+    let batch = dir.join("out/srgb.png");
+    assert!(max_diff(&batch, &dir.join("single-srgb.png")) <= 1);
+    // sRGB encoding lifts the dim flank by far more than a step.
+    assert!(max_diff(&batch, &dir.join("linear.png")) > 20);
+}
+
+#[test]
 fn rerun_skips_existing_outputs_and_rerenders_deleted_ones() {
     let dir = temp_dir("rerun");
     write_jobs(&dir, JOBS);

@@ -1,11 +1,14 @@
 //! Every gallery scene (assets/gallery/*.toml, rendered to the README by
 //! `scripts/run.sh gallery`) parses, renders validation-clean and not black in each mode it is
 //! shown in, and agrees with the f64 reference (1/1024, as in reference_agreement.rs), at a
-//! reduced size so the suite stays quick.
+//! reduced size so the suite stays quick; its PNG from the color target `render` picks is within
+//! one step of the float target's.
 
 mod common;
 
 use vkshade::eye::EyeScene;
+use vkshade::gpu::{Program, RenderOptions, Renderer};
+use vkshade::output::{to_u8, ImageFormat};
 use vkshade::shading::ShadingMode;
 
 const TOLERANCE: f64 = 1.0 / 1024.0;
@@ -52,6 +55,34 @@ fn gallery_scenes_render_and_agree_with_the_reference() {
         let modes = render_modes(&text).unwrap_or_else(|| vec![scene.mode]);
         let eye = EyeScene::new(&scene);
         let frames = common::render_with(&ctx, &scene, &modes);
+        // The PNG `render` writes comes from the narrow target its output needs: within one
+        // step of the float target's.
+        let target = ImageFormat::Png8.color_target(scene.encoding, &scene.antialias);
+        let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
+        let options = RenderOptions {
+            target,
+            ..RenderOptions::default()
+        };
+        let mut narrow = Renderer::with_options(&ctx, &eye, &programs, &options)
+            .unwrap_or_else(|e| panic!("{e}"));
+        for (&mode, frame) in modes.iter().zip(&frames) {
+            let png = narrow.render(mode).unwrap_or_else(|e| panic!("{e}"));
+            let quantise = |v: f32| i32::from(to_u8(scene.encoding.encode(v)));
+            let steps = frame
+                .pixels
+                .iter()
+                .zip(&png.pixels)
+                .flat_map(|(p, q)| (0..3).map(move |c| (quantise(p[c]) - quantise(q[c])).abs()))
+                .max()
+                .unwrap_or(0);
+            assert!(
+                steps <= 1,
+                "gallery-{name}-{}: the {} target's PNG is {steps} steps from the float target's",
+                mode.name(),
+                target.name()
+            );
+        }
+        drop(narrow);
         for (&mode, frame) in modes.iter().zip(&frames) {
             let label = format!("gallery-{name}-{}", mode.name());
             let (coverage, mean) = common::coverage_and_mean(frame);

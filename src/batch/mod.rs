@@ -21,7 +21,7 @@ pub use shard::Shard;
 
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
-use crate::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
+use crate::gpu::{ColorTarget, Context, ContextOptions, Program, RenderOptions, Renderer};
 use crate::output;
 use crate::shading::ShadingMode;
 
@@ -102,6 +102,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
         scene.lights.clone_from(&job.lights);
         scene.width = job.width;
         scene.height = job.height;
+        let (encoding, antialias) = (scene.encoding, scene.antialias);
         let eye = EyeScene::new(scene);
         let slot = match kept.iter().position(|r| r.key == key) {
             Some(i) => {
@@ -118,8 +119,17 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
                     .into_iter()
                     .map(Program::from)
                     .collect();
-                let renderer = Renderer::with_options(&ctx, &eye, &programs, &options.render)
-                    .map_err(in_job)?;
+                // Every image is an 8-bit PNG: render into what that needs (see ColorTarget).
+                let render = RenderOptions {
+                    target: if options.render.generic {
+                        ColorTarget::Float
+                    } else {
+                        output::ImageFormat::Png8.color_target(encoding, &antialias)
+                    },
+                    ..options.render
+                };
+                let renderer =
+                    Renderer::with_options(&ctx, &eye, &programs, &render).map_err(in_job)?;
                 summary.renderers += 1;
                 kept.push(Kept { key, renderer });
                 kept.len() - 1
@@ -138,7 +148,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
             )));
         }
         create_parent(&image.output)?;
-        output::write_png(&image.output, &output::to_rgb8(&frame))?;
+        output::write_png(&image.output, &output::to_rgb8_encoded(&frame, encoding))?;
         summary.rendered += 1;
         log(&format!(
             "image     {:>9.1} ms  -> {}",

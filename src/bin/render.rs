@@ -11,7 +11,7 @@ use vkshade::antialias::{self, Filter};
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::features::Features;
-use vkshade::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
+use vkshade::gpu::{ColorTarget, Context, ContextOptions, Program, RenderOptions, Renderer};
 use vkshade::output;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
@@ -203,8 +203,15 @@ fn run(args: &Args) -> Result<()> {
             scene.encoding.name()
         );
     }
+    // The generic path keeps every feature on, the float target included.
+    let target = if args.generic {
+        ColorTarget::Float
+    } else {
+        format.color_target(scene.encoding, &scene.antialias)
+    };
     if args.explain {
         print!("{}", Features::of(&eye, &modes).explain());
+        println!("{}", explain_target(target, format, scene.encoding));
         return Ok(());
     }
 
@@ -232,12 +239,14 @@ fn run(args: &Args) -> Result<()> {
     let options = RenderOptions {
         generic: args.generic,
         depth_prepass: !args.no_depth_prepass,
+        target,
     };
     let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &options)?;
     println!(
-        "upload    {:>9.1} ms  buffers and {} pipeline(s)",
+        "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),
-        modes.len()
+        modes.len(),
+        renderer.color_target().name()
     );
 
     let mut frames = Vec::new();
@@ -305,6 +314,7 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
         render: RenderOptions {
             generic: args.generic,
             depth_prepass: !args.no_depth_prepass,
+            ..RenderOptions::default()
         },
         shard: args.shard,
     };
@@ -320,6 +330,23 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
         s.renderers
     );
     Ok(())
+}
+
+/// The color target line of `--explain`: what the output needs, and what that leaves out.
+fn explain_target(target: ColorTarget, format: output::ImageFormat, encoding: Encoding) -> String {
+    use output::ImageFormat::{Exr, Pfm, Png16, Png8};
+    let output = match (format, encoding) {
+        (Exr | Pfm, _) => "a float file",
+        (Png8, Encoding::Linear) => "an 8-bit linear PNG",
+        (Png8, Encoding::Srgb) => "an 8-bit sRGB PNG (16 bits before encoding)",
+        (Png16, _) => "a 16-bit PNG",
+    };
+    let note = match target {
+        ColorTarget::Float if matches!(format, Exr | Pfm) => "",
+        ColorTarget::Float => " (--generic keeps every feature on)",
+        _ => "; the float target is left out, and the PNG is within one step of what it gives",
+    };
+    format!("color target: {}, for {output}{note}", target.name())
 }
 
 /// The modes `--mode` asks for, in order, without repeats.

@@ -4,7 +4,9 @@ mod context;
 mod memory;
 mod pipeline;
 mod renderer;
+mod target;
 mod upload;
 
 pub use context::{Context, ContextOptions, ValidationReport, FILTERED_MESSAGES, VALIDATE_ENV};
 pub use renderer::{msaa_sample_counts, Program, RenderOptions, Renderer};
+pub use target::ColorTarget;

@@ -1,5 +1,5 @@
 //! The offscreen renderer: uploads one eye-space scene, builds a pipeline per asked-for shading
-//! mode, and renders frames into a float color target that it reads back.
+//! mode, and renders frames into a color target (float unless told otherwise) that it reads back.
 //!
 //! Every handle starts null and is filled in by `new`; `Drop` destroys the non-null ones, so a
 //! failure half-way through construction cleans up what was made.
@@ -16,6 +16,7 @@ use super::memory::{self, Buffer, Image, ImageParams};
 use super::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
 };
+use super::target::ColorTarget;
 use super::upload::{self, DrawRange, GpuLight, GpuPush, Packed};
 use crate::antialias::{self, Filter};
 use crate::error::{Error, Result, VkContext};
@@ -25,9 +26,7 @@ use crate::frame::{Frame, FrameTimings};
 use crate::shaders;
 use crate::shading::{Interpolation, ShadingMode};
 
-const COLOR_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-const BYTES_PER_PIXEL: u64 = 16;
 /// A frame that takes longer than this is treated as a lost device rather than waited on forever.
 const FENCE_TIMEOUT: Duration = Duration::from_secs(300);
 
@@ -87,6 +86,8 @@ pub struct RenderOptions {
     /// pixel once (GREATER_OR_EQUAL under reversed Z, no depth writes) instead of shading
     /// hidden surfaces that are later overwritten.
     pub depth_prepass: bool,
+    /// The color target asked for; the float one where the device cannot render into it.
+    pub target: ColorTarget,
 }
 
 impl Default for RenderOptions {
@@ -94,6 +95,7 @@ impl Default for RenderOptions {
         RenderOptions {
             generic: false,
             depth_prepass: true,
+            target: ColorTarget::Float,
         }
     }
 }
@@ -105,7 +107,10 @@ pub fn msaa_sample_counts(ctx: &Context) -> Vec<u32> {
     let mut offered =
         limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
     for (format, usage) in [
-        (COLOR_FORMAT, vk::ImageUsageFlags::COLOR_ATTACHMENT),
+        (
+            ColorTarget::Float.format(),
+            vk::ImageUsageFlags::COLOR_ATTACHMENT,
+        ),
         (DEPTH_FORMAT, vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT),
     ] {
         // SAFETY: a plain query on a live physical device.
@@ -140,7 +145,9 @@ pub struct Renderer<'c> {
     clear_color: [f32; 4],
     render_pass: vk::RenderPass,
     framebuffer: vk::Framebuffer,
-    /// The single-sample float target the frame is copied from (the resolve target when
+    /// The color target's format (what was asked for, if the device offers it).
+    target: ColorTarget,
+    /// The single-sample color target the frame is copied from (the resolve target when
     /// multisampling).
     color: Option<Image>,
     /// The multisampled color attachment (None without multisampling).
@@ -243,12 +250,21 @@ impl<'c> Renderer<'c> {
                 list.join(", ")
             )));
         }
+        let target = if options
+            .target
+            .supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa))
+        {
+            options.target
+        } else {
+            ColorTarget::Float
+        };
         // Color, depth, resolve and readback targets: refuse up front what the device's
         // largest memory heap cannot hold, rather than fail part-way through allocation.
         let pixels = width as u64 * height as u64;
         let samples = u64::from(aa.msaa);
-        let resolve = if aa.msaa > 1 { BYTES_PER_PIXEL } else { 0 };
-        let needed = pixels * (samples * (BYTES_PER_PIXEL + 4) + resolve + BYTES_PER_PIXEL);
+        let texel = target.bytes_per_pixel();
+        let resolve = if aa.msaa > 1 { texel } else { 0 };
+        let needed = pixels * (samples * (texel + 4) + resolve + texel);
         let heap = ctx.largest_heap_bytes();
         if needed > heap {
             return Err(Error::Invalid(format!(
@@ -301,6 +317,7 @@ impl<'c> Renderer<'c> {
             samples: vk::SampleCountFlags::from_raw(aa.msaa),
             supersample: k,
             filter: aa.filter,
+            target,
             // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
             clear_color: [bg.x, bg.y, bg.z, 0.0],
             render_pass: vk::RenderPass::null(),
@@ -457,6 +474,11 @@ impl<'c> Renderer<'c> {
         self.allocator.generate_report().allocations.len()
     }
 
+    /// The color target frames are rendered into.
+    pub fn color_target(&self) -> ColorTarget {
+        self.target
+    }
+
     /// What the scene needs, which the pipelines were specialised for.
     pub fn features(&self) -> &Features {
         &self.features
@@ -483,7 +505,8 @@ impl<'c> Renderer<'c> {
             a.store_op(vk::AttachmentStoreOp::STORE)
                 .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
         };
-        let color = attachment(COLOR_FORMAT, self.samples);
+        let format = self.target.format();
+        let color = attachment(format, self.samples);
         let depth = attachment(DEPTH_FORMAT, self.samples)
             .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
         // Attachments 0 color, 1 depth, and with multisampling 2, the single-sample target the
@@ -493,7 +516,7 @@ impl<'c> Renderer<'c> {
                 color.final_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
                 depth,
                 readable(
-                    attachment(COLOR_FORMAT, vk::SampleCountFlags::TYPE_1)
+                    attachment(format, vk::SampleCountFlags::TYPE_1)
                         .load_op(vk::AttachmentLoadOp::DONT_CARE),
                 ),
             ]
@@ -564,7 +587,7 @@ impl<'c> Renderer<'c> {
             &ImageParams {
                 name: "color target",
                 extent: self.extent,
-                format: COLOR_FORMAT,
+                format,
                 samples: single,
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
                 aspect: vk::ImageAspectFlags::COLOR,
@@ -579,7 +602,7 @@ impl<'c> Renderer<'c> {
                 &ImageParams {
                     name: "multisampled color target",
                     extent: self.extent,
-                    format: COLOR_FORMAT,
+                    format,
                     samples: self.samples,
                     usage: vk::ImageUsageFlags::COLOR_ATTACHMENT,
                     aspect: vk::ImageAspectFlags::COLOR,
@@ -615,7 +638,8 @@ impl<'c> Renderer<'c> {
         // SAFETY: the views and render pass are live and compatible.
         self.framebuffer =
             unsafe { device.create_framebuffer(&info, None) }.vk("vkCreateFramebuffer")?;
-        let size = self.extent.width as u64 * self.extent.height as u64 * BYTES_PER_PIXEL;
+        let size =
+            self.extent.width as u64 * self.extent.height as u64 * self.target.bytes_per_pixel();
         self.readback = Some(memory::create_buffer(
             &device,
             &mut self.allocator,
@@ -861,10 +885,10 @@ impl<'c> Renderer<'c> {
             .as_ref()
             .and_then(|b| b.allocation.mapped_slice())
             .ok_or_else(|| Error::Invalid("readback buffer is not host-visible".into()))?;
-        let used =
-            (self.extent.width as u64 * self.extent.height as u64 * BYTES_PER_PIXEL) as usize;
-        // pod_collect_to_vec copies without assuming the mapped pointer is 16-byte aligned.
-        let pixels: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&bytes[..used]);
+        let used = (self.extent.width as u64
+            * self.extent.height as u64
+            * self.target.bytes_per_pixel()) as usize;
+        let pixels = self.target.decode(&bytes[..used]);
         let readback_ms = start.elapsed().as_secs_f64() * 1e3;
         let frame = Frame {
             width: self.extent.width,

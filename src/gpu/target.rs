@@ -1,0 +1,121 @@
+//! The color target's format: as much precision as the output needs, and no more.
+//!
+//! Measuring needs the float target (error against the truth, float files). A PNG needs only its
+//! own bits, and on lavapipe most of a frame with cheap shading is writing the target: at
+//! 1920×1080 an 8-bit target made flat and Gouraud frames about 2.7× faster than the float one
+//! (`bench --specialization` measures it).
+
+use ash::vk;
+
+use super::context::Context;
+
+/// What the frame is rendered into. Each is read back as linear float RGBA all the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColorTarget {
+    /// 32-bit float per channel: unclamped and unquantised.
+    #[default]
+    Float,
+    /// 16-bit unsigned normalized: [0, 1] in steps of 1/65535.
+    Unorm16,
+    /// 8-bit unsigned normalized: [0, 1] in steps of 1/255.
+    Unorm8,
+}
+
+impl ColorTarget {
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorTarget::Float => "32-bit float",
+            ColorTarget::Unorm16 => "16-bit unorm",
+            ColorTarget::Unorm8 => "8-bit unorm",
+        }
+    }
+
+    pub(super) fn format(self) -> vk::Format {
+        match self {
+            ColorTarget::Float => vk::Format::R32G32B32A32_SFLOAT,
+            ColorTarget::Unorm16 => vk::Format::R16G16B16A16_UNORM,
+            ColorTarget::Unorm8 => vk::Format::R8G8B8A8_UNORM,
+        }
+    }
+
+    pub(super) fn bytes_per_pixel(self) -> u64 {
+        match self {
+            ColorTarget::Float => 16,
+            ColorTarget::Unorm16 => 8,
+            ColorTarget::Unorm8 => 4,
+        }
+    }
+
+    /// Whether this device can render into the target with `samples` per pixel and copy it out.
+    /// R8G8B8A8_UNORM and the float format always can; R16G16B16A16_UNORM is optional.
+    pub(super) fn supported(self, ctx: &Context, samples: vk::SampleCountFlags) -> bool {
+        let needed =
+            vk::FormatFeatureFlags::COLOR_ATTACHMENT | vk::FormatFeatureFlags::TRANSFER_SRC;
+        // SAFETY: plain queries on a live physical device.
+        let (features, properties) = unsafe {
+            (
+                ctx.instance
+                    .get_physical_device_format_properties(ctx.physical, self.format()),
+                ctx.instance.get_physical_device_image_format_properties(
+                    ctx.physical,
+                    self.format(),
+                    vk::ImageType::TYPE_2D,
+                    vk::ImageTiling::OPTIMAL,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                    vk::ImageCreateFlags::empty(),
+                ),
+            )
+        };
+        features.optimal_tiling_features.contains(needed)
+            && properties.is_ok_and(|p| p.sample_counts.contains(samples))
+    }
+
+    /// Tightly packed texels, as `vkCmdCopyImageToBuffer` writes them, as linear float RGBA.
+    pub(super) fn decode(self, bytes: &[u8]) -> Vec<[f32; 4]> {
+        match self {
+            // pod_collect_to_vec copies without assuming the mapped pointer is 16-byte aligned.
+            ColorTarget::Float => bytemuck::pod_collect_to_vec(bytes),
+            ColorTarget::Unorm16 => bytes
+                .chunks_exact(8)
+                .map(|t| {
+                    std::array::from_fn(|c| {
+                        f32::from(u16::from_ne_bytes([t[2 * c], t[2 * c + 1]])) / 65535.0
+                    })
+                })
+                .collect(),
+            ColorTarget::Unorm8 => {
+                let value: [f32; 256] = std::array::from_fn(|i| i as f32 / 255.0);
+                bytes
+                    .chunks_exact(4)
+                    .map(|t| {
+                        [
+                            value[t[0] as usize],
+                            value[t[1] as usize],
+                            value[t[2] as usize],
+                            value[t[3] as usize],
+                        ]
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unorm_texels_decode_to_values_that_quantise_back_exactly() {
+        let bytes8 = [0u8, 1, 128, 255];
+        let p = ColorTarget::Unorm8.decode(&bytes8)[0];
+        assert_eq!(p.map(crate::output::to_u8), bytes8);
+        let words = [0u16, 1, 40000, 65535];
+        let bytes16: Vec<u8> = words.iter().flat_map(|w| w.to_ne_bytes()).collect();
+        let p = ColorTarget::Unorm16.decode(&bytes16)[0];
+        assert_eq!(p.map(crate::output::to_u16), words);
+        let floats = [0.25f32, 2.0, -1.0, 1.0];
+        let bytes32: Vec<u8> = bytemuck::cast_slice(&floats).to_vec();
+        assert_eq!(ColorTarget::Float.decode(&bytes32)[0], floats);
+    }
+}

@@ -1,0 +1,136 @@
+//! The narrow color targets a PNG renders into (8-bit unorm for linear 8-bit PNGs, 16-bit unorm
+//! for sRGB and 16-bit PNGs) give files within one step of what the float target gives, in every
+//! mode, validation-clean. (Anti-aliased renders keep the float target: `ImageFormat::color_target`.)
+
+mod common;
+
+use vkshade::encoding::Encoding;
+use vkshade::eye::EyeScene;
+use vkshade::frame::Frame;
+use vkshade::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
+use vkshade::output::{to_u16, to_u8};
+use vkshade::scene::Scene;
+use vkshade::shading::ShadingMode;
+
+// A highlight bright enough to saturate (the model clamps it before the target sees it), a
+// dim flank (where sRGB encoding is steepest), depth cueing and a spot light.
+const SCENE: &str = r#"
+[image]
+width = 96
+height = 72
+background = [0.02, 0.03, 0.06]
+
+[camera]
+eye = [0.0, 0.4, 3.2]
+target = [0.0, 0.0, 0.0]
+fov_y_deg = 40.0
+
+[depth_cue]
+color = [0.1, 0.1, 0.2]
+front = 2.5
+back = 4.0
+front_scale = 1.0
+back_scale = 0.6
+
+[[objects]]
+shape = { kind = "torus", segments = 32 }
+material = { ka = [0.2, 0.15, 0.1], kd = [0.8, 0.6, 0.4], ks = [0.9, 0.9, 0.9], shininess = 30.0 }
+
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 4.0]
+diffuse = [1.5, 1.5, 1.5]
+specular = [2.0, 2.0, 2.0]
+
+[[lights]]
+kind = "spot"
+position = [-2.0, 1.0, 3.0]
+direction = [0.5, -0.2, -1.0]
+cutoff_deg = 25.0
+exponent = 4.0
+"#;
+
+fn render_all(ctx: &Context, scene: &Scene, target: ColorTarget) -> Vec<Frame> {
+    let eye = EyeScene::new(scene);
+    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
+    let options = RenderOptions {
+        target,
+        ..Default::default()
+    };
+    let frames = {
+        let mut r = Renderer::with_options(ctx, &eye, &programs, &options)
+            .unwrap_or_else(|e| panic!("{e}"));
+        if target == ColorTarget::Unorm8 {
+            // Every Vulkan device renders into R8G8B8A8_UNORM; lavapipe offers the 16-bit one too.
+            assert_eq!(r.color_target(), target);
+        }
+        eprintln!(
+            "asked for {}, got {}",
+            target.name(),
+            r.color_target().name()
+        );
+        ShadingMode::ALL
+            .iter()
+            .map(|&m| r.render(m).unwrap_or_else(|e| panic!("{e}")))
+            .collect()
+    };
+    common::assert_validation_clean(ctx);
+    frames
+}
+
+/// The largest difference, in file steps, between the two frames written through `quantise`,
+/// and how many channel values differ at all.
+fn steps_apart(a: &Frame, b: &Frame, quantise: impl Fn(f32) -> i64) -> (i64, usize) {
+    let mut worst = 0;
+    let mut differing = 0;
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        for c in 0..4 {
+            let d = (quantise(p[c]) - quantise(q[c])).abs();
+            worst = worst.max(d);
+            differing += usize::from(d > 0);
+        }
+    }
+    (worst, differing)
+}
+
+#[test]
+fn narrow_targets_write_the_float_targets_files_within_one_step() {
+    let ctx = common::context();
+    let scene = common::scene_from(SCENE, None);
+    let float = render_all(&ctx, &scene, ColorTarget::Float);
+    let unorm8 = render_all(&ctx, &scene, ColorTarget::Unorm8);
+    let unorm16 = render_all(&ctx, &scene, ColorTarget::Unorm16);
+    for (i, mode) in ShadingMode::ALL.iter().enumerate() {
+        let what = mode.name();
+        let (covered, mean) = common::coverage_and_mean(&float[i]);
+        assert!(
+            covered > 0.2 && mean > 0.1,
+            "{what}: the image is nearly empty"
+        );
+        let saturated = float[i].pixels.iter().filter(|p| p[0] >= 1.0).count();
+        assert!(saturated > 0, "{what}: the highlight should saturate");
+        let u8_of = |v: f32| i64::from(to_u8(Encoding::Linear.encode(v)));
+        let srgb8 = |v: f32| i64::from(to_u8(Encoding::Srgb.encode(v)));
+        let u16_of = |v: f32| i64::from(to_u16(v));
+        for (name, narrow, quantise) in [
+            (
+                "8-bit linear PNG from the 8-bit target",
+                &unorm8[i],
+                &u8_of as &dyn Fn(f32) -> i64,
+            ),
+            (
+                "8-bit sRGB PNG from the 16-bit target",
+                &unorm16[i],
+                &srgb8 as &dyn Fn(f32) -> i64,
+            ),
+            ("16-bit PNG from the 16-bit target", &unorm16[i], &u16_of),
+        ] {
+            let (worst, differing) = steps_apart(&float[i], narrow, quantise);
+            eprintln!("{what}, {name}: {differing} channel values differ, by at most {worst}");
+            assert!(
+                worst <= 1,
+                "{what}, {name}: {worst} steps from the float target's file"
+            );
+        }
+    }
+}
