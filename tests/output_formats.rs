@@ -243,14 +243,25 @@ fn render_writes_float_16_bit_and_encoded_images_of_one_frame() {
         assert!(q[3] == 0.0 || q[3] == 1.0, "alpha {}", q[3]);
     }
     assert!(exr.pixels().any(|q| q[3] == 1.0) && exr.pixels().any(|q| q[3] == 0.0));
-    // lavapipe renders the same frame every run: each file is that frame, encoded its way.
+    // Each file is the float frame encoded its way, within one step: the PNGs come from the
+    // narrow color targets (8-bit unorm, and 16-bit for sRGB and --png16).
+    let steps = |a: &[u16], b: &[u16]| {
+        assert_eq!(a.len(), b.len());
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0)
+    };
+    let widen = |v: &[u8]| v.iter().map(|&x| u16::from(x)).collect::<Vec<_>>();
     let eight = image::open(dir.join("8.png")).unwrap().to_rgb8();
-    assert_eq!(eight, output::to_rgb8(&float));
+    assert!(steps(&widen(&eight), &widen(&output::to_rgb8(&float))) <= 1);
     let srgb = image::open(dir.join("s.png")).unwrap().to_rgb8();
-    assert_eq!(srgb, output::to_rgb8_encoded(&float, Encoding::Srgb));
+    let srgb_float = output::to_rgb8_encoded(&float, Encoding::Srgb);
+    assert!(steps(&widen(&srgb), &widen(&srgb_float)) <= 1);
     let sixteen = image::open(dir.join("16.png")).unwrap();
     let sixteen = sixteen.as_rgb16().expect("16-bit RGB");
-    assert_eq!(sixteen, &output::to_rgb16(&float, Encoding::Linear));
+    assert!(steps(sixteen, &output::to_rgb16(&float, Encoding::Linear)) <= 1);
     // The model's values, unquantised: most covered pixels lie between two 8-bit steps.
     let between = |v: f32| ((v * 255.0) - (v * 255.0).round()).abs() > 0.01;
     let covered: Vec<_> = float.pixels.iter().filter(|p| p[1] > 0.02).collect();
