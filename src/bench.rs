@@ -7,12 +7,12 @@ use std::time::Instant;
 use glam::{DMat4, DVec3};
 
 use crate::antialias::Antialias;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::gpu::{Context, Program, Renderer};
+use crate::gpu::{Context, Program, RenderOptions, Renderer};
 use crate::mesh::{self, Mesh, Shape};
-use crate::metrics::{self, ErrorStats, ImageErrors, Spread};
+use crate::metrics::{self, ErrorStats, ImageErrors, MedianCi, Spread};
 use crate::output;
 use crate::reference::{render_truth, Truth, TruthOptions};
 use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
@@ -296,7 +296,7 @@ pub fn run_case(
     let programs: Vec<Program> = std::iter::once(Program::Floor)
         .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
         .collect();
-    let render_options = crate::gpu::RenderOptions {
+    let render_options = RenderOptions {
         depth_prepass: options.depth_prepass,
         ..Default::default()
     };
@@ -444,91 +444,177 @@ pub fn specialization_scenes(width: u32, height: u32) -> Vec<(&'static str, Scen
     ]
 }
 
-/// One mode of one scene, specialised and generic pipelines timed round-robin in one run.
+/// A pipeline variant the specialisation benchmark times: a label and how its pipelines are
+/// built.
+pub type Variant = (&'static str, RenderOptions);
+
+/// The variant every other is measured against (speed-up = its frame time over theirs).
+pub const BASELINE: &str = "generic";
+
+/// The variants `compare_specialization` times side by side; the baseline must be one of them.
+/// Adding a variant is one line here; the table makes its rows from this list.
+pub fn specialization_variants() -> Vec<Variant> {
+    vec![
+        (
+            BASELINE,
+            RenderOptions {
+                generic: true,
+                ..Default::default()
+            },
+        ),
+        ("specialised", RenderOptions::default()),
+    ]
+}
+
+/// One variant in one scene and mode.
 #[derive(Debug, Clone)]
-pub struct SpecializationResult {
-    pub scene: String,
-    pub mode: ShadingMode,
-    pub specialised: Timing,
-    pub generic: Timing,
-    /// Largest channel difference between the two images.
+pub struct VariantResult {
+    pub label: &'static str,
+    /// First frame (shader compilation), frame and GPU medians.
+    pub timing: Timing,
+    /// Paired speed-up over the baseline, per round: baseline frame time over this variant's
+    /// in the same round (1 for the baseline itself).
+    pub speedup_frame: MedianCi,
+    /// The same for the GPU timestamp time.
+    pub speedup_gpu: MedianCi,
+    /// Largest channel difference from the baseline's image.
     pub max_difference: f32,
 }
 
+/// One mode of one scene: every variant and the floor timed round-robin in one run.
+#[derive(Debug, Clone)]
+pub struct SpecializationResult {
+    pub scene: String,
+    /// Lights in the scene (the target is set for one-light scenes).
+    pub lights: usize,
+    pub mode: ShadingMode,
+    /// Variants in the order of the list given, the baseline among them.
+    pub variants: Vec<VariantResult>,
+    /// The floor (geometry only, no lighting), in its own renderer in the same rounds.
+    pub floor: Timing,
+}
+
+impl SpecializationResult {
+    pub fn baseline(&self) -> &VariantResult {
+        // Every result comes from compare_specialization, which refuses a list without it.
+        self.variants
+            .iter()
+            .find(|v| v.label == BASELINE)
+            .expect("compare_specialization checks that the baseline is among the variants")
+    }
+
+    /// Baseline frame median over the floor's: the most any pipeline could gain over the
+    /// baseline, since the floor draws the same geometry with no lighting.
+    pub fn ceiling(&self) -> f64 {
+        self.baseline().timing.frame_ms.median / self.floor.frame_ms.median
+    }
+}
+
+/// Time every variant of `variants` (which must include `BASELINE`) and the floor on one scene,
+/// in each shading mode: first frames, then `options.warmup` and `options.frames` rounds, each
+/// rendering every program once. The order within a round rotates by one each round, so every
+/// program is first, second, … equally often. (`options.depth_prepass` is not used: the
+/// variants' options say how they draw.)
 pub fn compare_specialization(
     ctx: &Context,
     name: &str,
     scene: &Scene,
+    variants: &[Variant],
     options: &RunOptions,
 ) -> Result<Vec<SpecializationResult>> {
-    use crate::gpu::RenderOptions;
+    let base = variants
+        .iter()
+        .position(|(label, _)| *label == BASELINE)
+        .ok_or_else(|| Error::Invalid(format!("the variants need a {BASELINE:?} one")))?;
     let eye = EyeScene::new(scene);
     let mut out = Vec::new();
     for mode in ShadingMode::ALL {
-        let programs = [Program::Shade(mode)];
-        let mut renderers = [
-            Renderer::with_options(
+        // The variants' renderers, then the floor's.
+        let mut renderers = Vec::new();
+        for (_, render_options) in variants {
+            renderers.push(Renderer::with_options(
                 ctx,
                 &eye,
-                &programs,
-                &RenderOptions {
-                    generic: false,
-                    ..Default::default()
-                },
-            )?,
-            Renderer::with_options(
-                ctx,
-                &eye,
-                &programs,
-                &RenderOptions {
-                    generic: true,
-                    ..Default::default()
-                },
-            )?,
-        ];
-        let mut first = [0.0; 2];
-        let mut last: [Option<Frame>; 2] = [None, None];
+                &[Program::Shade(mode)],
+                render_options,
+            )?);
+        }
+        renderers.push(Renderer::with_options(
+            ctx,
+            &eye,
+            &[Program::Floor],
+            &RenderOptions::default(),
+        )?);
+        let programs: Vec<Program> = (0..variants.len())
+            .map(|_| Program::Shade(mode))
+            .chain([Program::Floor])
+            .collect();
+        let count = renderers.len();
+
+        let mut first = vec![0.0; count];
+        let mut last = Vec::new();
         for (i, r) in renderers.iter_mut().enumerate() {
             let t = Instant::now();
-            last[i] = Some(r.render(mode)?);
+            last.push(r.render_program(programs[i])?);
             first[i] = t.elapsed().as_secs_f64() * 1e3;
         }
-        for _ in 0..options.warmup {
-            for r in renderers.iter_mut() {
-                r.render(mode)?;
+        let mut frame_ms = vec![Vec::new(); count];
+        let mut gpu_ms = vec![Vec::new(); count];
+        for round in 0..options.warmup + options.frames {
+            for j in 0..count {
+                let i = (round + j) % count;
+                let f = renderers[i].render_program(programs[i])?;
+                if round >= options.warmup {
+                    frame_ms[i].push(f.timings.submit_to_fence_ms);
+                    gpu_ms[i].push(f.timings.gpu_draw_ms.unwrap_or(f64::NAN));
+                }
+                last[i] = f;
             }
         }
-        let mut samples = [(Vec::new(), Vec::new()), (Vec::new(), Vec::new())];
-        for _ in 0..options.frames {
-            for (i, r) in renderers.iter_mut().enumerate() {
-                let f = r.render(mode)?;
-                samples[i].0.push(f.timings.submit_to_fence_ms);
-                samples[i].1.push(f.timings.gpu_draw_ms.unwrap_or(f64::NAN));
-                last[i] = Some(f);
-            }
-        }
+        drop(renderers);
+
         let timing = |i: usize| Timing {
             first_frame_ms: first[i],
-            frame_ms: Spread::of(&samples[i].0),
-            gpu_ms: Spread::of(&samples[i].1),
+            frame_ms: Spread::of(&frame_ms[i]),
+            gpu_ms: Spread::of(&gpu_ms[i]),
             ..Timing::default()
         };
-        let [Some(a), Some(b)] = &last else {
-            unreachable!("both renderers rendered above")
+        // Per round, the baseline's time over this program's.
+        let paired = |samples: &[Vec<f64>], i: usize| {
+            let ratios: Vec<f64> = samples[base]
+                .iter()
+                .zip(&samples[i])
+                .map(|(b, v)| b / v)
+                .collect();
+            MedianCi::of(&ratios)
         };
-        let max_difference = a
-            .pixels
+        let variants = variants
             .iter()
-            .zip(&b.pixels)
-            .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
-            .fold(0.0, f32::max);
+            .enumerate()
+            .map(|(i, &(label, _))| VariantResult {
+                label,
+                timing: timing(i),
+                speedup_frame: paired(&frame_ms, i),
+                speedup_gpu: paired(&gpu_ms, i),
+                max_difference: max_difference(&last[i], &last[base]),
+            })
+            .collect();
         out.push(SpecializationResult {
             scene: name.into(),
+            lights: scene.lights.len(),
             mode,
-            specialised: timing(0),
-            generic: timing(1),
-            max_difference,
+            variants,
+            floor: timing(count - 1),
         });
     }
     Ok(out)
+}
+
+/// Largest difference over the color channels (alpha left out) of two frames of one size.
+fn max_difference(a: &Frame, b: &Frame) -> f32 {
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+        .fold(0.0, f32::max)
 }

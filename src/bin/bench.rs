@@ -17,7 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use vkshade::antialias::{Antialias, Filter};
 use vkshade::bench::{self, Case, CaseResult, Geometry, RunOptions};
 use vkshade::gpu::{msaa_sample_counts, Context, ContextOptions};
-use vkshade::metrics::ErrorStats;
+use vkshade::metrics::{self, ErrorStats};
 use vkshade::output;
 use vkshade::plot::{Plot, Point, Series};
 use vkshade::reference::Truth;
@@ -32,7 +32,8 @@ use vkshade::shading::ShadingMode;
         bench                         the full sweep -> bench-out/\n  \
         bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
         bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
-        bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md"
+        bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md\n  \
+        bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md"
 )]
 struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
@@ -48,7 +49,8 @@ struct Args {
     /// STABILITY.md (project root) with each case's max error against the f64 reference.
     #[arg(long)]
     stability: bool,
-    /// Timed frames per program and case (after warm-up).
+    /// Timed frames per program and case (after warm-up); with --specialization, timed rounds
+    /// (default 40, after 5 warm-up rounds).
     #[arg(long)]
     frames: Option<usize>,
     /// Sphere tessellations to sweep (segments), replacing the default list, e.g. 16,64,256.
@@ -63,7 +65,8 @@ struct Args {
     /// Light counts to sweep, replacing the default list, e.g. 1,8.
     #[arg(long, value_delimiter = ',')]
     lights: Option<Vec<usize>>,
-    /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080.
+    /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080 (the
+    /// specialisation comparison runs at the last).
     #[arg(long, value_delimiter = ',', value_parser = parse_size)]
     size: Option<Vec<(u32, u32)>>,
     /// Shade Phong and quadratic without their depth pre-pass.
@@ -89,6 +92,12 @@ struct Args {
     /// With --batch-cost: images per batch, and processes per round.
     #[arg(long, default_value_t = 16)]
     images: usize,
+    /// Instead of the sweep: only the specialised-against-generic comparison (the four scenes,
+    /// every mode) at the last --size (default 1920x1080), with the floor in the same rounds.
+    /// Writes <out>/specialization.md; with --report, also assets/bench/specialization.md
+    /// (BENCHMARKS.md includes it).
+    #[arg(long)]
+    specialization: bool,
 }
 
 struct Sweep {
@@ -98,6 +107,8 @@ struct Sweep {
     lights: Vec<usize>,
     resolutions: Vec<(u32, u32)>,
     run: RunOptions,
+    /// Warm-up and timed rounds of the specialisation comparison (at the last resolution).
+    special: RunOptions,
     truth_samples: u32,
     /// The anti-aliasing axis: these settings, on `aa_geometries`, at the first light count
     /// and resolution, beside the same case without anti-aliasing.
@@ -187,6 +198,11 @@ fn default_sweep(args: &Args) -> Sweep {
                 frames: args.frames.unwrap_or(5),
                 depth_prepass: !args.no_depth_prepass,
             },
+            special: RunOptions {
+                warmup: 1,
+                frames: args.frames.unwrap_or(5),
+                depth_prepass: !args.no_depth_prepass,
+            },
             truth_samples: 4,
             aa: vec![msaa(4), supersample(2, Filter::Box)],
             aa_geometries: Vec::new(),
@@ -201,6 +217,11 @@ fn default_sweep(args: &Args) -> Sweep {
             run: RunOptions {
                 warmup: 3,
                 frames: args.frames.unwrap_or(15),
+                depth_prepass: !args.no_depth_prepass,
+            },
+            special: RunOptions {
+                warmup: 5,
+                frames: args.frames.unwrap_or(40),
                 depth_prepass: !args.no_depth_prepass,
             },
             truth_samples: 4,
@@ -238,6 +259,9 @@ fn run(args: &Args) -> Result<()> {
     }
     if args.batch_cost {
         return run_batch_cost(args);
+    }
+    if args.specialization {
+        return run_specialization(args);
     }
     let sweep = sweep(args);
     std::fs::create_dir_all(&args.out)
@@ -411,26 +435,9 @@ fn run(args: &Args) -> Result<()> {
     output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
     let aa_table = antialias_markdown(&aa_results);
     output::write_atomically(&args.out.join("antialias.md"), aa_table.as_bytes())?;
-    // Specialised against generic pipelines, side by side, at the sweep's largest resolution.
-    let &(sw, sh) = sweep.resolutions.last().unwrap_or(&(512, 512));
-    let mut special = Vec::new();
-    for (name, scene) in bench::specialization_scenes(sw, sh) {
-        note(&format!("specialisation: {name}"));
-        special.extend(bench::compare_specialization(
-            &ctx, name, &scene, &sweep.run,
-        )?);
-    }
-    for r in &special {
-        if r.max_difference > 1.0 / 255.0 {
-            bail!(
-                "{} {}: specialised and generic images differ by {}",
-                r.scene,
-                r.mode.name(),
-                r.max_difference
-            );
-        }
-    }
-    let special_table = specialization_markdown(&special, sw, sh);
+    // Specialised against generic pipelines, side by side, at the sweep's last resolution: the
+    // same table as --specialization.
+    let special_table = specialization_table(&ctx, &sweep, &ctx_line(&driver, &driver_info))?;
     output::write_atomically(
         &args.out.join("specialization.md"),
         special_table.as_bytes(),
@@ -517,34 +524,221 @@ fn note(line: &str) {
     }
 }
 
-fn specialization_markdown(rows: &[bench::SpecializationResult], w: u32, h: u32) -> String {
+/// The per-frame target of the specialisation issue, on the one-light scenes.
+const SPEEDUP_TARGET: f64 = 1.5;
+
+/// The specialisation comparison at the sweep's last resolution: every scene of
+/// `bench::specialization_scenes`, every mode and variant, with the floor; fails where a
+/// variant's image differs from generic's by more than 1/255. Returns the Markdown that
+/// `--specialization` and the full sweep both write.
+fn specialization_table(ctx: &Context, sweep: &Sweep, device: &str) -> Result<String> {
+    let &(w, h) = sweep.resolutions.last().unwrap_or(&(1920, 1080));
+    let variants = bench::specialization_variants();
+    let scenes = bench::specialization_scenes(w, h);
+    let mut rows = Vec::new();
+    for (i, (name, scene)) in scenes.iter().enumerate() {
+        eprintln!("specialisation {}/{}: {name}", i + 1, scenes.len());
+        rows.extend(bench::compare_specialization(
+            ctx,
+            name,
+            scene,
+            &variants,
+            &sweep.special,
+        )?);
+    }
+    for r in &rows {
+        for v in &r.variants {
+            if v.max_difference > 1.0 / 255.0 {
+                bail!(
+                    "{} {}: {} and {} images differ by {}",
+                    r.scene,
+                    r.mode.name(),
+                    v.label,
+                    bench::BASELINE,
+                    v.max_difference
+                );
+            }
+        }
+    }
+    Ok(specialization_markdown(
+        &rows,
+        (w, h),
+        &sweep.special,
+        device,
+    ))
+}
+
+fn specialization_markdown(
+    rows: &[bench::SpecializationResult],
+    (w, h): (u32, u32),
+    run: &RunOptions,
+    device: &str,
+) -> String {
+    let base = bench::BASELINE;
+    let build = if cfg!(debug_assertions) {
+        "debug build"
+    } else {
+        "release build"
+    };
+    let n = run.frames;
+    let ci = match metrics::median_ci_rank(n) {
+        Some(k) => format!(
+            "here ranks {k} and {} of the {n} sorted speed-ups, coverage {:.1} %",
+            n - k + 1,
+            100.0 * metrics::median_ci_coverage(n, k)
+        ),
+        None => format!("none here: it needs 6 rounds, this run has {n}"),
+    };
     let mut s = format!(
         "## Specialised against generic pipelines ({w}×{h}, sphere, 64 segments)\n\n\
-         Both pipelines in one run, frames round-robin. *Frame* is submit-to-fence wall time (it \
-         includes the copy to the readback buffer, the same for both); *GPU* is the timestamp time of \
-         the render pass alone. Speed-up = generic / specialised.\n\n\
-         | scene | mode | frame ms spec. | frame ms generic | speed-up (frame) | GPU ms spec. | GPU ms generic | speed-up (GPU) | first frame ms spec. / generic | max image difference |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---|---:|\n"
+         Generated by `bench --specialization --report` (the full sweep, `bench --report`, writes the \
+         same table): {device}, {} with {} threads, {build}; {n} rounds after {} warm-up.\n\n\
+         **Target**: the specialised pipeline at least {SPEEDUP_TARGET}× faster per frame on the \
+         one-light scenes, and never slower.\n\n\
+         Each scene and mode has one renderer per pipeline and one for the *floor* (the same geometry, \
+         no lighting); a round renders each once, in an order rotated by one per round. *Frame*: \
+         submit-to-fence wall time (including the copy to the readback buffer, the same for all); \
+         *GPU*: timestamp time of the render pass alone; medians in ms, variant / {base} (/ floor). \
+         *Speed-up*: {base}'s time over the variant's in the same round, median over the rounds, with \
+         a distribution-free 95 % confidence interval ({ci}). *Ceiling*: {base}'s frame over the \
+         floor's, the most any pipeline could gain over {base}. *Verdict*: the median frame speed-up \
+         against {SPEEDUP_TARGET}× (the target counts on the one-light scenes); *out of reach*: the \
+         ceiling itself is below {SPEEDUP_TARGET}×; **slower**: the whole interval is below 1. \
+         *First*: the first frame in ms (lavapipe compiles shaders at the first draw), variant / \
+         {base}; *max diff.*: the largest channel difference from {base}'s image (the run fails \
+         above 1/255).\n\n\
+         | scene | mode | variant | frame ms | speed-up [95 % CI] | GPU ms | GPU speed-up [95 % CI] | ceiling | first ms | max diff. | verdict |\n\
+         |---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(0, |n| n.get()),
+        run.warmup
     );
-    for r in rows {
-        let (a, b) = (&r.specialised, &r.generic);
-        let _ = writeln!(
-            s,
-            "| {} | {} | {:.2} | {:.2} | {:.2}× | {:.2} | {:.2} | {:.2}× | {:.1} / {:.1} | {:.1e} |",
-            r.scene,
-            r.mode.name(),
-            a.frame_ms.median,
-            b.frame_ms.median,
-            b.frame_ms.median / a.frame_ms.median,
-            a.gpu_ms.median,
-            b.gpu_ms.median,
-            b.gpu_ms.median / a.gpu_ms.median,
-            a.first_frame_ms,
-            b.first_frame_ms,
-            r.max_difference
-        );
+    let speedup = |c: &metrics::MedianCi| {
+        if c.lo.is_nan() {
+            format!("{:.2} [–]", c.median)
+        } else {
+            format!("{:.2} [{:.2}, {:.2}]", c.median, c.lo, c.hi)
+        }
+    };
+    let labels: Vec<&str> = rows
+        .first()
+        .map(|r| r.variants.iter().map(|v| v.label).collect())
+        .unwrap_or_default();
+    let mut summaries = Vec::new();
+    for label in labels.iter().filter(|&&l| l != base) {
+        let (mut met, mut misses, mut slower, mut one_light) = (0, Vec::new(), Vec::new(), 0);
+        for r in rows {
+            let Some(v) = r.variants.iter().find(|v| v.label == *label) else {
+                continue;
+            };
+            let (g, c) = (r.baseline(), &v.speedup_frame);
+            let reaches = c.median >= SPEEDUP_TARGET;
+            let mut verdict = format!("{} {SPEEDUP_TARGET}×", if reaches { "≥" } else { "<" });
+            if r.ceiling() < SPEEDUP_TARGET {
+                verdict.push_str(", out of reach");
+            }
+            if c.hi < 1.0 {
+                verdict.push_str(", **slower**");
+                slower.push((r.scene.as_str(), r.mode.name().to_string()));
+            } else if c.hi.is_nan() {
+                verdict.push_str(", no CI");
+            }
+            if r.lights == 1 {
+                one_light += 1;
+                if reaches {
+                    met += 1;
+                } else {
+                    let reach = if r.ceiling() < SPEEDUP_TARGET {
+                        " (out of reach)"
+                    } else {
+                        ""
+                    };
+                    misses.push((r.scene.as_str(), format!("{}{reach}", r.mode.name())));
+                }
+            }
+            let _ = writeln!(
+                s,
+                "| {} | {} | {label} | {:.2} / {:.2} / {:.2} | {} | {:.2} / {:.2} | {} | {:.2} | {:.0} / {:.0} | {:.1e} | {verdict} |",
+                r.scene,
+                r.mode.name(),
+                v.timing.frame_ms.median,
+                g.timing.frame_ms.median,
+                r.floor.frame_ms.median,
+                speedup(c),
+                v.timing.gpu_ms.median,
+                g.timing.gpu_ms.median,
+                speedup(&v.speedup_gpu),
+                r.ceiling(),
+                v.timing.first_frame_ms,
+                g.timing.first_frame_ms,
+                v.max_difference
+            );
+        }
+        // " (scene: mode, mode; scene: mode)", rows of one scene being neighbours.
+        let list = |items: &[(&str, String)]| {
+            let mut text = String::new();
+            for (i, (scene, what)) in items.iter().enumerate() {
+                if i > 0 && items[i - 1].0 == *scene {
+                    let _ = write!(text, ", {what}");
+                } else {
+                    let sep = if i == 0 { " (" } else { "; " };
+                    let _ = write!(text, "{sep}{scene}: {what}");
+                }
+            }
+            if !text.is_empty() {
+                text.push(')');
+            }
+            text
+        };
+        summaries.push(format!(
+            "**Verdict, {label}**: median frame speed-up ≥ {SPEEDUP_TARGET}× in {met} of {one_light} \
+             one-light rows{}; significantly slower in {} of {} rows{}.",
+            list(&misses),
+            slower.len(),
+            rows.len(),
+            list(&slower)
+        ));
     }
+    let _ = writeln!(s, "\n{}", summaries.join("\n\n"));
     s
+}
+
+/// `bench --specialization`: only the specialisation comparison.
+fn run_specialization(args: &Args) -> Result<()> {
+    let sweep = sweep(args);
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let ctx = context(args)?;
+    let (driver, driver_info) = ctx.driver_info();
+    let &(w, h) = sweep.resolutions.last().unwrap_or(&(1920, 1080));
+    eprintln!(
+        "device: {} ({driver}, {driver_info}); specialisation at {w}×{h}, {} rounds after {} warm-up",
+        ctx.device_name(),
+        sweep.special.frames,
+        sweep.special.warmup
+    );
+    let table = specialization_table(&ctx, &sweep, &ctx_line(&driver, &driver_info))?;
+    let report = ctx.validation_report();
+    if !report.is_clean() {
+        bail!("validation layer: {}", report.messages.join("\n"));
+    }
+    drop(ctx);
+    println!("{table}");
+    let path = args.out.join("specialization.md");
+    output::write_atomically(&path, table.as_bytes())?;
+    eprintln!("wrote {}", path.display());
+    if args.report {
+        write_specialization_report(&table)?;
+    }
+    Ok(())
+}
+
+/// assets/bench/specialization.md, the section BENCHMARKS.md includes.
+fn write_specialization_report(table: &str) -> Result<()> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench/specialization.md");
+    output::write_atomically(&path, table.as_bytes())?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
 }
 
 fn ctx_line(driver: &str, info: &str) -> String {
@@ -1029,6 +1223,9 @@ fn write_report(
             )?;
         }
     }
+    // The specialisation section is assets/bench/specialization.md, as `--specialization
+    // --report` writes it; this run's table, so BENCHMARKS.md and the file agree.
+    write_specialization_report(special_table)?;
     let text = report_text(
         results,
         special_table,
@@ -1122,6 +1319,7 @@ fn report_text(
         s.push_str(aa_table);
         s.push('\n');
     }
+    // assets/bench/specialization.md, which write_report has just written from this table.
     s.push_str(special_table);
     s.push_str("\n## All results\n\n");
     s.push_str(&to_markdown(results));
