@@ -10,7 +10,7 @@ use crate::antialias::Antialias;
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::gpu::{Context, Program, RenderOptions, Renderer};
+use crate::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
 use crate::mesh::{self, Mesh, Shape};
 use crate::metrics::{self, ErrorStats, ImageErrors, MedianCi, Spread};
 use crate::output;
@@ -463,6 +463,15 @@ pub fn specialization_variants() -> Vec<Variant> {
             },
         ),
         ("specialised", RenderOptions::default()),
+        // What `render -o OUT.png` runs: the specialised pipelines, into the 8-bit target an
+        // 8-bit linear PNG needs (gpu::ColorTarget).
+        (
+            "specialised, 8-bit target",
+            RenderOptions {
+                target: ColorTarget::Unorm8,
+                ..Default::default()
+            },
+        ),
     ]
 }
 
@@ -470,6 +479,7 @@ pub fn specialization_variants() -> Vec<Variant> {
 #[derive(Debug, Clone)]
 pub struct VariantResult {
     pub label: &'static str,
+    pub options: RenderOptions,
     /// First frame (shader compilation), frame and GPU medians.
     pub timing: Timing,
     /// Paired speed-up over the baseline, per round: baseline frame time over this variant's
@@ -591,8 +601,9 @@ pub fn compare_specialization(
         let variants = variants
             .iter()
             .enumerate()
-            .map(|(i, &(label, _))| VariantResult {
+            .map(|(i, &(label, options))| VariantResult {
                 label,
+                options,
                 timing: timing(i),
                 speedup_frame: paired(&frame_ms, i),
                 speedup_gpu: paired(&gpu_ms, i),

@@ -101,6 +101,48 @@ fn default_scene_renders_under_validation() {
     );
     // Written atomically: no temporary file left beside it.
     assert_eq!(listing(&dir), ["a.png"]);
+    // An 8-bit linear PNG is rendered into the 8-bit target, and says so.
+    assert!(
+        stdout(&o).contains("8-bit unorm color target"),
+        "{}",
+        stdout(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn explain_names_the_color_target_each_output_needs() {
+    let dir = temp_dir("explain-target");
+    for (args, needle) in [
+        (
+            &["--explain"][..],
+            "color target: 8-bit unorm, for an 8-bit linear PNG",
+        ),
+        (
+            &["--explain", "--encoding", "srgb"][..],
+            "color target: 16-bit unorm",
+        ),
+        (
+            &["--explain", "--png16"][..],
+            "color target: 16-bit unorm, for a 16-bit PNG",
+        ),
+        (
+            &["--explain", "-o", "x.exr"][..],
+            "color target: 32-bit float, for a float file",
+        ),
+        (
+            &["--explain", "--msaa", "4"][..],
+            "color target: 32-bit float",
+        ),
+        (
+            &["--explain", "--generic"][..],
+            "(--generic keeps every feature on)",
+        ),
+    ] {
+        let o = render(&dir, args);
+        assert_ok(&o);
+        assert!(stdout(&o).contains(needle), "{args:?}:\n{}", stdout(&o));
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

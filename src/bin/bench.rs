@@ -601,9 +601,12 @@ fn specialization_markdown(
          *GPU*: timestamp time of the render pass alone; medians in ms, variant / {base} (/ floor). \
          *Speed-up*: {base}'s time over the variant's in the same round, median over the rounds, with \
          a distribution-free 95 % confidence interval ({ci}). *Ceiling*: {base}'s frame over the \
-         floor's, the most any pipeline could gain over {base}. *Verdict*: the median frame speed-up \
+         floor's (both into the float target), the most any pipeline into that target could gain \
+         over {base}. *specialised, 8-bit target* is what `render -o OUT.png` runs: the specialised \
+         pipelines into the 8-bit unorm target an 8-bit linear PNG needs (the floor and the other \
+         variants render into the float target). *Verdict*: the median frame speed-up \
          against {SPEEDUP_TARGET}× (the target counts on the one-light scenes); *out of reach*: the \
-         ceiling itself is below {SPEEDUP_TARGET}×; **slower**: the whole interval is below 1. \
+         ceiling itself is below {SPEEDUP_TARGET}× for a pipeline into the float target; **slower**: the whole interval is below 1. \
          *First*: the first frame in ms (lavapipe compiles shaders at the first draw), variant / \
          {base}; *max diff.*: the largest channel difference from {base}'s image (the run fails \
          above 1/255).\n\n\
@@ -634,7 +637,9 @@ fn specialization_markdown(
             let (g, c) = (r.baseline(), &v.speedup_frame);
             let reaches = c.median >= SPEEDUP_TARGET;
             let mut verdict = format!("{} {SPEEDUP_TARGET}×", if reaches { "≥" } else { "<" });
-            if r.ceiling() < SPEEDUP_TARGET {
+            // The ceiling bounds pipelines that write the baseline's (float) target.
+            let bounded = v.options.target == g.options.target && r.ceiling() < SPEEDUP_TARGET;
+            if bounded {
                 verdict.push_str(", out of reach");
             }
             if c.hi < 1.0 {
@@ -648,11 +653,7 @@ fn specialization_markdown(
                 if reaches {
                     met += 1;
                 } else {
-                    let reach = if r.ceiling() < SPEEDUP_TARGET {
-                        " (out of reach)"
-                    } else {
-                        ""
-                    };
+                    let reach = if bounded { " (out of reach)" } else { "" };
                     misses.push((r.scene.as_str(), format!("{}{reach}", r.mode.name())));
                 }
             }
@@ -729,6 +730,7 @@ fn run_specialization(args: &Args) -> Result<()> {
     eprintln!("wrote {}", path.display());
     if args.report {
         write_specialization_report(&table)?;
+        splice_specialization_section(&table)?;
     }
     Ok(())
 }
@@ -739,6 +741,46 @@ fn write_specialization_report(table: &str) -> Result<()> {
     output::write_atomically(&path, table.as_bytes())?;
     eprintln!("wrote {}", path.display());
     Ok(())
+}
+
+/// `--specialization --report`: put this run's table in place of BENCHMARKS.md's
+/// specialisation section, leaving the rest of the full sweep's report as it was.
+fn splice_specialization_section(table: &str) -> Result<()> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}: run `bench --report` first", path.display()))?;
+    let Some(spliced) = replace_section(&text, SPECIALIZATION_HEADING, table) else {
+        bail!(
+            "{}: no \"{SPECIALIZATION_HEADING}\" section to replace: run `bench --report` to write the whole file",
+            path.display()
+        );
+    };
+    output::write_atomically(&path, spliced.as_bytes())?;
+    eprintln!("replaced the specialisation section of {}", path.display());
+    Ok(())
+}
+
+const SPECIALIZATION_HEADING: &str = "## Specialised against generic pipelines";
+
+/// `text` with the section whose heading line starts with `heading` (up to the next `## `
+/// heading, or the end) replaced by `section`; None where there is no such section.
+fn replace_section(text: &str, heading: &str, section: &str) -> Option<String> {
+    let start = if text.starts_with(heading) {
+        0
+    } else {
+        text.find(&format!("\n{heading}"))? + 1
+    };
+    let after = start + heading.len();
+    let end = text[after..]
+        .find("\n## ")
+        .map_or(text.len(), |i| after + i + 1);
+    let rest = &text[end..];
+    let gap = if rest.is_empty() { "\n" } else { "\n\n" };
+    Some(format!(
+        "{}{}{gap}{rest}",
+        &text[..start],
+        section.trim_end()
+    ))
 }
 
 fn ctx_line(driver: &str, info: &str) -> String {
@@ -1555,4 +1597,25 @@ fn findings(results: &[CaseResult]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::replace_section;
+
+    #[test]
+    fn a_section_is_replaced_up_to_the_next_heading() {
+        let text = "# T\n\n## A\n\nold a\n\n## B (x)\n\nold b\n| row |\n\n## C\n\nc\n";
+        let new = replace_section(text, "## B", "## B (y)\n\nnew b\n").unwrap();
+        assert_eq!(
+            new,
+            "# T\n\n## A\n\nold a\n\n## B (y)\n\nnew b\n\n## C\n\nc\n"
+        );
+        let last = replace_section(text, "## C", "## C\n\nd\n").unwrap();
+        assert_eq!(
+            last,
+            "# T\n\n## A\n\nold a\n\n## B (x)\n\nold b\n| row |\n\n## C\n\nd\n"
+        );
+        assert_eq!(replace_section(text, "## D", "x"), None);
+    }
 }

@@ -211,7 +211,7 @@ fn run(args: &Args) -> Result<()> {
     };
     if args.explain {
         print!("{}", Features::of(&eye, &modes).explain());
-        println!("{}", explain_target(target, format, scene.encoding));
+        println!("{}", explain_target(target, format, &scene, args.generic));
         return Ok(());
     }
 
@@ -333,18 +333,27 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
 }
 
 /// The color target line of `--explain`: what the output needs, and what that leaves out.
-fn explain_target(target: ColorTarget, format: output::ImageFormat, encoding: Encoding) -> String {
+fn explain_target(
+    target: ColorTarget,
+    format: output::ImageFormat,
+    scene: &Scene,
+    generic: bool,
+) -> String {
     use output::ImageFormat::{Exr, Pfm, Png16, Png8};
-    let output = match (format, encoding) {
+    let output = match (format, scene.encoding) {
         (Exr | Pfm, _) => "a float file",
         (Png8, Encoding::Linear) => "an 8-bit linear PNG",
         (Png8, Encoding::Srgb) => "an 8-bit sRGB PNG (16 bits before encoding)",
         (Png16, _) => "a 16-bit PNG",
     };
-    let note = match target {
-        ColorTarget::Float if matches!(format, Exr | Pfm) => "",
-        ColorTarget::Float => " (--generic keeps every feature on)",
-        _ => "; the float target is left out, and the PNG is within one step of what it gives",
+    let note = if target != ColorTarget::Float {
+        "; the float target is left out, and the PNG is within one step of what it gives"
+    } else if generic {
+        " (--generic keeps every feature on)"
+    } else if scene.antialias != Default::default() {
+        " (anti-aliasing averages the samples before they are clamped)"
+    } else {
+        ""
     };
     format!("color target: {}, for {output}{note}", target.name())
 }

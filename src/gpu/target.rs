@@ -2,8 +2,8 @@
 //!
 //! Measuring needs the float target (error against the truth, float files). A PNG needs only its
 //! own bits, and on lavapipe most of a frame with cheap shading is writing the target: at
-//! 1920×1080 an 8-bit target made flat and Gouraud frames about 2.7× faster than the float one
-//! (`bench --specialization` measures it).
+//! 1920×1080 the 8-bit target made specialised flat and Gouraud frames about 2.3× faster than
+//! the float one (`bench --specialization`, BENCHMARKS.md).
 
 use ash::vk;
 
