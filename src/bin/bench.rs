@@ -730,7 +730,7 @@ fn run_specialization(args: &Args) -> Result<()> {
     eprintln!("wrote {}", path.display());
     if args.report {
         write_specialization_report(&table)?;
-        splice_specialization_section(&table)?;
+        splice_report_section("## Specialised against generic pipelines", &table)?;
     }
     Ok(())
 }
@@ -743,24 +743,22 @@ fn write_specialization_report(table: &str) -> Result<()> {
     Ok(())
 }
 
-/// `--specialization --report`: put this run's table in place of BENCHMARKS.md's
-/// specialisation section, leaving the rest of the full sweep's report as it was.
-fn splice_specialization_section(table: &str) -> Result<()> {
+/// `--specialization --report` and `--batch-cost --report`: put this run's section in place of
+/// BENCHMARKS.md's section under `heading`, leaving the rest of the full sweep's report as it was.
+fn splice_report_section(heading: &str, section: &str) -> Result<()> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md");
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}: run `bench --report` first", path.display()))?;
-    let Some(spliced) = replace_section(&text, SPECIALIZATION_HEADING, table) else {
+    let Some(spliced) = replace_section(&text, heading, section) else {
         bail!(
-            "{}: no \"{SPECIALIZATION_HEADING}\" section to replace: run `bench --report` to write the whole file",
+            "{}: no \"{heading}\" section to replace: run `bench --report` to write the whole file",
             path.display()
         );
     };
     output::write_atomically(&path, spliced.as_bytes())?;
-    eprintln!("replaced the specialisation section of {}", path.display());
+    eprintln!("replaced the \"{heading}\" section of {}", path.display());
     Ok(())
 }
-
-const SPECIALIZATION_HEADING: &str = "## Specialised against generic pipelines";
 
 /// `text` with the section whose heading line starts with `heading` (up to the next `## `
 /// heading, or the end) replaced by `section`; None where there is no such section.
@@ -1234,6 +1232,7 @@ fn run_batch_cost(args: &Args) -> Result<()> {
         let path = root.join("assets/bench/batch.md");
         output::write_atomically(&path, text.as_bytes())?;
         eprintln!("wrote {}", path.display());
+        splice_report_section("## Batch rendering: many images in one process", &text)?;
     }
     Ok(())
 }
