@@ -170,7 +170,9 @@ fn multisampling_smooths_silhouettes_in_every_mode() {
                     (0..4).map(move |c| (p[c] - q[c]).abs())
                 })
                 .fold(0.0, f32::max);
-            assert!(diff < 1e-6, "{label} {}: changed by {diff}", mode.name());
+            // Unchanged up to f32 rounding: the multisampled pipeline is compiled on its own,
+            // and the specular power (30) amplifies a rounding of the normal about 30-fold.
+            assert!(diff < 4e-6, "{label} {}: changed by {diff}", mode.name());
         }
         if prepass {
             common::save(&plain[2].1, "aa-none-phong");
