@@ -9,7 +9,7 @@ use std::path::Path;
 use vkshade::antialias::{Antialias, Filter};
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{msaa_sample_counts, Context, Program, RenderOptions, Renderer};
+use vkshade::gpu::{msaa_sample_counts, Context, RenderOptions, Renderer};
 use vkshade::metrics::{self, ErrorStats};
 use vkshade::reference::{render_truth, Reference, Truth, TruthOptions};
 use vkshade::scene::Scene;
@@ -48,22 +48,12 @@ fn truth() -> Truth {
 
 /// Every mode of `scene`, in one renderer, under validation.
 fn render_all(ctx: &Context, scene: &Scene, depth_prepass: bool) -> Vec<(ShadingMode, Frame)> {
-    let eye = EyeScene::new(scene);
-    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
     let options = RenderOptions {
         depth_prepass,
         ..Default::default()
     };
-    let frames = {
-        let mut r = Renderer::with_options(ctx, &eye, &programs, &options)
-            .unwrap_or_else(|e| panic!("{e}"));
-        ShadingMode::ALL
-            .iter()
-            .map(|&m| (m, r.render(m).unwrap_or_else(|e| panic!("{e}"))))
-            .collect()
-    };
-    common::assert_validation_clean(ctx);
-    frames
+    let frames = common::render_with_options(ctx, scene, &ShadingMode::ALL, &options);
+    ShadingMode::ALL.into_iter().zip(frames).collect()
 }
 
 /// Pixels whose four corners lie on one triangle (so all of the pixel does: it is convex).

@@ -5,9 +5,8 @@
 mod common;
 
 use vkshade::encoding::Encoding;
-use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
+use vkshade::gpu::{ColorTarget, Context, RenderOptions};
 use vkshade::output::{to_u16, to_u8};
 use vkshade::scene::Scene;
 use vkshade::shading::ShadingMode;
@@ -51,31 +50,11 @@ exponent = 4.0
 "#;
 
 fn render_all(ctx: &Context, scene: &Scene, target: ColorTarget) -> Vec<Frame> {
-    let eye = EyeScene::new(scene);
-    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
     let options = RenderOptions {
         target,
         ..Default::default()
     };
-    let frames = {
-        let mut r = Renderer::with_options(ctx, &eye, &programs, &options)
-            .unwrap_or_else(|e| panic!("{e}"));
-        if target == ColorTarget::Unorm8 {
-            // Every Vulkan device renders into R8G8B8A8_UNORM; lavapipe offers the 16-bit one too.
-            assert_eq!(r.color_target(), target);
-        }
-        eprintln!(
-            "asked for {}, got {}",
-            target.name(),
-            r.color_target().name()
-        );
-        ShadingMode::ALL
-            .iter()
-            .map(|&m| r.render(m).unwrap_or_else(|e| panic!("{e}")))
-            .collect()
-    };
-    common::assert_validation_clean(ctx);
-    frames
+    common::render_with_options(ctx, scene, &ShadingMode::ALL, &options)
 }
 
 /// The largest difference, in file steps, between the two frames written through `quantise`,

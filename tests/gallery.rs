@@ -7,7 +7,7 @@
 mod common;
 
 use vkshade::eye::EyeScene;
-use vkshade::gpu::{Program, RenderOptions, Renderer};
+use vkshade::gpu::RenderOptions;
 use vkshade::output::{to_u8, ImageFormat};
 use vkshade::shading::ShadingMode;
 
@@ -58,15 +58,12 @@ fn gallery_scenes_render_and_agree_with_the_reference() {
         // The PNG `render` writes comes from the narrow target its output needs: within one
         // step of the float target's.
         let target = ImageFormat::Png8.color_target(scene.encoding, &scene.antialias);
-        let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
         let options = RenderOptions {
             target,
             ..RenderOptions::default()
         };
-        let mut narrow = Renderer::with_options(&ctx, &eye, &programs, &options)
-            .unwrap_or_else(|e| panic!("{e}"));
-        for (&mode, frame) in modes.iter().zip(&frames) {
-            let png = narrow.render(mode).unwrap_or_else(|e| panic!("{e}"));
+        let pngs = common::render_with_options(&ctx, &scene, &modes, &options);
+        for ((&mode, frame), png) in modes.iter().zip(&frames).zip(&pngs) {
             let quantise = |v: f32| i32::from(to_u8(scene.encoding.encode(v)));
             let steps = frame
                 .pixels
@@ -82,7 +79,6 @@ fn gallery_scenes_render_and_agree_with_the_reference() {
                 target.name()
             );
         }
-        drop(narrow);
         for (&mode, frame) in modes.iter().zip(&frames) {
             let label = format!("gallery-{name}-{}", mode.name());
             let (coverage, mean) = common::coverage_and_mean(frame);

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
 use vkshade::reference::Reference;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
@@ -71,9 +71,21 @@ pub fn render(scene: &Scene, modes: &[ShadingMode]) -> Vec<Frame> {
 
 /// As `render`, on a given context.
 pub fn render_with(ctx: &Context, scene: &Scene, modes: &[ShadingMode]) -> Vec<Frame> {
+    render_with_options(ctx, scene, modes, &RenderOptions::default())
+}
+
+/// As `render_with`, with one renderer built with `options`.
+pub fn render_with_options(
+    ctx: &Context,
+    scene: &Scene,
+    modes: &[ShadingMode],
+    options: &RenderOptions,
+) -> Vec<Frame> {
     let eye = EyeScene::new(scene);
+    let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
     let frames = {
-        let mut renderer = Renderer::new(ctx, &eye, modes).unwrap_or_else(|e| panic!("{e}"));
+        let mut renderer =
+            Renderer::with_options(ctx, &eye, &programs, options).unwrap_or_else(|e| panic!("{e}"));
         modes
             .iter()
             .map(|&m| renderer.render(m).unwrap_or_else(|e| panic!("{e}")))
