@@ -21,7 +21,7 @@ pub use shard::Shard;
 
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
-use crate::gpu::{ColorTarget, Context, ContextOptions, Program, RenderOptions, Renderer};
+use crate::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
 use crate::output;
 use crate::shading::ShadingMode;
 
@@ -121,11 +121,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
                     .collect();
                 // Every image is an 8-bit PNG: render into what that needs (see ColorTarget).
                 let render = RenderOptions {
-                    target: if options.render.generic {
-                        ColorTarget::Float
-                    } else {
-                        output::ImageFormat::Png8.color_target(encoding, &antialias)
-                    },
+                    target: output::ImageFormat::Png8.color_target(encoding, &antialias),
                     ..options.render
                 };
                 let renderer =

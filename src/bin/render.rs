@@ -203,14 +203,14 @@ fn run(args: &Args) -> Result<()> {
             scene.encoding.name()
         );
     }
-    // The generic path keeps every feature on, the float target included.
-    let target = if args.generic {
-        ColorTarget::Float
-    } else {
-        format.color_target(scene.encoding, &scene.antialias)
+    let render_options = RenderOptions {
+        generic: args.generic,
+        depth_prepass: !args.no_depth_prepass,
+        target: format.color_target(scene.encoding, &scene.antialias),
     };
     if args.explain {
         print!("{}", Features::of(&eye, &modes).explain());
+        let target = render_options.color_target();
         println!("{}", explain_target(target, format, &scene, args.generic));
         return Ok(());
     }
@@ -236,12 +236,7 @@ fn run(args: &Args) -> Result<()> {
 
     let t = Instant::now();
     let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
-    let options = RenderOptions {
-        generic: args.generic,
-        depth_prepass: !args.no_depth_prepass,
-        target,
-    };
-    let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &options)?;
+    let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &render_options)?;
     println!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),

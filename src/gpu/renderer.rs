@@ -86,8 +86,21 @@ pub struct RenderOptions {
     /// pixel once (GREATER_OR_EQUAL under reversed Z, no depth writes) instead of shading
     /// hidden surfaces that are later overwritten.
     pub depth_prepass: bool,
-    /// The color target asked for; the float one where the device cannot render into it.
+    /// The color target asked for (ignored by `generic`); the float one where the device cannot
+    /// render into it.
     pub target: ColorTarget,
+}
+
+impl RenderOptions {
+    /// The color target these options ask for (the device may lack it): the generic path keeps
+    /// every feature on, the float target included.
+    pub fn color_target(&self) -> ColorTarget {
+        if self.generic {
+            ColorTarget::Float
+        } else {
+            self.target
+        }
+    }
 }
 
 impl Default for RenderOptions {
@@ -250,11 +263,9 @@ impl<'c> Renderer<'c> {
                 list.join(", ")
             )));
         }
-        let target = if options
-            .target
-            .supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa))
-        {
-            options.target
+        let asked = options.color_target();
+        let target = if asked.supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa)) {
+            asked
         } else {
             ColorTarget::Float
         };
