@@ -223,9 +223,6 @@ position = [2.0, 3.0, 4.0]
 /// overrides (assets/gallery/cornell.toml), plus a second, transformed object.
 #[test]
 fn cornell_box_parts_and_overrides() {
-    if common::shared_models().is_none() {
-        return;
-    }
     let gallery = common::manifest_dir().join("assets/gallery/cornell.toml");
     let text = std::fs::read_to_string(&gallery).expect("assets/gallery/cornell.toml");
     // Smaller, and a torus placed with its own transform and material.
@@ -279,9 +276,7 @@ fn cornell_box_parts_and_overrides() {
 
 #[test]
 fn part_materials_name_an_unknown_part() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let text = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n[[objects]]\nmesh = \"cornell-box/cornell_box.obj\"\n\
                 [objects.part_materials]\nlamp = { ke = [1, 1, 1] }\n";
     let err = vkshade::scene::parse(text, std::path::Path::new("box.toml"), &models)

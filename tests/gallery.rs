@@ -40,15 +40,10 @@ fn gallery_scenes_render_and_agree_with_the_reference() {
         .collect();
     scenes.sort();
     assert!(scenes.len() >= 10, "only {} gallery scenes", scenes.len());
-    let have_models = common::shared_models().is_some();
     let ctx = common::context();
     for path in &scenes {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(path).expect("read scene");
-        if text.contains("shared/models") && !have_models {
-            eprintln!("SKIPPED {name}: it needs ../shared/models");
-            continue;
-        }
         let mut scene = vkshade::scene::parse(&text, path, &dir).unwrap_or_else(|e| panic!("{e}"));
         scene.height = (scene.height * WIDTH).div_ceil(scene.width);
         scene.width = WIDTH;

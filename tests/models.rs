@@ -1,4 +1,4 @@
-//! The real third-party meshes in ../shared/models load and render validation-clean in every
+//! The real third-party meshes in assets/models load and render validation-clean in every
 //! mode: suzanne's quads, beetle's missing .mtl, the Cornell box's materials, and the larger
 //! teapot, fandisk and bunny.
 
@@ -64,7 +64,7 @@ fn render_lit(
     material: bool,
     lamp: [f64; 3],
 ) -> Vec<vkshade::frame::Frame> {
-    let models = common::shared_models().expect("checked by caller");
+    let models = common::models();
     let scene = common::scene_from(
         &scene(mesh, eye, target, far, material, lamp),
         Some(&models),
@@ -86,9 +86,6 @@ fn render_lit(
 
 #[test]
 fn suzanne_quads_render() {
-    if common::shared_models().is_none() {
-        return;
-    }
     render_model(
         "suzanne.obj",
         [-2.5, 1.8, 9.5],
@@ -100,11 +97,8 @@ fn suzanne_quads_render() {
 
 #[test]
 fn beetle_with_missing_mtl_renders() {
-    if common::shared_models().is_none() {
-        return;
-    }
-    let loaded = vkshade::mesh::load_obj(&common::shared_models().unwrap().join("beetle.obj"))
-        .expect("beetle loads");
+    let loaded =
+        vkshade::mesh::load_obj(&common::models().join("beetle.obj")).expect("beetle loads");
     assert!(
         loaded.warnings.iter().any(|w| w.contains(".mtl")),
         "no warning for the missing .mtl: {:?}",
@@ -121,9 +115,6 @@ fn beetle_with_missing_mtl_renders() {
 
 #[test]
 fn teapot_fandisk_and_bunny_render() {
-    if common::shared_models().is_none() {
-        return;
-    }
     render_model("teapot.obj", [0.0, 5.0, 9.0], [0.2, 1.4, 0.0], 50.0, true);
     render_model(
         "fandisk.obj",
@@ -143,9 +134,6 @@ fn teapot_fandisk_and_bunny_render() {
 
 #[test]
 fn cornell_box_materials_show() {
-    if common::shared_models().is_none() {
-        return;
-    }
     let lamp = [278.0, 500.0, 280.0]; // under the ceiling, inside the box
     let frames = render_lit(
         "cornell-box/cornell_box.obj",

@@ -54,11 +54,11 @@ fn options(weighting: Weighting, crease_deg: Option<f64>) -> NormalOptions {
     }
 }
 
-fn fandisk(options: &NormalOptions) -> Option<Mesh> {
-    let models = common::shared_models()?;
+fn fandisk(options: &NormalOptions) -> Mesh {
+    let models = common::models();
     let loaded = mesh::load_obj_with(&models.join("fandisk.obj"), options).expect("fandisk loads");
     assert_eq!(loaded.parts.len(), 1);
-    Some(loaded.parts.into_iter().next().unwrap().mesh)
+    loaded.parts.into_iter().next().unwrap().mesh
 }
 
 /// Smoothing across fandisk's sharp edges bends corner normals far from their faces; with a
@@ -67,9 +67,7 @@ fn fandisk(options: &NormalOptions) -> Option<Mesh> {
 /// may chain faces further apart than the crease, so 30° is no strict bound: 25° leaves margin.
 #[test]
 fn fandisk_crease_keeps_corner_normals_near_their_faces() {
-    let Some(smooth) = fandisk(&NormalOptions::default()) else {
-        return;
-    };
+    let smooth = fandisk(&NormalOptions::default());
     let smooth_deg = max_corner_deviation_deg(&smooth);
     eprintln!(
         "fandisk smooth: {} vertices, max corner-to-face angle {smooth_deg:.1}°",
@@ -78,7 +76,7 @@ fn fandisk_crease_keeps_corner_normals_near_their_faces() {
     assert_eq!(smooth.positions.len(), 6475);
     assert!(smooth_deg > 60.0, "smooth normals: {smooth_deg:.1}°");
     for weighting in [Weighting::Uniform, Weighting::Area, Weighting::Angle] {
-        let creased = fandisk(&options(weighting, Some(30.0))).unwrap();
+        let creased = fandisk(&options(weighting, Some(30.0)));
         let creased_deg = max_corner_deviation_deg(&creased);
         eprintln!(
             "fandisk {weighting:?} crease 30°: {} vertices, max corner-to-face angle {creased_deg:.1}°",
@@ -100,9 +98,7 @@ fn fandisk_crease_keeps_corner_normals_near_their_faces() {
 /// generated normals must not tell the copies apart, or the seams show.
 #[test]
 fn teapot_seams_are_welded() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let teapot = mesh::load_obj(&models.join("teapot.obj")).expect("teapot loads");
     let mut duplicates = 0;
     for part in &teapot.parts {
@@ -159,9 +155,7 @@ fn scene_normals_field_reaches_the_meshes() {
 /// An OBJ with normals keeps them unless the scene asks to generate.
 #[test]
 fn obj_file_normals_win_unless_generated() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let scene = |normals: &str| {
         let text = format!(
             "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n\
@@ -200,13 +194,11 @@ fn large_meshes_stay_fast() {
         );
         assert!(seconds < 30.0, "{name}: {seconds:.1} s");
     };
-    if let Some(models) = common::shared_models() {
-        let bunny = mesh::load_obj(&models.join("stanford-bunny.obj")).expect("bunny loads");
-        let bunny = &bunny.parts[0].mesh;
-        time("bunny", bunny, Weighting::Uniform, None);
-        time("bunny", bunny, Weighting::Angle, None);
-        time("bunny", bunny, Weighting::Angle, Some(30.0));
-    }
+    let bunny = mesh::load_obj(&common::models().join("stanford-bunny.obj")).expect("bunny loads");
+    let bunny = &bunny.parts[0].mesh;
+    time("bunny", bunny, Weighting::Uniform, None);
+    time("bunny", bunny, Weighting::Angle, None);
+    time("bunny", bunny, Weighting::Angle, Some(30.0));
     time(
         "sphere",
         &mesh::sphere(1024, 1024),
@@ -249,9 +241,7 @@ specular = [0.8, 0.8, 0.8]
 /// as tests/reference_agreement.rs), under validation; and differs visibly from smooth normals.
 #[test]
 fn fandisk_with_crease_normals_agrees_with_reference() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let ctx = common::context();
     let render = |normals: &str, name: &str| {
         let scene = common::scene_from(&fandisk_scene(normals), Some(&models));

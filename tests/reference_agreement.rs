@@ -101,9 +101,7 @@ material = {{ ka = [0.2, 0.1, 0.1], kd = [0.8, 0.4, 0.3], ks = [0.6, 0.6, 0.6], 
 
 #[test]
 fn teapot_agrees_with_reference_in_every_mode() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let text = format!(
         r#"
 [image]

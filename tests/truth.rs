@@ -254,9 +254,7 @@ material = {{ ka = [0.2, 0.2, 0.25], kd = [0.5, 0.6, 0.8], ks = [0.7, 0.7, 0.7],
 /// One subsample per pixel on a mesh is exactly the ray caster's Phong at the pixel centre.
 #[test]
 fn teapot_truth_is_exact_phong_on_the_mesh() {
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     let scene = teapot_scene(&models, 80, 60, true);
     let eye = EyeScene::new(&scene);
     let truth = render_truth(
@@ -330,9 +328,7 @@ fn timing_512() {
     );
     let scene = parse(&torus, Path::new("."));
     time("exact torus, 1 point light", &EyeScene::new(&scene));
-    let Some(models) = common::shared_models() else {
-        return;
-    };
+    let models = common::models();
     // The bunny: the largest mesh at hand, for the BVH build time (Reference::new is the
     // eye-space transform plus the BVH).
     let bunny = parse(

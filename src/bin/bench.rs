@@ -277,14 +277,10 @@ fn run(args: &Args) -> Result<()> {
                 .map(|&segments| Geometry::Torus { segments }),
         )
         .collect();
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    // The project's own copies (a clone is complete); a missing one is an error, not a skip.
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
     for (name, file) in &sweep.meshes {
-        let path = models.join(file);
-        if path.exists() {
-            geometries.push(Geometry::load(name, &path)?);
-        } else {
-            eprintln!("SKIPPED mesh {name}: {} not found", path.display());
-        }
+        geometries.push(Geometry::load(name, &models.join(file))?);
     }
     let mut cases = Vec::new();
     for &(width, height) in &sweep.resolutions {

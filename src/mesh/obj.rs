@@ -526,15 +526,9 @@ mod tests {
             .all(|n| *n == [0.0, 0.0, 1.0]));
     }
 
-    /// The shared real-world models, or `None` (with a note) where that folder is absent.
-    fn models() -> Option<PathBuf> {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
-        if dir.is_dir() {
-            Some(dir)
-        } else {
-            eprintln!("SKIPPED: ../shared/models not found");
-            None
-        }
+    /// The project's real-world models (`assets/models`, part of the repository).
+    fn models() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models")
     }
 
     fn triangles(obj: &LoadedObj) -> usize {
@@ -543,7 +537,7 @@ mod tests {
 
     #[test]
     fn teapot_loads_with_generated_normals() {
-        let Some(dir) = models() else { return };
+        let dir = models();
         let obj = load_obj(&dir.join("teapot.obj")).unwrap();
         assert_eq!(triangles(&obj), 6320);
         obj.parts.iter().for_each(|p| assert_unit(&p.mesh.normals));
@@ -551,7 +545,7 @@ mod tests {
 
     #[test]
     fn suzanne_quads_and_normals() {
-        let Some(dir) = models() else { return };
+        let dir = models();
         let obj = load_obj(&dir.join("suzanne.obj")).unwrap();
         let n = triangles(&obj);
         assert!(n == 968 || n == 1000, "{n} triangles");
@@ -560,7 +554,7 @@ mod tests {
 
     #[test]
     fn beetle_missing_mtl_is_a_warning() {
-        let Some(dir) = models() else { return };
+        let dir = models();
         let obj = load_obj(&dir.join("beetle.obj")).unwrap();
         assert!(triangles(&obj) > 0);
         assert!(
@@ -573,7 +567,7 @@ mod tests {
 
     #[test]
     fn cornell_box_parts_have_their_materials() {
-        let Some(dir) = models() else { return };
+        let dir = models();
         let obj = load_obj(&dir.join("cornell-box/cornell_box.obj")).unwrap();
         assert!(obj.parts.len() > 1);
         let part = |name: &str| {

@@ -360,12 +360,8 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_the_teapot() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models/teapot.obj");
-        if !path.parent().is_some_and(Path::is_dir) {
-            eprintln!("SKIPPED: ../shared/models not found");
-            return;
-        }
-        let obj = load_obj(&path).expect("teapot.obj loads");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models/teapot.obj");
+        let obj = load_obj(&path).unwrap_or_else(|e| panic!("{e}"));
         let tris: Vec<Triangle> = obj
             .parts
             .iter()
