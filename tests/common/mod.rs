@@ -46,15 +46,24 @@ pub fn manifest_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// `../shared/models`, or None (with a SKIPPED line) where that folder is absent.
-pub fn shared_models() -> Option<PathBuf> {
-    let dir = manifest_dir().join("../shared/models");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: ../shared/models not found (CI always has it)");
-        None
+/// `assets/models`, the real meshes the repository ships. Fails (never skips) where it is
+/// missing: a clone of the project is complete, so a missing model is a broken tree.
+pub fn models() -> PathBuf {
+    let dir = manifest_dir().join("assets/models");
+    for file in [
+        "teapot.obj",
+        "suzanne.obj",
+        "stanford-bunny.obj",
+        "fandisk.obj",
+        "beetle.obj",
+    ] {
+        assert!(
+            dir.join(file).is_file(),
+            "{} is missing: it is part of the repository (restore it with `git checkout -- assets/models`)",
+            dir.join(file).display()
+        );
     }
+    dir
 }
 
 /// Parse a scene given as TOML text; mesh paths resolve against `base` (default: the project root).
@@ -191,4 +200,40 @@ pub fn assert_ok(o: &std::process::Output) -> String {
         text(&o.stderr)
     );
     text(&o.stdout)
+}
+
+/// A fresh copy of the tree as a clone has it: the files git tracks, plus new files not
+/// ignored, copied into an empty temporary folder (`<tmp>/vkshade`) with nothing beside it, so
+/// a path that reaches outside the repository (`../shared`, say) finds nothing. Build outputs
+/// (`target/`, `out/`) are ignored, so they are not copied.
+pub fn fresh_copy() -> (tempfile::TempDir, PathBuf) {
+    let root = manifest_dir();
+    let listed = std::process::Command::new("git")
+        .args([
+            "ls-files",
+            "-z",
+            "--cached",
+            "--others",
+            "--exclude-standard",
+        ])
+        .current_dir(&root)
+        .output()
+        .expect("git runs (the fresh-copy tests list the tree with `git ls-files`)");
+    assert_ok(&listed);
+    let temp = tempfile::Builder::new()
+        .prefix("vkshade-fresh-")
+        .tempdir()
+        .expect("create a temporary folder");
+    let copy = temp.path().join("vkshade");
+    for name in listed.stdout.split(|&b| b == 0).filter(|n| !n.is_empty()) {
+        let name = Path::new(std::str::from_utf8(name).expect("UTF-8 file names in the tree"));
+        let from = root.join(name);
+        if !from.is_file() {
+            continue; // listed but deleted in the work tree: a clone of this state lacks it too
+        }
+        let to = copy.join(name);
+        std::fs::create_dir_all(to.parent().unwrap()).expect("create a folder in the copy");
+        std::fs::copy(&from, &to).unwrap_or_else(|e| panic!("copy {}: {e}", from.display()));
+    }
+    (temp, copy)
 }
