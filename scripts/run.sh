@@ -47,12 +47,13 @@ case "$cmd" in
   bench) exec cargo run --release --quiet --bin bench -- "$@" ;;
   gallery)
     cargo build --release --quiet --bin render
+    render="${CARGO_TARGET_DIR:-target}/release/render" # where cargo put it
     mkdir -p assets/gallery/images
     for scene in assets/gallery/*.toml; do
       name=$(basename "$scene" .toml)
       # A scene may ask for render options in a "# render: ..." line (e.g. --mode all).
       read -r -a extra <<<"$(sed -n 's/^# render: //p' "$scene")"
-      target/release/render "$scene" -o "assets/gallery/images/$name.png" ${extra[@]+"${extra[@]}"} >/dev/null
+      "$render" "$scene" -o "assets/gallery/images/$name.png" ${extra[@]+"${extra[@]}"} >/dev/null
       echo "$scene -> assets/gallery/images/$name*.png"
     done
     ;;
