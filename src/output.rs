@@ -328,48 +328,60 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
             ),
         });
     }
+    // Two processes (on two machines sharing a folder, say) may write the same output at once:
+    // each writes its own temporary file beside it (created exclusively, with a random name),
+    // renamed into place when complete; on any error the guard deletes it.
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&temporary_prefix(path))
+        .suffix(".tmp")
+        .tempfile_in(&dir)
+        .map_err(err)?;
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .map_err(err)?;
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    Ok(())
+}
+
+/// `.NAME.` for the temporary file beside `path`, NAME cut (at a character boundary) so that the
+/// whole temporary name, with tempfile's 6 random characters and `.tmp`, stays within the 255
+/// bytes a file name may have.
+fn temporary_prefix(path: &Path) -> String {
+    const NAME_MAX: usize = 255;
+    const ADDED: usize = 2 + 6 + 4; // the two dots, the random part, ".tmp"
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    // Two processes (on two machines sharing a folder, say) may write the same output at once:
-    // each writes its own temporary file, created exclusively, named by process id and clock.
-    let (tmp, file) = create_temporary(&dir, &name).map_err(err)?;
-    let result = Ok(file)
-        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(err(e));
+    let mut end = name.len().min(NAME_MAX - ADDED);
+    while !name.is_char_boundary(end) {
+        end -= 1;
     }
-    Ok(())
-}
-
-/// A new file `.NAME.PID.NANOS.tmp` in `dir`, created exclusively (O_EXCL), so no other writer
-/// shares it; another name is tried where one exists.
-fn create_temporary(dir: &Path, name: &str) -> std::io::Result<(PathBuf, std::fs::File)> {
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let mut last = None;
-    for attempt in 0..16u128 {
-        let tmp = dir.join(format!(
-            ".{name}.{}.{}.tmp",
-            std::process::id(),
-            nanos + attempt
-        ));
-        match std::fs::File::create_new(&tmp) {
-            Ok(file) => return Ok((tmp, file)),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => last = Some(e),
-            Err(e) => return Err(e),
-        }
-    }
-    Err(last.unwrap_or_else(|| std::io::Error::other("no temporary file name was free")))
+    format!(".{}.", &name[..end])
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn names_up_to_the_file_name_limit_write_and_leave_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("vkshade-name-max-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // 255 bytes: the longest name a file may have; multi-byte characters at the cut too.
+        for name in ["a".repeat(251) + ".png", "é".repeat(125) + "x.png"] {
+            let path = dir.join(&name);
+            write_atomically(&path, b"image").unwrap_or_else(|e| panic!("{}: {e}", name.len()));
+            assert_eq!(std::fs::read(&path).unwrap(), b"image");
+        }
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(left.is_empty(), "temporary files left: {left:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn simultaneous_writers_of_one_file_never_mix_their_bytes() {

@@ -17,7 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use vkshade::antialias::{Antialias, Filter};
 use vkshade::bench::{self, Case, CaseResult, Geometry, RunOptions};
 use vkshade::gpu::{msaa_sample_counts, Context, ContextOptions};
-use vkshade::metrics::{self, ErrorStats};
+use vkshade::metrics;
 use vkshade::output;
 use vkshade::plot::{Plot, Point, Series};
 use vkshade::reference::Truth;
@@ -426,7 +426,7 @@ fn run(args: &Args) -> Result<()> {
         )
         .cloned()
         .collect();
-    output::write_atomically(&csv, to_csv(&all).as_bytes())?;
+    output::write_atomically(&csv, &to_csv(&all)?)?;
     let table = to_markdown(&results);
     output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
     let aa_table = antialias_markdown(&aa_results);
@@ -969,78 +969,133 @@ fn antialias_plot(aa_results: &[CaseResult], geometry: &str) -> Plot {
     }
 }
 
-fn csv_row(r: &CaseResult) -> Vec<String> {
-    let mut rows = Vec::new();
-    let stats = |s: &ErrorStats| {
-        format!(
-            "{},{:.6e},{:.6e},{:.6e},{:.3},{:.6},{:.6}",
-            s.pixels, s.rmse, s.max_abs, s.p99, s.psnr_db, s.over_1_255, s.over_8_255
-        )
-    };
-    let base = format!(
-        "{},{},{},{},{},{}",
-        r.case.geometry.name(),
-        r.triangles,
-        r.case.lights,
-        r.case.width,
-        r.case.height,
-        r.case.antialias.label()
-    );
-    let f = &r.floor;
-    rows.push(format!(
-        "{base},floor,{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},1.000,,,,,,,,,,,,,,,,,,,,,",
-        f.first_frame_ms,
-        f.frame_ms.median,
-        f.frame_ms.p25,
-        f.frame_ms.p75,
-        f.gpu_ms.median,
-        f.readback_ms.median,
-        f.downsample_ms.median,
-        f.png_ms.median
-    ));
-    for m in &r.modes {
-        let t = &m.timing;
-        rows.push(format!(
-            "{base},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{},{},{:.5},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.4}",
-            m.mode.name(),
-            t.first_frame_ms,
-            t.frame_ms.median,
-            t.frame_ms.p25,
-            t.frame_ms.p75,
-            t.gpu_ms.median,
-            t.readback_ms.median,
-            t.downsample_ms.median,
-            t.png_ms.median,
-            r.ratio_to_floor(m),
-            stats(&m.errors.interior),
-            stats(&m.errors.silhouette),
-            m.errors.ssim,
-            m.errors.false_steps,
-            m.errors_8bit.0.rmse,
-            m.errors_8bit.0.max_abs,
-            m.errors_8bit.1.rmse,
-            m.errors_8bit.1.max_abs,
-            m.interior_quantisation_share()
-        ));
-    }
-    rows
+/// One row of `results.csv`: a case and one program (the floor or a shading mode). The field
+/// names are the header and their order the columns'; the error columns are empty on the
+/// floor's rows.
+#[derive(serde::Serialize)]
+struct CsvRow {
+    geometry: String,
+    triangles: usize,
+    lights: usize,
+    width: u32,
+    height: u32,
+    antialias: String,
+    program: &'static str,
+    first_frame_ms: f64,
+    frame_ms_median: f64,
+    frame_ms_p25: f64,
+    frame_ms_p75: f64,
+    gpu_ms_median: f64,
+    readback_ms_median: f64,
+    downsample_ms_median: f64,
+    png_ms_median: f64,
+    ratio_to_floor: f64,
+    interior_pixels: Option<usize>,
+    interior_rmse: Option<f64>,
+    interior_max: Option<f64>,
+    interior_p99: Option<f64>,
+    interior_psnr_db: Option<f64>,
+    interior_over_1_255: Option<f64>,
+    interior_over_8_255: Option<f64>,
+    silhouette_pixels: Option<usize>,
+    silhouette_rmse: Option<f64>,
+    silhouette_max: Option<f64>,
+    silhouette_p99: Option<f64>,
+    silhouette_psnr_db: Option<f64>,
+    silhouette_over_1_255: Option<f64>,
+    silhouette_over_8_255: Option<f64>,
+    ssim: Option<f64>,
+    false_steps: Option<f64>,
+    interior_rmse_8bit: Option<f64>,
+    interior_max_8bit: Option<f64>,
+    silhouette_rmse_8bit: Option<f64>,
+    silhouette_max_8bit: Option<f64>,
+    interior_quantisation_share: Option<f64>,
 }
 
-fn to_csv(results: &[CaseResult]) -> String {
-    let mut out = String::from(
-        "geometry,triangles,lights,width,height,antialias,program,first_frame_ms,frame_ms_median,frame_ms_p25,frame_ms_p75,\
-         gpu_ms_median,readback_ms_median,downsample_ms_median,png_ms_median,ratio_to_floor,\
-         interior_pixels,interior_rmse,interior_max,interior_p99,interior_psnr_db,interior_over_1_255,interior_over_8_255,\
-         silhouette_pixels,silhouette_rmse,silhouette_max,silhouette_p99,silhouette_psnr_db,silhouette_over_1_255,silhouette_over_8_255,ssim,false_steps,\
-         interior_rmse_8bit,interior_max_8bit,silhouette_rmse_8bit,silhouette_max_8bit,interior_quantisation_share\n",
-    );
-    for r in results {
-        for row in csv_row(r) {
-            out.push_str(&row);
-            out.push('\n');
+impl CsvRow {
+    /// The case's columns and one program's timing; the error columns empty.
+    fn timing(r: &CaseResult, program: &'static str, t: &bench::Timing, ratio: f64) -> CsvRow {
+        CsvRow {
+            geometry: r.case.geometry.name(),
+            triangles: r.triangles,
+            lights: r.case.lights,
+            width: r.case.width,
+            height: r.case.height,
+            antialias: r.case.antialias.label(),
+            program,
+            first_frame_ms: t.first_frame_ms,
+            frame_ms_median: t.frame_ms.median,
+            frame_ms_p25: t.frame_ms.p25,
+            frame_ms_p75: t.frame_ms.p75,
+            gpu_ms_median: t.gpu_ms.median,
+            readback_ms_median: t.readback_ms.median,
+            downsample_ms_median: t.downsample_ms.median,
+            png_ms_median: t.png_ms.median,
+            ratio_to_floor: ratio,
+            interior_pixels: None,
+            interior_rmse: None,
+            interior_max: None,
+            interior_p99: None,
+            interior_psnr_db: None,
+            interior_over_1_255: None,
+            interior_over_8_255: None,
+            silhouette_pixels: None,
+            silhouette_rmse: None,
+            silhouette_max: None,
+            silhouette_p99: None,
+            silhouette_psnr_db: None,
+            silhouette_over_1_255: None,
+            silhouette_over_8_255: None,
+            ssim: None,
+            false_steps: None,
+            interior_rmse_8bit: None,
+            interior_max_8bit: None,
+            silhouette_rmse_8bit: None,
+            silhouette_max_8bit: None,
+            interior_quantisation_share: None,
         }
     }
-    out
+
+    fn mode(r: &CaseResult, m: &bench::ModeResult) -> CsvRow {
+        let (i, s) = (&m.errors.interior, &m.errors.silhouette);
+        CsvRow {
+            interior_pixels: Some(i.pixels),
+            interior_rmse: Some(i.rmse),
+            interior_max: Some(i.max_abs),
+            interior_p99: Some(i.p99),
+            interior_psnr_db: Some(i.psnr_db),
+            interior_over_1_255: Some(i.over_1_255),
+            interior_over_8_255: Some(i.over_8_255),
+            silhouette_pixels: Some(s.pixels),
+            silhouette_rmse: Some(s.rmse),
+            silhouette_max: Some(s.max_abs),
+            silhouette_p99: Some(s.p99),
+            silhouette_psnr_db: Some(s.psnr_db),
+            silhouette_over_1_255: Some(s.over_1_255),
+            silhouette_over_8_255: Some(s.over_8_255),
+            ssim: Some(m.errors.ssim),
+            false_steps: Some(m.errors.false_steps),
+            interior_rmse_8bit: Some(m.errors_8bit.0.rmse),
+            interior_max_8bit: Some(m.errors_8bit.0.max_abs),
+            silhouette_rmse_8bit: Some(m.errors_8bit.1.rmse),
+            silhouette_max_8bit: Some(m.errors_8bit.1.max_abs),
+            interior_quantisation_share: Some(m.interior_quantisation_share()),
+            ..CsvRow::timing(r, m.mode.name(), &m.timing, r.ratio_to_floor(m))
+        }
+    }
+}
+
+/// `results.csv`: per case, the floor's row and one row per mode.
+fn to_csv(results: &[CaseResult]) -> Result<Vec<u8>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for r in results {
+        writer.serialize(CsvRow::timing(r, "floor", &r.floor, 1.0))?;
+        for m in &r.modes {
+            writer.serialize(CsvRow::mode(r, m))?;
+        }
+    }
+    Ok(writer.into_inner().map_err(|e| e.into_error())?)
 }
 
 fn to_markdown(results: &[CaseResult]) -> String {
@@ -1299,13 +1354,7 @@ fn report_text(
     driver: &str,
 ) -> String {
     let mut s = String::new();
-    let date = std::process::Command::new("date")
-        .arg("-u")
-        .arg("+%Y-%m-%d")
-        .output()
-        .ok()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_default();
+    let date = jiff::Timestamp::now().strftime("%Y-%m-%d"); // UTC, as `date -u` gave it
     let _ = writeln!(s, "# Benchmarks: error against run time\n");
     let _ = writeln!(
         s,
