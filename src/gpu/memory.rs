@@ -49,9 +49,15 @@ pub fn create_buffer(
         }
     };
     // SAFETY: the allocation satisfies `requirements` of this buffer and is not bound elsewhere.
-    unsafe { device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }
-        .vk("vkBindBufferMemory")?;
-    Ok(Buffer { buffer, allocation })
+    let bound =
+        unsafe { device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }
+            .vk("vkBindBufferMemory");
+    let buffer = Buffer { buffer, allocation };
+    if let Err(e) = bound {
+        destroy_buffer(device, allocator, buffer); // nothing is left behind on failure
+        return Err(e);
+    }
+    Ok(buffer)
 }
 
 /// A host-visible buffer filled with `bytes`.
@@ -70,10 +76,12 @@ pub fn upload_buffer(
         usage,
         MemoryLocation::CpuToGpu,
     )?;
-    let mapped = buffer
-        .allocation
-        .mapped_slice_mut()
-        .ok_or_else(|| crate::Error::Invalid(format!("buffer {name} is not host-visible")))?;
+    let Some(mapped) = buffer.allocation.mapped_slice_mut() else {
+        destroy_buffer(device, allocator, buffer);
+        return Err(crate::Error::Invalid(format!(
+            "buffer {name} is not host-visible"
+        )));
+    };
     mapped[..bytes.len()].copy_from_slice(bytes);
     Ok(buffer)
 }
@@ -132,9 +140,20 @@ pub fn create_image(
             return Err(e.into());
         }
     };
+    // Frees the image and its memory on a failure below, so nothing is left behind.
+    let fail = |allocator: &mut Allocator, allocation: Allocation, e| {
+        // SAFETY: the image was never used; no view of it exists.
+        unsafe { device.destroy_image(image, None) };
+        let _ = allocator.free(allocation);
+        Err(e)
+    };
     // SAFETY: the allocation satisfies this image's requirements.
-    unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }
-        .vk("vkBindImageMemory")?;
+    let bound =
+        unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }
+            .vk("vkBindImageMemory");
+    if let Err(e) = bound {
+        return fail(allocator, allocation, e);
+    }
     let view_info = vk::ImageViewCreateInfo::default()
         .image(image)
         .view_type(vk::ImageViewType::TYPE_2D)
@@ -146,7 +165,11 @@ pub fn create_image(
             base_array_layer: 0,
             layer_count: 1,
         });
-    let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+    // SAFETY: a live, bound image; the view is destroyed with it by `destroy_image`.
+    let view = match unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView") {
+        Ok(view) => view,
+        Err(e) => return fail(allocator, allocation, e),
+    };
     Ok(Image {
         image,
         view,
