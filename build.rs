@@ -1,13 +1,23 @@
 //! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
 //! file:line message. Stages that include interpolation.glsl get a screen-linear variant too.
+//! `#include "interface.glsl"` is generated from src/gpu/interface.rs, the one place where the
+//! binding numbers, light-kind codes and specialization constants are written.
 
 use std::path::{Path, PathBuf};
+
+#[allow(dead_code)] // the renderer uses the rest of it
+#[path = "src/gpu/interface.rs"]
+mod interface;
 
 fn main() {
     let glsl = Path::new("glsl");
     println!("cargo:rerun-if-changed=glsl");
+    println!("cargo:rerun-if-changed=src/gpu/interface.rs");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    let header = interface::glsl_header();
+    // Written out too, for a person reading the shaders.
+    std::fs::write(out.join("interface.glsl"), &header).expect("cannot write interface.glsl");
     let compiler = shaderc::Compiler::new().expect("shaderc compiler could not be created");
 
     let mut failures = Vec::new();
@@ -46,6 +56,13 @@ fn main() {
                 options.add_macro_definition(name, None);
             }
             options.set_include_callback(|name, _kind, _from, _depth| {
+                if name == "interface.glsl" {
+                    return Ok(shaderc::ResolvedInclude {
+                        resolved_name: "interface.glsl (generated from src/gpu/interface.rs)"
+                            .into(),
+                        content: header.clone(),
+                    });
+                }
                 let file = glsl.join(name);
                 let content = std::fs::read_to_string(&file)
                     .map_err(|e| format!("{}: {e}", file.display()))?;

@@ -7,10 +7,8 @@
 #include "lighting.glsl"
 #include "vertex_pull.glsl"
 
-const uint FLAT_VERTEX_AVERAGE = 1u;
-
-layout(local_size_x = 64) in;
-layout(std430, set = 0, binding = 5) writeonly buffer Colors { vec4 triangle_colors[]; };
+layout(local_size_x = FLAT_GROUP_SIZE) in;
+layout(std430, set = 0, binding = BINDING_TRIANGLE_COLORS) writeonly buffer Colors { vec4 triangle_colors[]; };
 
 void main() {
     uint t = gl_GlobalInvocationID.x;

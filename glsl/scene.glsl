@@ -25,15 +25,11 @@ struct Draw {
     Material material;
 };
 
-const uint LIGHT_POINT = 0u;
-const uint LIGHT_DIRECTIONAL = 1u;
-const uint LIGHT_SPOT = 2u;
-const uint LIGHT_WARN = 3u;
-const uint SPECULAR_PHONG = 0u;
-const uint SPECULAR_BLINN = 1u;
-const uint OVERFLOW_SCALE = 1u;
+// Binding numbers, light-kind and parameter codes, and the specialization constants, from the
+// Rust definitions in src/gpu/interface.rs (build.rs generates this header).
+#include "interface.glsl"
 
-layout(std140, set = 0, binding = 0) uniform Frame {
+layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
     mat4 projection;
     mat4 eye_to_world;     // upper 3x3: eye-space vectors onto world axes (Warn's flaps)
     vec4 global_ambient;   // rgb
@@ -48,27 +44,6 @@ layout(push_constant) uniform PushConstants {
     uint triangle_count;  // flat, quadratic: triangles in this draw
 } pc;
 
-// Specialization constants (src/features.rs): each pipeline is compiled for its scene. The
-// defaults are the generic path: every feature on, one loop over the runtime light count.
-layout(constant_id = 0) const bool GENERIC = true;
-layout(constant_id = 1) const uint POINT_LIGHTS = 0u;        // lights[0 .. P)
-layout(constant_id = 2) const uint DIRECTIONAL_LIGHTS = 0u;  // lights[P .. P+D)
-layout(constant_id = 3) const uint SPOT_LIGHTS = 0u;         // lights[P+D .. P+D+S)
-layout(constant_id = 4) const bool ATTENUATION = true;
-layout(constant_id = 5) const bool SPECULAR = true;
-layout(constant_id = 6) const bool BLINN = false;
-layout(constant_id = 7) const bool SPOT_FALLOFF = true;
-layout(constant_id = 8) const bool EMISSION = true;
-layout(constant_id = 9) const bool AMBIENT = true;
-// Size of the lights array: the scene's light count when specialised, the renderer's maximum
-// for the generic path.
-layout(constant_id = 10) const uint LIGHT_CAPACITY = 1u;
-layout(constant_id = 11) const uint WARN_LIGHTS = 0u;  // lights[P+D+S .. P+D+S+W)
-layout(constant_id = 12) const bool WARN_FLAPS = true;
-layout(constant_id = 13) const bool WARN_CONES = true;
-layout(constant_id = 14) const bool DEPTH_CUE = true;
-layout(constant_id = 15) const bool OVERFLOW_SCALES = false;
-
 const bool USE_ATTENUATION = GENERIC || ATTENUATION;
 const bool USE_SPECULAR = GENERIC || SPECULAR;
 const bool USE_SPOT_FALLOFF = GENERIC || SPOT_FALLOFF;
@@ -81,8 +56,8 @@ const bool USE_DEPTH_CUE = GENERIC || DEPTH_CUE;
 // Uniform buffers, not storage buffers: every fragment reads the same lights and material, and
 // llvmpipe (like GPUs) serves uniform blocks from a fast constant path (measured in
 // BENCHMARKS.md). The draw's block is bound with a dynamic offset per draw.
-layout(std140, set = 0, binding = 1) uniform Lights { Light lights[LIGHT_CAPACITY]; };
-layout(std140, set = 0, binding = 2) uniform DrawBlock { Draw draw; };
+layout(std140, set = 0, binding = BINDING_LIGHTS) uniform Lights { Light lights[LIGHT_CAPACITY]; };
+layout(std140, set = 0, binding = BINDING_DRAWS) uniform DrawBlock { Draw draw; };
 
 // Object space to clip space. `precise` forbids FMA contraction and reassociation, so the
 // depth pre-pass (floor.vert) and Phong and quadratic compute bit-identical depths and the

@@ -3,8 +3,8 @@
 
 const uint VERTEX_FLOATS = 6u;  // position xyz, normal xyz
 
-layout(std430, set = 0, binding = 3) readonly buffer Vertices { float vertex_data[]; };
-layout(std430, set = 0, binding = 4) readonly buffer Indices { uint index_data[]; };
+layout(std430, set = 0, binding = BINDING_VERTICES) readonly buffer Vertices { float vertex_data[]; };
+layout(std430, set = 0, binding = BINDING_INDICES) readonly buffer Indices { uint index_data[]; };
 
 vec3 fetch(uint vertex, uint offset) {
     uint base = vertex * VERTEX_FLOATS + offset;

@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use glam::DVec3;
 
 use crate::eye::EyeScene;
+use crate::gpu::interface::{constant, CONSTANTS, CONSTANT_COUNT};
 use crate::scene::{Attenuation, LightKind};
 use crate::shading::{Interpolation, Overflow, ShadingMode, SpecularModel};
 
@@ -37,26 +38,6 @@ pub struct Features {
     pub interpolation: Interpolation,
     pub modes: Vec<ShadingMode>,
 }
-
-/// Specialization constant ids, in the order of `Features::constants` (glsl/scene.glsl).
-pub const CONSTANT_NAMES: [&str; 16] = [
-    "GENERIC",
-    "POINT_LIGHTS",
-    "DIRECTIONAL_LIGHTS",
-    "SPOT_LIGHTS",
-    "ATTENUATION",
-    "SPECULAR",
-    "BLINN",
-    "SPOT_FALLOFF",
-    "EMISSION",
-    "AMBIENT",
-    "LIGHT_CAPACITY",
-    "WARN_LIGHTS",
-    "WARN_FLAPS",
-    "WARN_CONES",
-    "DEPTH_CUE",
-    "OVERFLOW_SCALES",
-];
 
 impl Features {
     pub fn of(scene: &EyeScene, modes: &[ShadingMode]) -> Features {
@@ -108,28 +89,39 @@ impl Features {
         }
     }
 
-    /// The specialization constants (ids 0..16, see `CONSTANT_NAMES`), as 32-bit values.
+    /// The specialization constants, by id (`constant::*`), as 32-bit values.
     /// `generic` keeps every feature on and loops over the runtime light count instead;
     /// `light_capacity` sizes the lights array.
-    pub fn constants(&self, generic: bool, light_capacity: u32) -> [u32; 16] {
-        [
-            generic as u32,
-            self.point_lights,
-            self.directional_lights,
-            self.spot_lights,
-            self.attenuation as u32,
-            self.specular as u32,
+    pub fn constants(&self, generic: bool, light_capacity: u32) -> [u32; CONSTANT_COUNT] {
+        let mut c = [None; CONSTANT_COUNT];
+        let mut set = |id: u32, value: u32| c[id as usize] = Some(value);
+        set(constant::GENERIC, generic as u32);
+        set(constant::POINT_LIGHTS, self.point_lights);
+        set(constant::DIRECTIONAL_LIGHTS, self.directional_lights);
+        set(constant::SPOT_LIGHTS, self.spot_lights);
+        set(constant::ATTENUATION, self.attenuation as u32);
+        set(constant::SPECULAR, self.specular as u32);
+        set(
+            constant::BLINN,
             (self.specular_model == SpecularModel::Blinn) as u32,
-            self.spot_falloff as u32,
-            self.emission as u32,
-            self.ambient as u32,
-            light_capacity,
-            self.warn_lights,
-            self.warn_flaps as u32,
-            self.warn_cones as u32,
-            self.depth_cue as u32,
+        );
+        set(constant::SPOT_FALLOFF, self.spot_falloff as u32);
+        set(constant::EMISSION, self.emission as u32);
+        set(constant::AMBIENT, self.ambient as u32);
+        set(constant::LIGHT_CAPACITY, light_capacity);
+        set(constant::WARN_LIGHTS, self.warn_lights);
+        set(constant::WARN_FLAPS, self.warn_flaps as u32);
+        set(constant::WARN_CONES, self.warn_cones as u32);
+        set(constant::DEPTH_CUE, self.depth_cue as u32);
+        set(
+            constant::OVERFLOW_SCALES,
             (self.overflow == Overflow::Scale) as u32,
-        ]
+        );
+        // A constant added to src/gpu/interface.rs but not set above is a programming error,
+        // caught by the first render of any test.
+        std::array::from_fn(|i| {
+            c[i].unwrap_or_else(|| panic!("Features::constants sets no {}", CONSTANTS[i].name))
+        })
     }
 
     /// Flat and quadratic modes read vertices and indices from storage buffers.

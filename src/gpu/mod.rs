@@ -1,6 +1,7 @@
 //! Everything that touches Vulkan. Nothing outside this module names a `vk::` type.
 
 mod context;
+pub mod interface;
 mod memory;
 mod pipeline;
 mod renderer;

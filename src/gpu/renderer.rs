@@ -12,6 +12,7 @@ use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
+use super::interface::{binding, FLAT_GROUP_SIZE};
 use super::memory::{self, Buffer, Image, ImageParams};
 use super::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
@@ -196,20 +197,17 @@ pub struct Renderer<'c> {
     query_pool: vk::QueryPool,
 }
 
-// Slots in `buffers`, which are also the descriptor binding numbers (frame, lights, draws,
-// vertices, indices).
-const FRAME_BUFFER: usize = 0;
-const LIGHTS_BUFFER: usize = 1;
-const DRAWS_BUFFER: usize = 2;
-const COLORS_BUFFER: usize = 5;
-/// local_size_x of glsl/flat.comp.
-const FLAT_GROUP_SIZE: u32 = 64;
+// Slots in `buffers`, which are also the descriptor binding numbers (src/gpu/interface.rs).
+const FRAME_BUFFER: usize = binding::FRAME as usize;
+const LIGHTS_BUFFER: usize = binding::LIGHTS as usize;
+const DRAWS_BUFFER: usize = binding::DRAWS as usize;
+const COLORS_BUFFER: usize = binding::TRIANGLE_COLORS as usize;
+const VERTEX_BUFFER: usize = binding::VERTICES as usize;
+const INDEX_BUFFER: usize = binding::INDICES as usize;
 /// Bytes of one `Draw` block (glsl/scene.glsl).
 const DRAW_SIZE: u64 = std::mem::size_of::<upload::GpuDraw>() as u64;
 /// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
 const GENERIC_LIGHT_CAPACITY: u32 = 256;
-const VERTEX_BUFFER: usize = 3;
-const INDEX_BUFFER: usize = 4;
 
 impl<'c> Renderer<'c> {
     /// Upload `scene` and build pipelines for `modes` only.
@@ -722,7 +720,7 @@ impl<'c> Renderer<'c> {
         };
         let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | compute;
         let pulled = vk::ShaderStageFlags::VERTEX | compute;
-        let binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
+        let layout_binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
             vk::DescriptorSetLayoutBinding::default()
                 .binding(b)
                 .descriptor_type(ty)
@@ -734,12 +732,12 @@ impl<'c> Renderer<'c> {
         let dynamic = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
         let types = [ubo, ubo, dynamic, ssbo, ssbo, ssbo];
         let all_bindings = [
-            binding(0, ubo, shaded),
-            binding(1, ubo, shaded),
-            binding(2, dynamic, shaded),
-            binding(3, ssbo, pulled),
-            binding(4, ssbo, pulled),
-            binding(5, ssbo, pulled),
+            layout_binding(binding::FRAME, ubo, shaded),
+            layout_binding(binding::LIGHTS, ubo, shaded),
+            layout_binding(binding::DRAWS, dynamic, shaded),
+            layout_binding(binding::VERTICES, ssbo, pulled),
+            layout_binding(binding::INDICES, ssbo, pulled),
+            layout_binding(binding::TRIANGLE_COLORS, ssbo, pulled),
         ];
         // Bindings 3 and 4 (vertices, indices) exist only for the modes that pull vertices,
         // binding 5 (triangle colors) only for flat mode.

@@ -3,6 +3,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
+use super::interface::{light_kind, params};
 use crate::eye::EyeScene;
 use crate::scene::{cone_cos, DepthCue, Flaps, LightKind, Material};
 use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
@@ -79,10 +80,11 @@ pub struct DrawRange {
     pub vertex_offset: i32,
 }
 
-pub const LIGHT_POINT: f32 = 0.0;
-pub const LIGHT_DIRECTIONAL: f32 = 1.0;
-pub const LIGHT_SPOT: f32 = 2.0;
-pub const LIGHT_WARN: f32 = 3.0;
+// `Light.position.w` holds the kind as a float (src/gpu/interface.rs has the codes).
+const LIGHT_POINT: f32 = light_kind::POINT as f32;
+const LIGHT_DIRECTIONAL: f32 = light_kind::DIRECTIONAL as f32;
+const LIGHT_SPOT: f32 = light_kind::SPOT as f32;
+const LIGHT_WARN: f32 = light_kind::WARN as f32;
 
 /// Everything the pipelines read, as bytes-ready arrays.
 pub struct Packed {
@@ -179,16 +181,16 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
         params: [
             scene.lights.len() as u32,
             match scene.specular {
-                SpecularModel::Phong => 0,
-                SpecularModel::Blinn => 1,
+                SpecularModel::Phong => params::SPECULAR_PHONG,
+                SpecularModel::Blinn => params::SPECULAR_BLINN,
             },
             match scene.flat_method {
-                FlatMethod::Centroid => 0,
-                FlatMethod::VertexAverage => 1,
+                FlatMethod::Centroid => params::FLAT_CENTROID,
+                FlatMethod::VertexAverage => params::FLAT_VERTEX_AVERAGE,
             },
             match scene.overflow {
-                Overflow::Clamp => 0,
-                Overflow::Scale => 1,
+                Overflow::Clamp => params::OVERFLOW_CLAMP,
+                Overflow::Scale => params::OVERFLOW_SCALE,
             },
         ],
     };
