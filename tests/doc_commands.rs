@@ -22,6 +22,7 @@ const DOCUMENTS: &[&str] = &[
     "README.md",
     "BENCHMARKS.md",
     "STABILITY.md",
+    "ARCHITECTURE.md",
     "assets/models/README.md",
 ];
 
