@@ -3,7 +3,13 @@
 
 mod common;
 
-use vkshade::bench::{self, Case, Geometry, RunOptions};
+// The benchmark's case runner (scenes, light rigs, one timed and compared case), as `bench`
+// runs it.
+#[allow(dead_code)]
+#[path = "../src/bin/bench/case.rs"]
+mod bench;
+
+use bench::{Case, Geometry, RunOptions};
 use vkshade::eye::EyeScene;
 use vkshade::metrics;
 use vkshade::reference::{render_truth, TruthOptions};

@@ -8,7 +8,6 @@
 //! parallel spread a batch over processes and machines, and rerun it after a failure.
 
 mod camera_path;
-pub mod cost;
 mod jobs;
 mod shard;
 

@@ -6,17 +6,17 @@ use std::time::Instant;
 
 use glam::{DMat4, DVec3};
 
-use crate::antialias::Antialias;
-use crate::error::{Error, Result};
-use crate::eye::EyeScene;
-use crate::frame::Frame;
-use crate::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
-use crate::mesh::{self, Mesh, Shape};
-use crate::metrics::{self, ErrorStats, ImageErrors, MedianCi, Spread};
-use crate::output;
-use crate::reference::{render_truth, Truth, TruthOptions};
-use crate::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
-use crate::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
+use vkshade::antialias::Antialias;
+use vkshade::error::{Error, Result};
+use vkshade::eye::EyeScene;
+use vkshade::frame::Frame;
+use vkshade::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
+use vkshade::mesh::{self, Mesh, Shape};
+use vkshade::metrics::{self, ErrorStats, ImageErrors, MedianCi, Spread};
+use vkshade::output;
+use vkshade::reference::{render_truth, Truth, TruthOptions};
+use vkshade::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
+use vkshade::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
 
 /// What the sweep renders: an analytic sphere or torus at a tessellation, or a mesh file.
 #[derive(Debug, Clone)]

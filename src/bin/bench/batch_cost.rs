@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use crate::error::{Error, Result};
-use crate::metrics::Spread;
-use crate::shading::ShadingMode;
+use vkshade::error::{Error, Result};
+use vkshade::metrics::Spread;
+use vkshade::shading::ShadingMode;
 
 pub struct CostOptions {
     /// The `render` binary.
@@ -189,4 +189,66 @@ impl Cost {
         }
         s
     }
+}
+
+/// Rounds of `--batch-cost`: each a batch run and as many single-image processes.
+pub const BATCH_COST_ROUNDS: usize = 5;
+
+/// `bench --batch-cost`: measures and prints the table; with `--report` writes it into
+/// assets/bench/batch.md and BENCHMARKS.md.
+pub fn run_batch_cost(args: &crate::Args) -> anyhow::Result<()> {
+    use anyhow::{bail, Context as _};
+    use vkshade::gpu::{Context, ContextOptions};
+
+    use crate::{cpu_model, ctx_line};
+    let exe = std::env::current_exe().context("cannot find this executable's folder")?;
+    let render = exe.with_file_name(format!("render{}", std::env::consts::EXE_SUFFIX));
+    if !render.is_file() {
+        bail!(
+            "{} not found: build it beside bench first (cargo build --release)",
+            render.display()
+        );
+    }
+    let ctx = Context::new(&ContextOptions {
+        device_name: args.device.clone(),
+        ..ContextOptions::default()
+    })?;
+    let (driver, info) = ctx.driver_info();
+    let device = ctx_line(&driver, &info);
+    drop(ctx);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let options = CostOptions {
+        render,
+        scene: root.join("assets/scenes/default.toml"),
+        images: args.images.max(1),
+        rounds: BATCH_COST_ROUNDS,
+        work: args.out.join("batch-cost"),
+    };
+    eprintln!(
+        "{} images × {BATCH_COST_ROUNDS} rounds: render --batch against a process per image, on {device}",
+        options.images
+    );
+    let cost = measure(&options)?;
+    let build = if cfg!(debug_assertions) {
+        "debug build"
+    } else {
+        "release build"
+    };
+    let setup = format!(
+        "the default scene, 800×600 Phong, {build}; {device}, {} with {} threads",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let text = cost.markdown(&setup);
+    println!("{text}");
+    if args.report {
+        let path = root.join("assets/bench/batch.md");
+        vkshade::output::write_atomically(&path, text.as_bytes())?;
+        eprintln!("wrote {}", path.display());
+        crate::report::splice_report_section(
+            "## Batch rendering: many images in one process",
+            &text,
+        )?;
+    }
+    Ok(())
 }

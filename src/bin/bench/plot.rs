@@ -12,9 +12,9 @@ use std::path::Path;
 
 use image::{Rgb, RgbImage};
 
-use crate::error::Result;
-use crate::output;
-use crate::text;
+use vkshade::error::Result;
+use vkshade::output;
+use vkshade::text;
 
 /// The size [`Plot::write`] draws at.
 pub const DEFAULT_WIDTH: u32 = 900;
@@ -30,6 +30,7 @@ pub struct Point {
 }
 
 impl Point {
+    #[cfg(test)]
     pub fn new(x: f64, y: f64, label: impl Into<String>) -> Self {
         Self {
             x,
@@ -1376,7 +1377,7 @@ mod tests {
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
         let missing = dir.join("nope").join("p.svg");
         let err = demo().write(&missing, &png).unwrap_err();
-        assert!(matches!(err, crate::Error::Write { .. }), "{err}");
+        assert!(matches!(err, vkshade::Error::Write { .. }), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -8,14 +8,14 @@ use std::path::Path;
 
 use glam::{DMat4, DVec3};
 
-use crate::error::Result;
-use crate::eye::EyeScene;
-use crate::frame::Frame;
-use crate::gpu::{Context, Renderer};
-use crate::mesh::Mesh;
-use crate::reference::agree;
-use crate::scene::{self, Scene};
-use crate::shading::ShadingMode;
+use vkshade::error::Result;
+use vkshade::eye::EyeScene;
+use vkshade::frame::Frame;
+use vkshade::gpu::{Context, Renderer};
+use vkshade::mesh::Mesh;
+use vkshade::reference::agree;
+use vkshade::scene::{self, Scene};
+use vkshade::shading::ShadingMode;
 
 /// The agreement bound every case is held to: 1/1024 in every channel of the float image, a
 /// quarter of an 8-bit step (as in tests/reference_agreement.rs, where lavapipe measures
@@ -378,7 +378,7 @@ fn translated(scene: &Scene, by: DVec3) -> Scene {
         o.transform = DMat4::from_translation(by) * o.transform;
     }
     for l in &mut s.lights {
-        use crate::scene::LightKind::*;
+        use vkshade::scene::LightKind::*;
         match &mut l.kind {
             Point { position } | Spot { position, .. } | Warn { position, .. } => *position += by,
             Directional { .. } => {}
@@ -595,7 +595,10 @@ pub fn report(results: &[(Case, Vec<ModeOutcome>)], device: &str) -> String {
         results.len(),
         ShadingMode::ALL.len()
     );
-    s.push_str(include_str!("../assets/bench/stability-notes.md"));
+    s.push_str(include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/bench/stability-notes.md"
+    )));
     s.push_str("\n## Every case\n\n");
     s.push_str(&table(results));
     s

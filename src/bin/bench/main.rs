@@ -1,0 +1,161 @@
+//! `bench`: error against run time for every shading mode, measured side by side on one device.
+//!
+//! Sweeps geometry (an analytic sphere and torus at many tessellations, and real meshes) × light
+//! count × resolution; for each case it times the floor (geometry only) and the four modes in one
+//! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
+//! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
+
+mod batch_cost;
+mod case;
+mod figures;
+mod plot;
+mod report;
+mod specialization;
+mod stability;
+mod sweep;
+mod tables;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Parser;
+
+use vkshade::gpu::{Context, ContextOptions};
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Benchmark: error against run time for flat, Gouraud, Phong and quadratic shading",
+    after_help = "Examples:\n  \
+        bench --quick                 a small sweep (under a minute), checked for consistency\n  \
+        bench                         the full sweep -> bench-out/\n  \
+        bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
+        bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
+        bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md\n  \
+        bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md"
+)]
+struct Args {
+    /// A small sweep that finishes in under a minute (used by CI).
+    #[arg(long)]
+    quick: bool,
+    /// Output folder for the CSV, table, plots and heat maps.
+    #[arg(long, default_value = "bench-out")]
+    out: PathBuf,
+    /// Also write BENCHMARKS.md (project root) and copy its figures into assets/bench/.
+    #[arg(long)]
+    report: bool,
+    /// Instead of the sweep: run the numerical-stability cases in every mode and write
+    /// STABILITY.md (project root) with each case's max error against the f64 reference.
+    #[arg(long)]
+    stability: bool,
+    /// Timed frames per program and case (after warm-up); with --specialization, timed rounds
+    /// (default 40, after 5 warm-up rounds).
+    #[arg(long)]
+    frames: Option<usize>,
+    /// Sphere tessellations to sweep (segments), replacing the default list, e.g. 16,64,256.
+    #[arg(long, value_delimiter = ',')]
+    segments: Option<Vec<u32>>,
+    /// Torus tessellations to sweep (segments), replacing the default list, e.g. 8,32.
+    #[arg(long, value_delimiter = ',')]
+    torus: Option<Vec<u32>>,
+    /// Leave out the torus.
+    #[arg(long)]
+    no_torus: bool,
+    /// Light counts to sweep, replacing the default list, e.g. 1,8.
+    #[arg(long, value_delimiter = ',')]
+    lights: Option<Vec<usize>>,
+    /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080 (the
+    /// specialisation comparison runs at the last).
+    #[arg(long, value_delimiter = ',', value_parser = sweep::parse_size)]
+    size: Option<Vec<(u32, u32)>>,
+    /// Shade Phong and quadratic without their depth pre-pass.
+    #[arg(long)]
+    no_depth_prepass: bool,
+    /// Leave out the meshes (teapot, bunny).
+    #[arg(long)]
+    no_meshes: bool,
+    /// Leave out the anti-aliasing cases.
+    #[arg(long)]
+    no_aa: bool,
+    /// Run under the validation layer (slower; timings then mean little).
+    #[arg(long)]
+    validate: bool,
+    /// Use the first Vulkan device whose name contains this.
+    #[arg(long)]
+    device: Option<String>,
+    /// Instead of the sweep: time `render --batch` against one `render` process per image,
+    /// and the first frame with Mesa's shader cache cold and warm. With --report, also write
+    /// assets/bench/batch.md (BENCHMARKS.md includes it).
+    #[arg(long)]
+    batch_cost: bool,
+    /// With --batch-cost: images per batch, and processes per round.
+    #[arg(long, default_value_t = 16)]
+    images: usize,
+    /// Instead of the sweep: only the specialised-against-generic comparison (the four scenes,
+    /// every mode) at the last --size (default 1920x1080), with the floor in the same rounds.
+    /// Writes <out>/specialization.md; with --report, also assets/bench/specialization.md
+    /// (BENCHMARKS.md includes it).
+    #[arg(long)]
+    specialization: bool,
+}
+
+/// One of the modes the flags ask for: the stability cases, the batch cost, the specialisation
+/// comparison, or the sweep.
+fn run(args: &Args) -> Result<()> {
+    if args.stability {
+        report::run_stability(args)
+    } else if args.batch_cost {
+        batch_cost::run_batch_cost(args)
+    } else if args.specialization {
+        specialization::run_specialization(args)
+    } else {
+        sweep::run(args)
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// A progress line for logs, where the progress bar is hidden (not a terminal).
+fn note(line: &str) {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        eprintln!("{line}");
+    }
+}
+
+fn ctx_line(driver: &str, info: &str) -> String {
+    format!("{driver}, {info}")
+}
+
+/// The Vulkan context the command line asks for (device, validation).
+fn context(args: &Args) -> Result<Context> {
+    let options = ContextOptions {
+        validate: args.validate,
+        device_name: args.device.clone(),
+        gpu_assisted: false,
+    }
+    .validate_from_env();
+    Ok(Context::new(&options)?)
+}
+
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into())
+}
