@@ -246,6 +246,10 @@ const EXAMPLES: &[Example] = &[
         "tests/batch.rs runs it and compares it with a single-process batch",
     ),
     elsewhere(
+        "cargo clippy --lib --no-default-features",
+        ".ci/run runs it in every CI run (the library without the binaries' dependencies)",
+    ),
+    elsewhere(
         "scripts/run.sh test",
         ".ci/run runs it in a fresh clone with no ../shared beside it (checked below)",
     ),

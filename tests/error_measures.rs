@@ -8,6 +8,9 @@ mod common;
 #[allow(dead_code)]
 #[path = "../src/bin/bench/case.rs"]
 mod bench;
+#[allow(dead_code)]
+#[path = "../src/bin/bench/timing.rs"]
+mod timing;
 
 use bench::{Case, Geometry, RunOptions};
 use vkshade::eye::EyeScene;

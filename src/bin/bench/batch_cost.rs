@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use crate::timing::Spread;
 use vkshade::error::{Error, Result};
-use vkshade::metrics::Spread;
 use vkshade::shading::ShadingMode;
 
 pub struct CostOptions {

@@ -12,7 +12,9 @@ use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
 use vkshade::gpu::{ColorTarget, Context, Program, RenderOptions, Renderer};
 use vkshade::mesh::{self, Mesh, Shape};
-use vkshade::metrics::{self, ErrorStats, ImageErrors, MedianCi, Spread};
+use vkshade::metrics::{self, ErrorStats, ImageErrors};
+
+use crate::timing::{MedianCi, Spread};
 use vkshade::output;
 use vkshade::reference::{render_truth, Truth, TruthOptions};
 use vkshade::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};

@@ -14,6 +14,7 @@ mod specialization;
 mod stability;
 mod sweep;
 mod tables;
+mod timing;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context as _, Result};
 
+use crate::timing;
 use vkshade::gpu::Context;
-use vkshade::metrics;
 use vkshade::output;
 
 use crate::case::{self, RunOptions};
@@ -71,11 +71,11 @@ pub fn specialization_markdown(
         "release build"
     };
     let n = run.frames;
-    let ci = match metrics::median_ci_rank(n) {
+    let ci = match timing::median_ci_rank(n) {
         Some(k) => format!(
             "here ranks {k} and {} of the {n} sorted speed-ups, coverage {:.1} %",
             n - k + 1,
-            100.0 * metrics::median_ci_coverage(n, k)
+            100.0 * timing::median_ci_coverage(n, k)
         ),
         None => format!("none here: it needs 6 rounds, this run has {n}"),
     };
@@ -106,7 +106,7 @@ pub fn specialization_markdown(
         std::thread::available_parallelism().map_or(0, |n| n.get()),
         run.warmup
     );
-    let speedup = |c: &metrics::MedianCi| {
+    let speedup = |c: &timing::MedianCi| {
         if c.lo.is_nan() {
             format!("{:.2} [–]", c.median)
         } else {
