@@ -21,6 +21,7 @@ fn main() {
     let compiler = shaderc::Compiler::new().expect("shaderc compiler could not be created");
 
     let mut failures = Vec::new();
+    let mut compiled = Vec::new(); // output names, for the SPIR-V table src/shaders.rs includes
     let mut entries: Vec<_> = std::fs::read_dir(glsl)
         .expect("glsl/ folder is missing")
         .map(|e| e.expect("unreadable entry in glsl/").path())
@@ -76,6 +77,7 @@ fn main() {
                 Ok(artifact) => {
                     let file = out.join(format!("{output}.spv"));
                     std::fs::write(&file, artifact.as_binary_u8()).expect("cannot write SPIR-V");
+                    compiled.push(output.clone());
                 }
                 Err(e) => failures.push(match define {
                     Some(d) => format!("{e}(with {d} defined)"),
@@ -84,6 +86,18 @@ fn main() {
             }
         }
     }
+    // `SPIRV`: every compiled stage by file name ("phong-screen-linear.frag"), so the Rust side
+    // finds a mode's stages from the mode table's shader names instead of a list of its own.
+    let mut table = String::from("pub static SPIRV: &[(&str, &[u8])] = &[\n");
+    for name in &compiled {
+        let file = out.join(format!("{name}.spv"));
+        table.push_str(&format!(
+            "    ({name:?}, include_bytes!({:?})),\n",
+            file.display().to_string()
+        ));
+    }
+    table.push_str("];\n");
+    std::fs::write(out.join("spirv.rs"), table).expect("cannot write spirv.rs");
     if !failures.is_empty() {
         // glslang's messages already read "file:line: error: ...": print them as they are.
         for f in &failures {

@@ -9,7 +9,7 @@ use glam::DVec3;
 use crate::eye::EyeScene;
 use crate::gpu::interface::{constant, CONSTANTS, CONSTANT_COUNT};
 use crate::scene::{Attenuation, LightKind};
-use crate::shading::{Interpolation, Overflow, ShadingMode, SpecularModel};
+use crate::shading::{Fetch, Interpolation, Overflow, ShadingMode, SpecularModel, MODES};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Features {
@@ -37,6 +37,16 @@ pub struct Features {
     /// Picks the SPIR-V variant of the smooth modes (a qualifier, not a constant).
     pub interpolation: Interpolation,
     pub modes: Vec<ShadingMode>,
+}
+
+/// "flat and quadratic modes": the modes that pull their triangles from storage buffers.
+fn pulled_modes() -> String {
+    let names: Vec<_> = MODES
+        .iter()
+        .filter(|m| m.fetch == Fetch::Pulled)
+        .map(|m| m.name)
+        .collect();
+    format!("{} modes", names.join(" and "))
 }
 
 impl Features {
@@ -124,17 +134,18 @@ impl Features {
         })
     }
 
-    /// Flat and quadratic modes read vertices and indices from storage buffers.
+    /// Modes that pull their triangles (flat, quadratic) read vertices and indices from
+    /// storage buffers.
     pub fn needs_vertex_storage(&self) -> bool {
-        self.modes
-            .iter()
-            .any(|&m| matches!(m, ShadingMode::Flat | ShadingMode::Quadratic))
+        self.modes.iter().any(|m| m.spec().fetch == Fetch::Pulled)
     }
 
-    /// Gouraud, Phong, quadratic's depth pre-pass (and the floor) read vertex attributes
-    /// through the index buffer.
+    /// Modes drawn from vertex attributes (Gouraud, Phong), and the depth pre-pass of the
+    /// per-fragment modes (quadratic's too), read vertex attributes through the index buffer.
     pub fn needs_vertex_input(&self) -> bool {
-        self.modes.iter().any(|&m| m != ShadingMode::Flat)
+        self.modes
+            .iter()
+            .any(|m| m.spec().fetch == Fetch::Attributes || m.spec().per_fragment)
     }
 
     /// The features and what the pipelines leave out, in plain words (`render --explain`).
@@ -247,10 +258,10 @@ impl Features {
             }
         }
         if !self.needs_vertex_storage() {
-            out.push(
-                "the vertex and index storage buffers that only flat and quadratic modes read"
-                    .into(),
-            );
+            out.push(format!(
+                "the vertex and index storage buffers that only {} read",
+                pulled_modes()
+            ));
         }
         if !self.needs_vertex_input() {
             out.push(

@@ -1,43 +1,58 @@
-//! SPIR-V compiled from glsl/ by build.rs.
+//! SPIR-V compiled from glsl/ by build.rs, found by the mode table's shader names.
 
 use crate::shading::{Interpolation, ShadingMode};
 
-macro_rules! spirv {
-    ($name:literal) => {
-        include_bytes!(concat!(env!("OUT_DIR"), "/", $name, ".spv"))
-    };
+// `SPIRV`: (file name, bytes) of every stage build.rs compiled.
+include!(concat!(env!("OUT_DIR"), "/spirv.rs"));
+
+/// The SPIR-V of one compiled stage, e.g. "phong-screen-linear.frag".
+fn stage(name: &str) -> &'static [u8] {
+    SPIRV
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, bytes)| *bytes)
+        // build.rs compiles every stage in glsl/; `every_mode_has_its_stages` proves the names.
+        .unwrap_or_else(|| panic!("{name} is not among the compiled shaders"))
 }
 
-/// The vertex and fragment SPIR-V of a shading mode, as bytes. The smooth modes have a
+/// The vertex and fragment SPIR-V of a shading mode, as bytes. A mode that interpolates has a
 /// screen-linear (noperspective) variant; flat mode interpolates nothing.
 pub fn stages(mode: ShadingMode, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
-    let screen = interpolation == Interpolation::ScreenLinear;
-    match (mode, screen) {
-        (ShadingMode::Flat, _) => (spirv!("flat.vert"), spirv!("flat.frag")),
-        (ShadingMode::Gouraud, false) => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
-        (ShadingMode::Gouraud, true) => (
-            spirv!("gouraud-screen-linear.vert"),
-            spirv!("gouraud-screen-linear.frag"),
-        ),
-        (ShadingMode::Phong, false) => (spirv!("phong.vert"), spirv!("phong.frag")),
-        (ShadingMode::Phong, true) => (
-            spirv!("phong-screen-linear.vert"),
-            spirv!("phong-screen-linear.frag"),
-        ),
-        (ShadingMode::Quadratic, false) => (spirv!("quadratic.vert"), spirv!("quadratic.frag")),
-        (ShadingMode::Quadratic, true) => (
-            spirv!("quadratic-screen-linear.vert"),
-            spirv!("quadratic-screen-linear.frag"),
-        ),
-    }
+    let spec = mode.spec();
+    let variant = match interpolation {
+        Interpolation::ScreenLinear if spec.interpolates => "-screen-linear",
+        _ => "",
+    };
+    (
+        stage(&format!("{}{variant}.vert", spec.shaders)),
+        stage(&format!("{}{variant}.frag", spec.shaders)),
+    )
 }
 
 /// The floor pipeline's stages: geometry only, one constant color (the benchmark's baseline).
 pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
-    (spirv!("floor.vert"), spirv!("floor.frag"))
+    (stage("floor.vert"), stage("floor.frag"))
 }
 
 /// Flat mode's compute pre-pass: one color per triangle.
 pub fn flat_compute() -> &'static [u8] {
-    spirv!("flat.comp")
+    stage("flat.comp")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_mode_has_its_stages() {
+        for mode in ShadingMode::ALL {
+            for interpolation in [Interpolation::Perspective, Interpolation::ScreenLinear] {
+                let (vert, frag) = stages(mode, interpolation);
+                // SPIR-V's magic number, little-endian.
+                assert_eq!(vert[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                assert_eq!(frag[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+            }
+        }
+        assert!(!flat_compute().is_empty() && !floor_stages().0.is_empty());
+    }
 }

@@ -16,6 +16,74 @@ pub enum ShadingMode {
     Quadratic,
 }
 
+/// How a mode's draw gets its triangles' corners.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fetch {
+    /// Vertex attributes (position, normal) through the index buffer.
+    Attributes,
+    /// The vertex shader pulls its whole triangle from the vertex and index storage buffers
+    /// (drawn without an index buffer), so it can pass per-triangle values on `flat`.
+    Pulled,
+}
+
+/// One shading mode, everything the renderer, the command line and `--explain` derive from:
+/// adding a mode is a row here, its shaders in glsl/, and its exact evaluation in the reference.
+#[derive(Debug)]
+pub struct ModeSpec {
+    pub mode: ShadingMode,
+    /// The name on the command line, in scene files, output names and reports.
+    pub name: &'static str,
+    /// The shader pair in glsl/: `<shaders>.vert` and `<shaders>.frag`.
+    pub shaders: &'static str,
+    pub fetch: Fetch,
+    /// A compute pass before the draw (flat: lights each triangle once into a color buffer).
+    pub compute_pass: bool,
+    /// Lights per fragment, so the depth pre-pass pays: each pixel is shaded once.
+    pub per_fragment: bool,
+    /// Interpolates something across the triangle, so it has a screen-linear variant.
+    pub interpolates: bool,
+}
+
+/// Every shading mode, in `ShadingMode::ALL` order.
+pub const MODES: [ModeSpec; 4] = [
+    ModeSpec {
+        mode: ShadingMode::Flat,
+        name: "flat",
+        shaders: "flat",
+        fetch: Fetch::Pulled,
+        compute_pass: true,
+        per_fragment: false,
+        interpolates: false,
+    },
+    ModeSpec {
+        mode: ShadingMode::Gouraud,
+        name: "gouraud",
+        shaders: "gouraud",
+        fetch: Fetch::Attributes,
+        compute_pass: false,
+        per_fragment: false,
+        interpolates: true,
+    },
+    ModeSpec {
+        mode: ShadingMode::Phong,
+        name: "phong",
+        shaders: "phong",
+        fetch: Fetch::Attributes,
+        compute_pass: false,
+        per_fragment: true,
+        interpolates: true,
+    },
+    ModeSpec {
+        mode: ShadingMode::Quadratic,
+        name: "quadratic",
+        shaders: "quadratic",
+        fetch: Fetch::Pulled,
+        compute_pass: false,
+        per_fragment: true,
+        interpolates: true,
+    },
+];
+
 impl ShadingMode {
     pub const ALL: [ShadingMode; 4] = [
         ShadingMode::Flat,
@@ -24,17 +92,22 @@ impl ShadingMode {
         ShadingMode::Quadratic,
     ];
 
+    /// This mode's row of `MODES`.
+    pub fn spec(self) -> &'static ModeSpec {
+        &MODES[self as usize]
+    }
+
     pub fn name(self) -> &'static str {
-        match self {
-            ShadingMode::Flat => "flat",
-            ShadingMode::Gouraud => "gouraud",
-            ShadingMode::Phong => "phong",
-            ShadingMode::Quadratic => "quadratic",
-        }
+        self.spec().name
     }
 
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
+        MODES.iter().find(|m| m.name == name).map(|m| m.mode)
+    }
+
+    /// The names, as a user would list them: "flat, gouraud, phong, quadratic".
+    pub fn names() -> String {
+        MODES.map(|m| m.name).join(", ")
     }
 }
 
@@ -95,4 +168,31 @@ pub enum Interpolation {
     /// Linear in screen space, after the perspective divide, as a scanline renderer that
     /// interpolates in screen coordinates does (the seeds' "perspective distortion").
     ScreenLinear,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_in_mode_order() {
+        for (i, mode) in ShadingMode::ALL.into_iter().enumerate() {
+            assert_eq!(MODES[i].mode, mode);
+            assert_eq!(mode.spec().mode, mode);
+            assert_eq!(ShadingMode::from_name(mode.name()), Some(mode));
+        }
+    }
+
+    /// Scene files name modes through serde; those names are the table's.
+    #[test]
+    fn scene_files_use_the_table_names() {
+        #[derive(Deserialize)]
+        struct Shading {
+            mode: ShadingMode,
+        }
+        for spec in &MODES {
+            let parsed: Shading = toml::from_str(&format!("mode = {:?}", spec.name)).unwrap();
+            assert_eq!(parsed.mode, spec.mode);
+        }
+    }
 }

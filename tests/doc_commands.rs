@@ -495,3 +495,21 @@ fn ci_runs_the_quick_start_in_a_fresh_clone() {
     );
     assert!(clone < cd && cd < at("scripts/run.sh render") && cd < at("scripts/run.sh test"));
 }
+
+/// The README describes every shading mode of the mode table (a `- **name**:` bullet under
+/// "Shading modes"), and no other.
+#[test]
+fn the_readme_describes_every_mode_of_the_table() {
+    let readme = std::fs::read_to_string(common::manifest_dir().join("README.md")).unwrap();
+    let section = readme
+        .split("\n## Shading modes\n")
+        .nth(1)
+        .and_then(|rest| rest.split("\n## ").next())
+        .expect("README.md has a Shading modes section");
+    let described: Vec<&str> = section
+        .lines()
+        .filter_map(|l| l.strip_prefix("- **")?.split("**").next())
+        .collect();
+    let table: Vec<&str> = vkshade::shading::MODES.iter().map(|m| m.name).collect();
+    assert_eq!(described, table);
+}

@@ -364,7 +364,10 @@ fn parse_modes(text: &str) -> std::result::Result<Modes, String> {
     let mut modes = Vec::new();
     for name in text.split(',') {
         let mode = ShadingMode::from_name(name.trim()).ok_or_else(|| {
-            format!("{name:?} is not a mode: use flat, gouraud, phong, quadratic, a comma-separated list of them, or all")
+            format!(
+                "{name:?} is not a mode: use {}, a comma-separated list of them, or all",
+                ShadingMode::names()
+            )
         })?;
         if !modes.contains(&mode) {
             modes.push(mode);

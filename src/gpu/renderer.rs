@@ -25,7 +25,7 @@ use crate::eye::EyeScene;
 use crate::features::Features;
 use crate::frame::{Frame, FrameTimings};
 use crate::shaders;
-use crate::shading::{Interpolation, ShadingMode};
+use crate::shading::{Fetch, Interpolation, ShadingMode};
 
 const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// A frame that takes longer than this is treated as a lost device rather than waited on forever.
@@ -55,19 +55,22 @@ impl Program {
 
     /// Modes that light per fragment, where shading a hidden surface costs the most.
     fn shades_per_fragment(self) -> bool {
-        matches!(
-            self,
-            Program::Shade(ShadingMode::Phong | ShadingMode::Quadratic)
-        )
+        matches!(self, Program::Shade(m) if m.spec().per_fragment)
     }
 
     fn vertex_input(self) -> VertexInput {
         match self {
-            // Both fetch their triangle's corners from the storage buffers.
-            Program::Shade(ShadingMode::Flat | ShadingMode::Quadratic) => VertexInput::None,
-            Program::Shade(_) => VertexInput::PositionNormal,
+            Program::Shade(m) => match m.spec().fetch {
+                Fetch::Pulled => VertexInput::None,
+                Fetch::Attributes => VertexInput::PositionNormal,
+            },
             Program::Floor => VertexInput::Position,
         }
+    }
+
+    /// Flat's compute pass lights each triangle before the draw.
+    fn has_compute_pass(self) -> bool {
+        matches!(self, Program::Shade(m) if m.spec().compute_pass)
     }
 }
 
@@ -348,7 +351,7 @@ impl<'c> Renderer<'c> {
             pulls_vertices: programs
                 .iter()
                 .any(|p| p.vertex_input() == VertexInput::None),
-            flat: modes.contains(&ShadingMode::Flat),
+            flat: programs.iter().any(|p| p.has_compute_pass()),
             // The depth pre-pass draws indexed, through the vertex input, for every mode.
             reads_attributes: prepass
                 || programs
@@ -1121,7 +1124,7 @@ impl<'c> Renderer<'c> {
                     0,
                 );
             }
-            if program == Program::Shade(ShadingMode::Flat) {
+            if program.has_compute_pass() {
                 self.record_flat_colors(cb);
             }
             device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
