@@ -38,8 +38,45 @@ pub enum Error {
     },
     #[error("GPU memory allocation failed: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),
+    /// The device cannot render what the scene asks. `setting` names the scene field or option
+    /// that asks; the message says what the device allows and how to fit.
+    #[error("{message}")]
+    DeviceLimit {
+        setting: &'static str,
+        message: String,
+    },
+    /// A failure in one job of a jobs file, named by its index.
+    #[error("{}: jobs[{job}]: {source}", file.display())]
+    Job {
+        file: PathBuf,
+        job: usize,
+        source: Box<Error>,
+    },
+    /// The validation layer reported messages while rendering `path`; it was not written.
+    #[error(
+        "validation layer reported {errors} error(s) and {warnings} warning(s) rendering {}; it was not written:\n{}",
+        path.display(),
+        messages.join("\n")
+    )]
+    Validation {
+        path: PathBuf,
+        errors: u32,
+        warnings: u32,
+        messages: Vec<String>,
+    },
+    /// An output name that cannot be written with the options given.
+    #[error("{}: {message}", path.display())]
+    Output { path: PathBuf, message: String },
+    /// A renderer asked for what it was not built for (the caller's mistake, not the input's).
     #[error("{0}")]
-    Invalid(String),
+    Usage(String),
+    /// The GPU stopped answering.
+    #[error("the GPU did not finish a frame within {seconds} s: the device may be lost")]
+    DeviceLost { seconds: u64 },
+    /// Something the code guarantees did not hold (build.rs's SPIR-V, memory that must be
+    /// host-visible): a bug to report, not bad input.
+    #[error("internal error: {0}")]
+    Internal(String),
 }
 
 /// Attach the name of the failing call to a raw Vulkan result.

@@ -71,10 +71,11 @@ impl ImageFormat {
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
         match ext.as_deref() {
-            Some("exr" | "pfm") if png16 => Err(Error::Invalid(format!(
-                "{}: a float file has no bit depth to choose: drop --png16, or write a .png",
-                path.display()
-            ))),
+            Some("exr" | "pfm") if png16 => Err(Error::Output {
+                path: path.to_path_buf(),
+                message: "a float file has no bit depth to choose: drop --png16, or write a .png"
+                    .into(),
+            }),
             Some("exr") => Ok(ImageFormat::Exr),
             Some("pfm") => Ok(ImageFormat::Pfm),
             _ if png16 => Ok(ImageFormat::Png16),

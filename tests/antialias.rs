@@ -249,8 +249,19 @@ fn a_supersampled_target_beyond_the_device_limit_is_refused() {
     let eye = EyeScene::new(&scene);
     let err = Renderer::new(&ctx, &eye, &[ShadingMode::Flat])
         .err()
-        .expect("a target beyond the device's limit must fail")
-        .to_string();
+        .expect("a target beyond the device's limit must fail");
+    // A typed error that names the setting to change.
+    assert!(
+        matches!(
+            err,
+            vkshade::Error::DeviceLimit {
+                setting: "image.supersample",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let err = err.to_string();
     assert!(
         err.contains("supersample = 2") && err.contains("larger than this device allows"),
         "{err}"

@@ -89,12 +89,10 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
         let job = &batch.jobs[image.job];
         let key = (job.scene, job.width, job.height);
         // Name the job in a failure the scene file could not foresee (e.g. too large for the device).
-        let in_job = |e: Error| {
-            Error::Invalid(format!(
-                "{}: jobs[{}]: {e}",
-                batch.file.display(),
-                image.job
-            ))
+        let in_job = |e: Error| Error::Job {
+            file: batch.file.clone(),
+            job: image.job,
+            source: Box::new(e),
         };
         let scene = &mut batch.scenes[job.scene];
         scene.camera = image.camera;
@@ -134,13 +132,12 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
         // Check before writing, so an image rendered with a validation error is never kept.
         let report = ctx.validation_report();
         if !report.is_clean() {
-            return Err(Error::Invalid(format!(
-                "validation layer reported {} error(s) and {} warning(s) rendering {}; it was not written:\n{}",
-                report.errors,
-                report.warnings,
-                image.output.display(),
-                report.messages.join("\n")
-            )));
+            return Err(Error::Validation {
+                path: image.output.clone(),
+                errors: report.errors,
+                warnings: report.warnings,
+                messages: report.messages.clone(),
+            });
         }
         create_parent(&image.output)?;
         output::write_png(&image.output, &output::to_rgb8_encoded(&frame, encoding))?;

@@ -78,7 +78,7 @@ pub fn upload_buffer(
     )?;
     let Some(mapped) = buffer.allocation.mapped_slice_mut() else {
         destroy_buffer(device, allocator, buffer);
-        return Err(crate::Error::Invalid(format!(
+        return Err(crate::Error::Internal(format!(
             "buffer {name} is not host-visible"
         )));
     };

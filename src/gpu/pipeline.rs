@@ -42,7 +42,7 @@ pub struct PipelineParams<'a> {
 
 fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
     let words = ash::util::read_spv(&mut Cursor::new(spirv))
-        .map_err(|e| Error::Invalid(format!("bad SPIR-V: {e}")))?;
+        .map_err(|e| Error::Internal(format!("bad SPIR-V: {e}")))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
     // SAFETY: `words` is SPIR-V produced by build.rs; the module is destroyed right after use.
     unsafe { device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")

@@ -231,16 +231,19 @@ impl<'c> Renderer<'c> {
         options: &RenderOptions,
     ) -> Result<Self> {
         if programs.is_empty() {
-            return Err(Error::Invalid(
+            return Err(Error::Usage(
                 "a renderer needs at least one shading mode".into(),
             ));
         }
         let max = ctx.max_image_side();
         if scene.width > max || scene.height > max {
-            return Err(Error::Invalid(format!(
+            return Err(Error::DeviceLimit {
+                setting: "image.width/height",
+                message: format!(
                 "image {}×{} is larger than this device allows ({max} per side): lower image.width/height",
                 scene.width, scene.height
-            )));
+            ),
+            });
         }
         let aa = scene.antialias;
         let k = aa.supersample.max(1);
@@ -249,20 +252,26 @@ impl<'c> Renderer<'c> {
             scene.height.saturating_mul(k),
         );
         if width > max || height > max {
-            return Err(Error::Invalid(format!(
+            return Err(Error::DeviceLimit {
+                setting: "image.supersample",
+                message: format!(
                 "image {}×{} with supersample = {k} renders a {width}×{height} target, larger than this device allows ({max} per side): lower image.supersample or image.width/height",
                 scene.width, scene.height
-            )));
+            ),
+            });
         }
         let offered = msaa_sample_counts(ctx);
         if !offered.contains(&aa.msaa) {
             let list: Vec<String> = offered.iter().map(u32::to_string).collect();
-            return Err(Error::Invalid(format!(
+            return Err(Error::DeviceLimit {
+                setting: "image.msaa",
+                message: format!(
                 "msaa = {} (image.msaa, --msaa): this device ({}) offers {} samples per pixel for float color and depth: use one of those",
                 aa.msaa,
                 ctx.device_name(),
                 list.join(", ")
-            )));
+            ),
+            });
         }
         let asked = options.color_target();
         let target = if asked.supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa)) {
@@ -279,13 +288,16 @@ impl<'c> Renderer<'c> {
         let needed = pixels * (samples * (texel + 4) + resolve + texel);
         let heap = ctx.largest_heap_bytes();
         if needed > heap {
-            return Err(Error::Invalid(format!(
+            return Err(Error::DeviceLimit {
+                setting: "image.width/height",
+                message: format!(
                 "image {}×{} needs {} MiB of render targets, more than this device's largest memory heap ({} MiB): lower image.width/height, image.msaa or image.supersample",
                 scene.width,
                 scene.height,
                 needed >> 20,
                 heap >> 20
-            )));
+            ),
+            });
         }
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: ctx.instance.clone(),
@@ -312,13 +324,16 @@ impl<'c> Renderer<'c> {
             (scene.lights.len() as u32).max(1)
         };
         if scene.lights.len() as u32 > light_capacity.min(device_capacity) {
-            return Err(Error::Invalid(format!(
+            return Err(Error::DeviceLimit {
+                setting: "lights",
+                message: format!(
                 "{} lights: this {} pipeline holds at most {} (the device's uniform buffer range is {} bytes)",
                 scene.lights.len(),
                 if options.generic { "generic" } else { "specialised" },
                 light_capacity.min(device_capacity),
                 limits.max_uniform_buffer_range
-            )));
+            ),
+            });
         }
         let align = limits.min_uniform_buffer_offset_alignment.max(1);
         let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
@@ -456,7 +471,7 @@ impl<'c> Renderer<'c> {
                 scene.height * self.supersample,
             ) == (self.extent.width, self.extent.height);
         if !same {
-            return Err(Error::Invalid(
+            return Err(Error::Usage(
                 "update needs the same meshes, image size, anti-aliasing and Features (light \
                  kinds and counts, attenuation, specular, ...): make a new renderer"
                     .into(),
@@ -473,7 +488,7 @@ impl<'c> Renderer<'c> {
             let mapped = self.buffers[slot]
                 .allocation
                 .mapped_slice_mut()
-                .ok_or_else(|| Error::Invalid("uniform buffer is not host-visible".into()))?;
+                .ok_or_else(|| Error::Internal("uniform buffer is not host-visible".into()))?;
             // A plain copy into mapped memory the GPU is not using (the last frame's
             // fence was waited on in `render`).
             mapped[..bytes.len()].copy_from_slice(&bytes);
@@ -860,9 +875,7 @@ impl<'c> Renderer<'c> {
             .iter()
             .find(|(p, _)| *p == program)
             .map(|(_, p)| *p)
-            .ok_or_else(|| {
-                Error::Invalid(format!("no pipeline was built for {}", program.name()))
-            })?;
+            .ok_or_else(|| Error::Usage(format!("no pipeline was built for {}", program.name())))?;
         self.record(pipeline, program)?;
         let device = self.ctx.device.clone();
         let command_buffers = [self.command_buffer];
@@ -875,10 +888,9 @@ impl<'c> Renderer<'c> {
         match waited {
             Ok(()) => {}
             Err(vk::Result::TIMEOUT) => {
-                return Err(Error::Invalid(format!(
-                    "the GPU did not finish a frame within {} s: the device may be lost",
-                    FENCE_TIMEOUT.as_secs()
-                )))
+                return Err(Error::DeviceLost {
+                    seconds: FENCE_TIMEOUT.as_secs(),
+                })
             }
             Err(e) => {
                 return Err(Error::Vulkan {
@@ -896,7 +908,7 @@ impl<'c> Renderer<'c> {
             .readback
             .as_ref()
             .and_then(|b| b.allocation.mapped_slice())
-            .ok_or_else(|| Error::Invalid("readback buffer is not host-visible".into()))?;
+            .ok_or_else(|| Error::Internal("readback buffer is not host-visible".into()))?;
         let used = (self.extent.width as u64
             * self.extent.height as u64
             * self.target.bytes_per_pixel()) as usize;
@@ -1069,7 +1081,7 @@ impl<'c> Renderer<'c> {
         let device = self.device();
         let cb = self.command_buffer;
         let (Some(color), Some(readback)) = (&self.color, &self.readback) else {
-            return Err(Error::Invalid("render targets were not created".into()));
+            return Err(Error::Internal("render targets were not created".into()));
         };
         let clear = [
             vk::ClearValue {

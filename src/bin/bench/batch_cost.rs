@@ -9,7 +9,8 @@ use std::process::Command;
 use std::time::Instant;
 
 use crate::timing::Spread;
-use vkshade::error::{Error, Result};
+use anyhow::{anyhow, Result};
+use vkshade::error::Error;
 use vkshade::shading::ShadingMode;
 
 pub struct CostOptions {
@@ -48,17 +49,17 @@ fn run_render(o: &CostOptions, args: &[&str], cache: &Path) -> Result<(f64, Opti
         .env_remove("MESA_SHADER_CACHE_DISABLE")
         .env_remove("VKSHADE_VALIDATE")
         .output()
-        .map_err(|e| Error::Invalid(format!("cannot run {}: {e}", o.render.display())))?;
+        .map_err(|e| anyhow!("cannot run {}: {e}", o.render.display()))?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
     let stdout = String::from_utf8_lossy(&out.stdout);
     if !out.status.success() {
-        return Err(Error::Invalid(format!(
+        return Err(anyhow!(
             "{} {} failed: {}{}",
             o.render.display(),
             args.join(" "),
             stdout,
             String::from_utf8_lossy(&out.stderr)
-        )));
+        ));
     }
     // The line of the first mode rendered: "phong        41.2 ms  gpu ...".
     let first_frame = stdout.lines().find_map(|l| {

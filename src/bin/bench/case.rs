@@ -537,7 +537,7 @@ pub fn compare_specialization(
     let base = variants
         .iter()
         .position(|(label, _)| *label == BASELINE)
-        .ok_or_else(|| Error::Invalid(format!("the variants need a {BASELINE:?} one")))?;
+        .ok_or_else(|| Error::Usage(format!("the variants need a {BASELINE:?} one")))?;
     let eye = EyeScene::new(scene);
     let mut out = Vec::new();
     for mode in ShadingMode::ALL {
