@@ -3,9 +3,11 @@
 
 use std::ffi::{c_void, CStr};
 use std::sync::atomic::{AtomicU32, Ordering};
-use std::sync::{Arc, Mutex};
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use crate::error::{Error, Result, VkContext};
 
@@ -137,9 +139,24 @@ pub struct Context {
     /// Bits of a timestamp that are valid on our queue (0: no timestamps).
     pub(crate) timestamp_valid_bits: u32,
     validating: bool,
+    /// The device's memory allocator (gpu-allocator), shared by its renderers; dropped before
+    /// the device.
+    allocator: ManuallyDrop<Mutex<Allocator>>,
 }
 
 impl Context {
+    /// The device's allocator, for one allocation or free. A panic while it was held leaves
+    /// its bookkeeping intact (gpu-allocator updates it before returning), so a poisoned lock
+    /// is taken over rather than propagated.
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Live allocations on this device, across its renderers.
+    pub fn allocation_count(&self) -> usize {
+        self.allocator().generate_report().allocations.len()
+    }
+
     pub fn new(options: &ContextOptions) -> Result<Self> {
         // SAFETY: loading the system Vulkan loader; its functions are only called through `entry`.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {
@@ -235,6 +252,23 @@ impl Context {
             unsafe { instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: queue 0 of `queue_family` was requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        // One allocator for the device, shared by every renderer on it.
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { device.destroy_device(None) };
+                return Err(e.into()); // `partial` destroys the instance
+            }
+        };
         partial.instance = None;
         partial.debug = None;
 
@@ -250,6 +284,7 @@ impl Context {
             queue_family,
             timestamp_valid_bits,
             validating: validate,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
         })
     }
 
@@ -338,6 +373,9 @@ impl Drop for Context {
         // Context and so is already gone; wait for the queue, then destroy in reverse order.
         unsafe {
             let _ = self.device.device_wait_idle();
+            // Every allocation was freed by its renderer; the allocator's memory blocks go
+            // before the device that owns them.
+            ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
             if let Some((loader, messenger)) = self.debug.take() {
                 loader.destroy_debug_utils_messenger(messenger, None);

@@ -4,11 +4,9 @@
 //! Every handle starts null and is filled in by `new`; `Drop` destroys the non-null ones, so a
 //! failure half-way through construction cleans up what was made.
 
-use std::mem::ManuallyDrop;
 use std::time::{Duration, Instant};
 
 use ash::vk;
-use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
@@ -151,7 +149,6 @@ pub fn msaa_sample_counts(ctx: &Context) -> Vec<u32> {
 
 pub struct Renderer<'c> {
     ctx: &'c Context,
-    allocator: ManuallyDrop<Allocator>,
     /// The size rendered at: the scene's, times the supersampling factor.
     extent: vk::Extent2D,
     /// Samples per pixel of the attachments (multisampling).
@@ -299,14 +296,6 @@ impl<'c> Renderer<'c> {
             ),
             });
         }
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: ctx.instance.clone(),
-            device: ctx.device.clone(),
-            physical_device: ctx.physical,
-            debug_settings: Default::default(),
-            buffer_device_address: false,
-            allocation_sizes: Default::default(),
-        })?;
         let bg = scene.background.as_vec3();
         let modes: Vec<ShadingMode> = programs
             .iter()
@@ -339,7 +328,6 @@ impl<'c> Renderer<'c> {
         let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
         let mut r = Renderer {
             ctx,
-            allocator: ManuallyDrop::new(allocator),
             extent: vk::Extent2D { width, height },
             samples: vk::SampleCountFlags::from_raw(aa.msaa),
             supersample: k,
@@ -496,9 +484,10 @@ impl<'c> Renderer<'c> {
         Ok(())
     }
 
-    /// Live GPU memory allocations (for tests that check an animation does not grow).
+    /// Live GPU memory allocations on this renderer's device (for tests that check an
+    /// animation does not grow).
     pub fn allocation_count(&self) -> usize {
-        self.allocator.generate_report().allocations.len()
+        self.ctx.allocation_count()
     }
 
     /// The color target frames are rendered into.
@@ -610,7 +599,7 @@ impl<'c> Renderer<'c> {
         let single = vk::SampleCountFlags::TYPE_1;
         let color = memory::create_image(
             &device,
-            &mut self.allocator,
+            &mut self.ctx.allocator(),
             &ImageParams {
                 name: "color target",
                 extent: self.extent,
@@ -625,7 +614,7 @@ impl<'c> Renderer<'c> {
         if multisampled {
             let color_ms = memory::create_image(
                 &device,
-                &mut self.allocator,
+                &mut self.ctx.allocator(),
                 &ImageParams {
                     name: "multisampled color target",
                     extent: self.extent,
@@ -639,7 +628,7 @@ impl<'c> Renderer<'c> {
         }
         let depth = memory::create_image(
             &device,
-            &mut self.allocator,
+            &mut self.ctx.allocator(),
             &ImageParams {
                 name: "depth target",
                 extent: self.extent,
@@ -669,7 +658,7 @@ impl<'c> Renderer<'c> {
             self.extent.width as u64 * self.extent.height as u64 * self.target.bytes_per_pixel();
         self.readback = Some(memory::create_buffer(
             &device,
-            &mut self.allocator,
+            &mut self.ctx.allocator(),
             "readback",
             size,
             vk::BufferUsageFlags::TRANSFER_DST,
@@ -710,14 +699,14 @@ impl<'c> Renderer<'c> {
             ),
         ];
         for (name, bytes, usage) in items {
-            let buffer = memory::upload_buffer(&device, &mut self.allocator, name, bytes, usage)?;
+            let buffer = memory::upload_buffer(&device, &mut self.ctx.allocator(), name, bytes, usage)?;
             self.buffers.push(buffer);
         }
         if self.flat {
             // One color per triangle, written by flat.comp, read by flat.vert.
             let colors = memory::create_buffer(
                 &device,
-                &mut self.allocator,
+                &mut self.ctx.allocator(),
                 "triangle colors",
                 (packed.indices.len() / 3 * 16) as u64,
                 storage,
@@ -1237,14 +1226,13 @@ impl Drop for Renderer<'_> {
             device.destroy_framebuffer(self.framebuffer, None);
             device.destroy_render_pass(self.render_pass, None);
         }
+        let mut allocator = self.ctx.allocator();
         for b in self.buffers.drain(..).chain(self.readback.take()) {
-            memory::destroy_buffer(&device, &mut self.allocator, b);
+            memory::destroy_buffer(&device, &mut allocator, b);
         }
         let images = [self.color.take(), self.color_ms.take(), self.depth.take()];
         for i in images.into_iter().flatten() {
-            memory::destroy_image(&device, &mut self.allocator, i);
+            memory::destroy_image(&device, &mut allocator, i);
         }
-        // SAFETY: every allocation was freed above; the allocator is not used again.
-        unsafe { ManuallyDrop::drop(&mut self.allocator) };
     }
 }
