@@ -16,6 +16,7 @@ pub mod frame;
 pub mod gpu;
 pub mod metrics;
 pub mod output;
+pub mod plan;
 pub mod reference;
 pub mod shaders;
 pub mod text;

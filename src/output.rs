@@ -13,7 +13,7 @@ use crate::antialias::Antialias;
 use crate::encoding::Encoding;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
-use crate::gpu::ColorTarget;
+use crate::plan::ColorTarget;
 use crate::text;
 
 /// Quantise a [0, 1] value to 8 bits (round to nearest; out-of-range clamps).

@@ -20,8 +20,9 @@ pub use shard::Shard;
 
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
-use crate::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
+use crate::gpu::{Context, ContextOptions, Renderer};
 use crate::output;
+use crate::plan::{Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
 
 /// Renderers kept at once: each holds its meshes and full-size targets on the device, so a
@@ -121,8 +122,8 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
                     target: output::ImageFormat::Png8.color_target(encoding, &antialias),
                     ..options.render
                 };
-                let renderer =
-                    Renderer::with_options(&ctx, &eye, &programs, &render).map_err(in_job)?;
+                let plan = RenderPlan::new(&eye, &programs, &render);
+                let renderer = Renderer::with_plan(&ctx, &eye, plan).map_err(in_job)?;
                 summary.renderers += 1;
                 kept.push(Kept { key, renderer });
                 kept.len() - 1

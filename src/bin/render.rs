@@ -10,9 +10,9 @@ use clap::Parser;
 use vkshade::antialias::{self, Filter};
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
-use vkshade::features::Features;
-use vkshade::gpu::{ColorTarget, Context, ContextOptions, Program, RenderOptions, Renderer};
+use vkshade::gpu::{Context, ContextOptions, Renderer};
 use vkshade::output;
+use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
 
@@ -203,15 +203,23 @@ fn run(args: &Args) -> Result<()> {
             scene.encoding.name()
         );
     }
-    let render_options = RenderOptions {
-        generic: args.generic,
-        depth_prepass: !args.no_depth_prepass,
-        target: format.color_target(scene.encoding, &scene.antialias),
-    };
+    // Decided once: what the renderer will build, and what --explain says it builds.
+    let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
+    let plan = RenderPlan::new(
+        &eye,
+        &programs,
+        &RenderOptions {
+            generic: args.generic,
+            depth_prepass: !args.no_depth_prepass,
+            target: format.color_target(scene.encoding, &scene.antialias),
+        },
+    );
     if args.explain {
-        print!("{}", Features::of(&eye, &modes).explain());
-        let target = render_options.color_target();
-        println!("{}", explain_target(target, format, &scene, args.generic));
+        print!("{}", plan.features.explain());
+        println!(
+            "{}",
+            explain_target(plan.target, format, &scene, args.generic)
+        );
         return Ok(());
     }
 
@@ -235,8 +243,7 @@ fn run(args: &Args) -> Result<()> {
     );
 
     let t = Instant::now();
-    let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
-    let mut renderer = Renderer::with_options(&ctx, &eye, &programs, &render_options)?;
+    let mut renderer = Renderer::with_plan(&ctx, &eye, plan)?;
     println!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),

@@ -2,8 +2,8 @@
 //! One `Context` owns them all and destroys them last, in reverse order of creation.
 
 use std::ffi::{c_void, CStr};
-use std::sync::atomic::{AtomicU32, Ordering};
 use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::vk;
@@ -149,7 +149,9 @@ impl Context {
     /// its bookkeeping intact (gpu-allocator updates it before returning), so a poisoned lock
     /// is taken over rather than propagated.
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
-        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        self.allocator
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// Live allocations on this device, across its renderers.

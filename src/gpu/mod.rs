@@ -8,6 +8,7 @@ mod renderer;
 mod target;
 mod upload;
 
+pub use crate::plan::{Program, RenderOptions, RenderPlan};
 pub use context::{Context, ContextOptions, ValidationReport, FILTERED_MESSAGES, VALIDATE_ENV};
-pub use renderer::{msaa_sample_counts, Program, RenderOptions, Renderer};
+pub use renderer::{msaa_sample_counts, Renderer};
 pub use target::ColorTarget;

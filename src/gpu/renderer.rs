@@ -15,13 +15,13 @@ use super::memory::{self, Buffer, Image, ImageParams};
 use super::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
 };
-use super::target::ColorTarget;
 use super::upload::{self, DrawRange, GpuLight, GpuPush, Packed};
-use crate::antialias::{self, Filter};
+use crate::antialias;
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
 use crate::frame::{Frame, FrameTimings};
+use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shaders;
 use crate::shading::{Fetch, Interpolation, ShadingMode};
 
@@ -29,31 +29,13 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// A frame that takes longer than this is treated as a lost device rather than waited on forever.
 const FENCE_TIMEOUT: Duration = Duration::from_secs(300);
 
-/// What a pipeline draws: a shading mode, or the unlit floor the benchmark measures against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Program {
-    Shade(ShadingMode),
-    Floor,
-}
-
+/// The Vulkan side of a program: its shaders and how its vertices arrive.
 impl Program {
-    pub fn name(self) -> &'static str {
-        match self {
-            Program::Shade(m) => m.name(),
-            Program::Floor => "floor",
-        }
-    }
-
     fn stages(self, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
         match self {
             Program::Shade(m) => shaders::stages(m, interpolation),
             Program::Floor => shaders::floor_stages(),
         }
-    }
-
-    /// Modes that light per fragment, where shading a hidden surface costs the most.
-    fn shades_per_fragment(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().per_fragment)
     }
 
     fn vertex_input(self) -> VertexInput {
@@ -63,54 +45,6 @@ impl Program {
                 Fetch::Attributes => VertexInput::PositionNormal,
             },
             Program::Floor => VertexInput::Position,
-        }
-    }
-
-    /// Flat's compute pass lights each triangle before the draw.
-    fn has_compute_pass(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().compute_pass)
-    }
-}
-
-impl From<ShadingMode> for Program {
-    fn from(mode: ShadingMode) -> Self {
-        Program::Shade(mode)
-    }
-}
-
-/// How the pipelines are compiled and used.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RenderOptions {
-    /// Every feature on, one loop over a runtime light count (for comparison); otherwise each
-    /// pipeline is specialised for the scene's Features.
-    pub generic: bool,
-    /// Phong and quadratic modes first lay down depth with a depth-only pass, then shade each
-    /// pixel once (GREATER_OR_EQUAL under reversed Z, no depth writes) instead of shading
-    /// hidden surfaces that are later overwritten.
-    pub depth_prepass: bool,
-    /// The color target asked for (ignored by `generic`); the float one where the device cannot
-    /// render into it.
-    pub target: ColorTarget,
-}
-
-impl RenderOptions {
-    /// The color target these options ask for (the device may lack it): the generic path keeps
-    /// every feature on, the float target included.
-    pub fn color_target(&self) -> ColorTarget {
-        if self.generic {
-            ColorTarget::Float
-        } else {
-            self.target
-        }
-    }
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        RenderOptions {
-            generic: false,
-            depth_prepass: true,
-            target: ColorTarget::Float,
         }
     }
 }
@@ -153,9 +87,6 @@ pub struct Renderer<'c> {
     extent: vk::Extent2D,
     /// Samples per pixel of the attachments (multisampling).
     samples: vk::SampleCountFlags,
-    /// Supersampling factor and filter: the frame read back is filtered down by `supersample`.
-    supersample: u32,
-    filter: Filter,
     clear_color: [f32; 4],
     render_pass: vk::RenderPass,
     framebuffer: vk::Framebuffer,
@@ -180,13 +111,6 @@ pub struct Renderer<'c> {
     flat_compute: vk::Pipeline,
     /// Depth-only pass before per-fragment shading (null unless used).
     depth_prepass: vk::Pipeline,
-    features: Features,
-    /// Some program pulls vertices from storage buffers (flat, quadratic).
-    pulls_vertices: bool,
-    /// Flat mode is asked for: its triangle-color buffer and compute pass exist.
-    flat: bool,
-    /// Some program reads vertex attributes through the index buffer.
-    reads_attributes: bool,
     /// Entries in the lights uniform array (specialization constant LIGHT_CAPACITY).
     light_capacity: u32,
     /// Bytes between consecutive Draw blocks: DRAW_SIZE rounded up to the offset alignment.
@@ -195,6 +119,8 @@ pub struct Renderer<'c> {
     command_buffer: vk::CommandBuffer,
     fence: vk::Fence,
     query_pool: vk::QueryPool,
+    /// What this renderer was built to do.
+    plan: RenderPlan,
 }
 
 // Slots in `buffers`, which are also the descriptor binding numbers (src/gpu/interface.rs).
@@ -221,12 +147,20 @@ impl<'c> Renderer<'c> {
         Self::with_options(ctx, scene, programs, &RenderOptions::default())
     }
 
+    /// As `with_plan`, with the plan made from `programs` and `options`.
     pub fn with_options(
         ctx: &'c Context,
         scene: &EyeScene,
         programs: &[Program],
         options: &RenderOptions,
     ) -> Result<Self> {
+        Self::with_plan(ctx, scene, RenderPlan::new(scene, programs, options))
+    }
+
+    /// Upload `scene` and build what `plan` says, complete: its targets, buffers, descriptors,
+    /// pipelines and commands. Refuses first what the device cannot hold.
+    pub fn with_plan(ctx: &'c Context, scene: &EyeScene, plan: RenderPlan) -> Result<Self> {
+        let programs = &plan.programs;
         if programs.is_empty() {
             return Err(Error::Usage(
                 "a renderer needs at least one shading mode".into(),
@@ -242,8 +176,8 @@ impl<'c> Renderer<'c> {
             ),
             });
         }
-        let aa = scene.antialias;
-        let k = aa.supersample.max(1);
+        let aa = plan.antialias;
+        let k = plan.supersample();
         let (width, height) = (
             scene.width.saturating_mul(k),
             scene.height.saturating_mul(k),
@@ -270,9 +204,11 @@ impl<'c> Renderer<'c> {
             ),
             });
         }
-        let asked = options.color_target();
-        let target = if asked.supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa)) {
-            asked
+        let target = if plan
+            .target
+            .supported(ctx, vk::SampleCountFlags::from_raw(aa.msaa))
+        {
+            plan.target
         } else {
             ColorTarget::Float
         };
@@ -297,17 +233,10 @@ impl<'c> Renderer<'c> {
             });
         }
         let bg = scene.background.as_vec3();
-        let modes: Vec<ShadingMode> = programs
-            .iter()
-            .filter_map(|p| match p {
-                Program::Shade(m) => Some(*m),
-                Program::Floor => None,
-            })
-            .collect();
         let light_size = std::mem::size_of::<upload::GpuLight>() as u32;
         let limits = &ctx.properties.limits;
         let device_capacity = limits.max_uniform_buffer_range / light_size;
-        let light_capacity = if options.generic {
+        let light_capacity = if plan.generic {
             GENERIC_LIGHT_CAPACITY.min(device_capacity)
         } else {
             (scene.lights.len() as u32).max(1)
@@ -318,20 +247,18 @@ impl<'c> Renderer<'c> {
                 message: format!(
                 "{} lights: this {} pipeline holds at most {} (the device's uniform buffer range is {} bytes)",
                 scene.lights.len(),
-                if options.generic { "generic" } else { "specialised" },
+                if plan.generic { "generic" } else { "specialised" },
                 light_capacity.min(device_capacity),
                 limits.max_uniform_buffer_range
             ),
             });
         }
         let align = limits.min_uniform_buffer_offset_alignment.max(1);
-        let prepass = options.depth_prepass && programs.iter().any(|p| p.shades_per_fragment());
+        let prepass = plan.depth_prepass;
         let mut r = Renderer {
             ctx,
             extent: vk::Extent2D { width, height },
             samples: vk::SampleCountFlags::from_raw(aa.msaa),
-            supersample: k,
-            filter: aa.filter,
             target,
             // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
             clear_color: [bg.x, bg.y, bg.z, 0.0],
@@ -350,27 +277,18 @@ impl<'c> Renderer<'c> {
             pipelines: Vec::new(),
             flat_compute: vk::Pipeline::null(),
             depth_prepass: vk::Pipeline::null(),
-            features: Features::of(scene, &modes),
-            pulls_vertices: programs
-                .iter()
-                .any(|p| p.vertex_input() == VertexInput::None),
-            flat: programs.iter().any(|p| p.has_compute_pass()),
-            // The depth pre-pass draws indexed, through the vertex input, for every mode.
-            reads_attributes: prepass
-                || programs
-                    .iter()
-                    .any(|p| p.vertex_input() != VertexInput::None),
             light_capacity,
             draw_stride: DRAW_SIZE.div_ceil(align) * align,
             command_pool: vk::CommandPool::null(),
             command_buffer: vk::CommandBuffer::null(),
             fence: vk::Fence::null(),
             query_pool: vk::QueryPool::null(),
+            plan,
         };
         r.create_targets()?;
         r.upload(&upload::pack(scene))?;
         r.create_descriptors()?;
-        let constants = r.features.constants(options.generic, r.light_capacity);
+        let constants = r.plan.features.constants(r.plan.generic, r.light_capacity);
         if prepass {
             r.depth_prepass = create_pipeline(
                 &ctx.device,
@@ -386,31 +304,29 @@ impl<'c> Renderer<'c> {
                 },
             )?;
         }
-        for &program in programs {
-            if !r.pipelines.iter().any(|(p, _)| *p == program) {
-                let (vertex_spirv, fragment_spirv) = program.stages(r.features.interpolation);
-                let depth = if prepass && program.shades_per_fragment() {
-                    DepthUse::AfterPrepass
-                } else {
-                    DepthUse::TestAndWrite
-                };
-                let pipeline = create_pipeline(
-                    &ctx.device,
-                    &PipelineParams {
-                        vertex_spirv,
-                        fragment_spirv: Some(fragment_spirv),
-                        depth,
-                        vertex_input: program.vertex_input(),
-                        layout: r.pipeline_layout,
-                        render_pass: r.render_pass,
-                        samples: r.samples,
-                        constants: &constants,
-                    },
-                )?;
-                r.pipelines.push((program, pipeline));
-            }
+        for program in r.plan.programs.clone() {
+            let (vertex_spirv, fragment_spirv) = program.stages(r.plan.features.interpolation);
+            let depth = if prepass && program.shades_per_fragment() {
+                DepthUse::AfterPrepass
+            } else {
+                DepthUse::TestAndWrite
+            };
+            let pipeline = create_pipeline(
+                &ctx.device,
+                &PipelineParams {
+                    vertex_spirv,
+                    fragment_spirv: Some(fragment_spirv),
+                    depth,
+                    vertex_input: program.vertex_input(),
+                    layout: r.pipeline_layout,
+                    render_pass: r.render_pass,
+                    samples: r.samples,
+                    constants: &constants,
+                },
+            )?;
+            r.pipelines.push((program, pipeline));
         }
-        if r.flat {
+        if r.plan.has_compute_pass() {
             r.flat_compute = create_compute_pipeline(
                 &ctx.device,
                 shaders::flat_compute(),
@@ -450,13 +366,13 @@ impl<'c> Renderer<'c> {
                 .iter()
                 .zip(&self.ranges)
                 .all(|(d, r)| d.mesh.indices.len() as u32 == r.index_count)
-            && Features::of(scene, &self.features.modes) == self.features
-            && scene.antialias.supersample.max(1) == self.supersample
+            && Features::of(scene, &self.plan.features.modes) == self.plan.features
+            && scene.antialias.supersample.max(1) == self.plan.supersample()
             && scene.antialias.msaa == self.samples.as_raw()
-            && scene.antialias.filter == self.filter
+            && scene.antialias.filter == self.plan.antialias.filter
             && (
-                scene.width * self.supersample,
-                scene.height * self.supersample,
+                scene.width * self.plan.supersample(),
+                scene.height * self.plan.supersample(),
             ) == (self.extent.width, self.extent.height);
         if !same {
             return Err(Error::Usage(
@@ -497,7 +413,7 @@ impl<'c> Renderer<'c> {
 
     /// What the scene needs, which the pipelines were specialised for.
     pub fn features(&self) -> &Features {
-        &self.features
+        &self.plan.features
     }
 
     fn device(&self) -> &ash::Device {
@@ -673,11 +589,11 @@ impl<'c> Renderer<'c> {
         // Each mesh buffer gets only the usages some pipeline reads it through.
         let mut vertex_usage = vk::BufferUsageFlags::empty();
         let mut index_usage = vk::BufferUsageFlags::empty();
-        if self.pulls_vertices {
+        if self.plan.pulls_vertices() {
             vertex_usage |= storage;
             index_usage |= storage;
         }
-        if self.reads_attributes {
+        if self.plan.reads_attributes() {
             vertex_usage |= vk::BufferUsageFlags::VERTEX_BUFFER;
             index_usage |= vk::BufferUsageFlags::INDEX_BUFFER;
         }
@@ -699,10 +615,11 @@ impl<'c> Renderer<'c> {
             ),
         ];
         for (name, bytes, usage) in items {
-            let buffer = memory::upload_buffer(&device, &mut self.ctx.allocator(), name, bytes, usage)?;
+            let buffer =
+                memory::upload_buffer(&device, &mut self.ctx.allocator(), name, bytes, usage)?;
             self.buffers.push(buffer);
         }
-        if self.flat {
+        if self.plan.has_compute_pass() {
             // One color per triangle, written by flat.comp, read by flat.vert.
             let colors = memory::create_buffer(
                 &device,
@@ -720,7 +637,7 @@ impl<'c> Renderer<'c> {
 
     fn create_descriptors(&mut self) -> Result<()> {
         let device = self.ctx.device.clone();
-        let compute = if self.flat {
+        let compute = if self.plan.has_compute_pass() {
             vk::ShaderStageFlags::COMPUTE
         } else {
             vk::ShaderStageFlags::empty()
@@ -748,7 +665,7 @@ impl<'c> Renderer<'c> {
         ];
         // Bindings 3 and 4 (vertices, indices) exist only for the modes that pull vertices,
         // binding 5 (triangle colors) only for flat mode.
-        let used = match (self.pulls_vertices, self.flat) {
+        let used = match (self.plan.pulls_vertices(), self.plan.has_compute_pass()) {
             (_, true) => 6,
             (true, false) => 5,
             (false, false) => 3,
@@ -914,11 +831,12 @@ impl<'c> Renderer<'c> {
                 downsample_ms: 0.0,
             },
         };
-        if self.supersample <= 1 {
+        if self.plan.supersample() <= 1 {
             return Ok(frame);
         }
         let start = Instant::now();
-        let mut small = antialias::downsample(&frame, self.supersample, self.filter);
+        let mut small =
+            antialias::downsample(&frame, self.plan.supersample(), self.plan.antialias.filter);
         small.timings.downsample_ms = start.elapsed().as_secs_f64() * 1e3;
         Ok(small)
     }
@@ -1002,7 +920,7 @@ impl<'c> Renderer<'c> {
 
     fn push_stages(&self) -> vk::ShaderStageFlags {
         let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        if self.flat {
+        if self.plan.has_compute_pass() {
             stages |= vk::ShaderStageFlags::COMPUTE;
         }
         stages

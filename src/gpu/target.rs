@@ -8,41 +8,16 @@
 use ash::vk;
 
 use super::context::Context;
+pub use crate::plan::ColorTarget;
 
-/// What the frame is rendered into. Each is read back as linear float RGBA all the same.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ColorTarget {
-    /// 32-bit float per channel: unclamped and unquantised.
-    #[default]
-    Float,
-    /// 16-bit unsigned normalized: [0, 1] in steps of 1/65535.
-    Unorm16,
-    /// 8-bit unsigned normalized: [0, 1] in steps of 1/255.
-    Unorm8,
-}
-
+/// What the frame is rendered into, in Vulkan's terms. Each is read back as linear float RGBA
+/// all the same.
 impl ColorTarget {
-    pub fn name(self) -> &'static str {
-        match self {
-            ColorTarget::Float => "32-bit float",
-            ColorTarget::Unorm16 => "16-bit unorm",
-            ColorTarget::Unorm8 => "8-bit unorm",
-        }
-    }
-
     pub(super) fn format(self) -> vk::Format {
         match self {
             ColorTarget::Float => vk::Format::R32G32B32A32_SFLOAT,
             ColorTarget::Unorm16 => vk::Format::R16G16B16A16_UNORM,
             ColorTarget::Unorm8 => vk::Format::R8G8B8A8_UNORM,
-        }
-    }
-
-    pub(super) fn bytes_per_pixel(self) -> u64 {
-        match self {
-            ColorTarget::Float => 16,
-            ColorTarget::Unorm16 => 8,
-            ColorTarget::Unorm8 => 4,
         }
     }
 
