@@ -69,6 +69,17 @@ pub const FILTERED_MESSAGES: [(&str, &str); 1] = [(
      them only when validation is asked for, which is their purpose",
 )];
 
+/// Reads the validation log, also after the context is dropped (see
+/// `Context::validation_watch`).
+#[derive(Clone)]
+pub struct ValidationWatch(Arc<ValidationLog>);
+
+impl ValidationWatch {
+    pub fn report(&self) -> ValidationReport {
+        self.0.report()
+    }
+}
+
 #[derive(Default)]
 struct ValidationLog {
     filtered: AtomicU32,
@@ -76,6 +87,18 @@ struct ValidationLog {
     warnings: AtomicU32,
     infos: AtomicU32,
     messages: Mutex<Vec<String>>,
+}
+
+impl ValidationLog {
+    fn report(&self) -> ValidationReport {
+        ValidationReport {
+            filtered: self.filtered.load(Ordering::Relaxed),
+            errors: self.errors.load(Ordering::Relaxed),
+            warnings: self.warnings.load(Ordering::Relaxed),
+            infos: self.infos.load(Ordering::Relaxed),
+            messages: self.messages.lock().map(|m| m.clone()).unwrap_or_default(),
+        }
+    }
 }
 
 /// Called by the layer on any thread. Never panics: a poisoned lock only loses the text.
@@ -354,18 +377,14 @@ impl Context {
 
     /// Everything the validation layer has said so far.
     pub fn validation_report(&self) -> ValidationReport {
-        ValidationReport {
-            filtered: self.log.filtered.load(Ordering::Relaxed),
-            errors: self.log.errors.load(Ordering::Relaxed),
-            warnings: self.log.warnings.load(Ordering::Relaxed),
-            infos: self.log.infos.load(Ordering::Relaxed),
-            messages: self
-                .log
-                .messages
-                .lock()
-                .map(|m| m.clone())
-                .unwrap_or_default(),
-        }
+        self.log.report()
+    }
+
+    /// A handle on the validation log that outlives the context: the layer reports objects
+    /// left undestroyed when the device is destroyed, in `Drop`, after any report taken from
+    /// the context itself.
+    pub fn validation_watch(&self) -> ValidationWatch {
+        ValidationWatch(Arc::clone(&self.log))
     }
 }
 

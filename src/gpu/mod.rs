@@ -9,6 +9,8 @@ mod target;
 mod upload;
 
 pub use crate::plan::{Program, RenderOptions, RenderPlan};
-pub use context::{Context, ContextOptions, ValidationReport, FILTERED_MESSAGES, VALIDATE_ENV};
+pub use context::{
+    Context, ContextOptions, ValidationReport, ValidationWatch, FILTERED_MESSAGES, VALIDATE_ENV,
+};
 pub use renderer::{msaa_sample_counts, Renderer};
 pub use target::ColorTarget;
