@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use super::{generate_normals, Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
-use crate::scene::Material;
+use crate::material::Material;
 
 /// One object, group or material run of an OBJ file, triangulated.
 #[derive(Debug, Clone)]

@@ -4,16 +4,15 @@ mod camera;
 mod depth_cue;
 mod file;
 mod light;
-mod material;
 
 use glam::{DMat4, DVec3};
 
+pub use crate::material::Material;
 pub use camera::Camera;
 pub use depth_cue::DepthCue;
 pub use file::{load, parse};
 pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
-pub use material::Material;
 
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;

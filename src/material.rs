@@ -1,4 +1,6 @@
-//! Surface reflectance: the k coefficients of the classic model, per RGB channel.
+//! Surface reflectance: the k coefficients of the classic model, per RGB channel. Plain data
+//! shared by the scene (materials in the scene file) and the mesh loader (materials in MTL files),
+//! so neither imports the other for it.
 
 use glam::DVec3;
 
