@@ -300,7 +300,7 @@ fn write_creates_both_files_and_names_a_missing_folder() {
 }
 
 /// Writes `plot-demo.svg` and `plot-demo.png` to the temp folder for a person to look at:
-/// `cargo test --lib plot::tests::demo_files -- --ignored`.
+/// `cargo test --bin bench plot::tests::demo_files -- --ignored`.
 #[test]
 #[ignore]
 fn demo_files() {
