@@ -1,6 +1,11 @@
 //! Helpers shared by the GPU tests: a validating context, rendering a scene text, comparing
-//! with the f64 reference, and writing images a person can look at when a test fails.
+//! with the f64 reference, and writing images a person can look at when a test fails. Two
+//! modules serve tests without a GPU: `fuzz` (the fuzz tests' proptest harness) and
+//! `scene_text` (scene texts for the scene error tests).
 #![allow(dead_code)] // each test file uses its own subset
+
+pub mod fuzz;
+pub mod scene_text;
 
 use std::path::{Path, PathBuf};
 
