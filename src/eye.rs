@@ -8,7 +8,7 @@ use glam::{DMat3, DMat4, DVec3};
 use crate::antialias::Antialias;
 use crate::mesh::{Mesh, Shape};
 use crate::scene::{DepthCue, Flaps, Light, LightKind, Material, Scene};
-use crate::shading::{AttenuationForm, FlatMethod, Interpolation, Overflow, SpecularModel};
+use crate::shading::ModelChoices;
 
 /// One mesh to draw, with its eye-space transforms.
 #[derive(Debug, Clone, Copy)]
@@ -31,15 +31,11 @@ pub struct EyeScene<'a> {
     pub antialias: Antialias,
     pub projection: DMat4,
     pub global_ambient: DVec3,
-    pub specular: SpecularModel,
-    pub flat_method: FlatMethod,
-    pub overflow: Overflow,
-    pub attenuation_form: AttenuationForm,
+    pub model: ModelChoices,
     pub depth_cue: Option<DepthCue>,
     /// Rotates eye-space vectors onto the world axes: with it, Warn's flaps (stored relative to
     /// the camera) are tested without leaving camera-relative coordinates.
     pub eye_to_world: DMat3,
-    pub interpolation: Interpolation,
     /// Lights with positions and directions in eye space.
     pub lights: Vec<Light>,
     pub draws: Vec<EyeDraw<'a>>,
@@ -75,13 +71,9 @@ impl<'a> EyeScene<'a> {
             antialias: scene.antialias,
             projection: scene.camera.projection(scene.aspect()),
             global_ambient: scene.global_ambient,
-            specular: scene.specular,
-            flat_method: scene.flat_method,
-            overflow: scene.overflow,
-            attenuation_form: scene.attenuation_form,
+            model: scene.model,
             depth_cue: scene.depth_cue,
             eye_to_world: DMat3::from_mat4(view).transpose(),
-            interpolation: scene.interpolation,
             lights,
             draws,
         }

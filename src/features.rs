@@ -77,7 +77,7 @@ impl Features {
                 |l| matches!(l.kind, LightKind::Warn { cutoff_deg, .. } if cutoff_deg < 180.0),
             ),
             depth_cue: scene.depth_cue.is_some(),
-            overflow: scene.overflow,
+            overflow: scene.model.overflow,
             attenuation: positional
                 .clone()
                 .any(|l| l.attenuation != Attenuation::NONE),
@@ -93,8 +93,8 @@ impl Features {
             ambient: scene.draws.iter().any(|d| any_positive(d.material.ka))
                 && (any_positive(scene.global_ambient)
                     || scene.lights.iter().any(|l| any_positive(l.ambient))),
-            specular_model: scene.specular,
-            interpolation: scene.interpolation,
+            specular_model: scene.model.specular,
+            interpolation: scene.model.interpolation,
             modes: unique_modes,
         }
     }

@@ -145,6 +145,18 @@ pub enum Overflow {
     Scale,
 }
 
+/// The scene-wide choices of how the model is evaluated (the scene file's `[shading]`, besides
+/// the mode), kept together so they pass from the scene to eye space, the reference and the GPU
+/// as one value instead of field by field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ModelChoices {
+    pub specular: SpecularModel,
+    pub flat_method: FlatMethod,
+    pub interpolation: Interpolation,
+    pub overflow: Overflow,
+    pub attenuation_form: AttenuationForm,
+}
+
 /// The form of the distance attenuation factor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -558,7 +558,7 @@ fn minimal_scene_has_documented_defaults() {
     assert_eq!(scene.camera.far, 100.0);
     assert_eq!(scene.camera.up, glam::DVec3::Y);
     assert_eq!(scene.mode, ShadingMode::Phong);
-    assert_eq!(scene.specular, SpecularModel::Phong);
+    assert_eq!(scene.model.specular, SpecularModel::Phong);
     assert_eq!(scene.global_ambient, glam::DVec3::splat(0.1));
     assert_eq!(scene.background, glam::DVec3::ZERO);
     assert!(scene.objects.is_empty());

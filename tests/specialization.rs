@@ -213,7 +213,7 @@ fn features_describe_the_scene() {
         "{text}"
     );
     let mut scene = scene;
-    scene.interpolation = vkshade::shading::Interpolation::ScreenLinear;
+    scene.model.interpolation = vkshade::shading::Interpolation::ScreenLinear;
     let text = Features::of(&EyeScene::new(&scene), &[ShadingMode::Phong]).explain();
     assert!(text.contains("interpolation: screen-linear"), "{text}");
 }

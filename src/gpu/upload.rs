@@ -180,15 +180,15 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
         ],
         params: [
             scene.lights.len() as u32,
-            match scene.specular {
+            match scene.model.specular {
                 SpecularModel::Phong => params::SPECULAR_PHONG,
                 SpecularModel::Blinn => params::SPECULAR_BLINN,
             },
-            match scene.flat_method {
+            match scene.model.flat_method {
                 FlatMethod::Centroid => params::FLAT_CENTROID,
                 FlatMethod::VertexAverage => params::FLAT_VERTEX_AVERAGE,
             },
-            match scene.overflow {
+            match scene.model.overflow {
                 Overflow::Clamp => params::OVERFLOW_CLAMP,
                 Overflow::Scale => params::OVERFLOW_SCALE,
             },
@@ -202,7 +202,7 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
         LightKind::Spot { .. } => 2,
         LightKind::Warn { .. } => 3,
     });
-    let f_att_max = match scene.attenuation_form {
+    let f_att_max = match scene.model.attenuation_form {
         AttenuationForm::Plain => f32::MAX,
         AttenuationForm::Clamped => 1.0,
     };

@@ -9,16 +9,15 @@ use glam::{DMat3, DVec3};
 
 use crate::eye::EyeScene;
 use crate::scene::{cone_cos, DepthCue, Light, LightKind, Material};
-use crate::shading::{AttenuationForm, Overflow, SpecularModel};
+use crate::shading::{AttenuationForm, ModelChoices, Overflow, SpecularModel};
 
 /// What the model needs besides the surface point: the lights (in eye space) and the choices.
 #[derive(Debug, Clone, Copy)]
 pub struct Lighting<'a> {
     pub global_ambient: DVec3,
     pub lights: &'a [Light],
-    pub specular: SpecularModel,
-    pub overflow: Overflow,
-    pub attenuation_form: AttenuationForm,
+    /// The specular model, overflow rule and attenuation form (the rest is the GPU's).
+    pub model: ModelChoices,
     pub depth_cue: Option<DepthCue>,
     /// Eye-space vectors onto world axes, for Warn's flaps (see `EyeScene::eye_to_world`).
     pub eye_to_world: DMat3,
@@ -62,9 +61,12 @@ impl<'a> Lighting<'a> {
         Lighting {
             global_ambient,
             lights,
-            specular,
-            overflow: Overflow::Clamp,
-            attenuation_form: AttenuationForm::Plain,
+            model: ModelChoices {
+                specular,
+                overflow: Overflow::Clamp,
+                attenuation_form: AttenuationForm::Plain,
+                ..ModelChoices::default()
+            },
             depth_cue: None,
             eye_to_world: DMat3::IDENTITY,
         }
@@ -74,9 +76,7 @@ impl<'a> Lighting<'a> {
         Lighting {
             global_ambient: scene.global_ambient,
             lights: &scene.lights,
-            specular: scene.specular,
-            overflow: scene.overflow,
-            attenuation_form: scene.attenuation_form,
+            model: scene.model,
             depth_cue: scene.depth_cue,
             eye_to_world: scene.eye_to_world,
         }
@@ -88,7 +88,7 @@ impl<'a> Lighting<'a> {
         for light in self.lights {
             color += self.light_term(light, p, n, v, m);
         }
-        if self.overflow == Overflow::Scale {
+        if self.model.overflow == Overflow::Scale {
             let largest = color.max_element();
             if largest > 1.0 {
                 color /= largest;
@@ -116,7 +116,7 @@ impl<'a> Lighting<'a> {
                 l = if d > 0.0 { to_light / d } else { n };
                 let k = light.attenuation;
                 f_att = 1.0 / (k.a + k.b * d + k.c * d * d).max(ATTENUATION_MIN_DENOMINATOR);
-                if self.attenuation_form == AttenuationForm::Clamped {
+                if self.model.attenuation_form == AttenuationForm::Clamped {
                     f_att = f_att.min(1.0);
                 }
                 if let LightKind::Spot {
@@ -150,7 +150,7 @@ impl<'a> Lighting<'a> {
         let n_dot_l = n.dot(l);
         let mut s = 0.0;
         if n_dot_l > SPECULAR_MIN_N_DOT_L {
-            s = match self.specular {
+            s = match self.model.specular {
                 SpecularModel::Blinn => {
                     // L = −V leaves H undefined: no highlight.
                     let sum = l + v;

@@ -117,7 +117,7 @@ impl<'a> Reference<'a> {
 
     /// The color that `mode` gives at `hit`, unquantised, interpolated as the scene says.
     pub fn shade(&self, hit: &Hit, mode: ShadingMode) -> DVec3 {
-        self.shade_with(hit, mode, self.scene.interpolation)
+        self.shade_with(hit, mode, self.scene.model.interpolation)
     }
 
     /// As `shade`, with the varyings interpolated as `interpolation` says (the truth is always
@@ -165,7 +165,7 @@ impl<'a> Reference<'a> {
                 .zip(b)
                 .map(|(&i, w)| vertex_color(i) * w)
                 .sum(),
-            ShadingMode::Flat => match self.scene.flat_method {
+            ShadingMode::Flat => match self.scene.model.flat_method {
                 FlatMethod::VertexAverage => {
                     corners.iter().map(|&i| vertex_color(i)).sum::<DVec3>() / 3.0
                 }

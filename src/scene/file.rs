@@ -13,6 +13,7 @@ use super::{
 use crate::antialias::{self, Antialias, Filter};
 use crate::error::{Error, Result};
 use crate::mesh::{self, NormalOptions, NormalSource, Shape};
+use crate::shading::ModelChoices;
 
 mod schema;
 
@@ -226,12 +227,14 @@ impl Validator<'_> {
             encoding: raw.image.encoding,
             camera,
             mode: raw.shading.mode,
-            specular: raw.shading.specular,
-            flat_method: raw.shading.flat_method,
-            interpolation: raw.shading.interpolation,
+            model: ModelChoices {
+                specular: raw.shading.specular,
+                flat_method: raw.shading.flat_method,
+                interpolation: raw.shading.interpolation,
+                overflow: raw.shading.overflow,
+                attenuation_form: raw.shading.attenuation,
+            },
             global_ambient,
-            overflow: raw.shading.overflow,
-            attenuation_form: raw.shading.attenuation,
             depth_cue,
             objects,
             lights,

@@ -17,9 +17,7 @@ pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;
 use crate::mesh::{Mesh, Shape};
-use crate::shading::{
-    AttenuationForm, FlatMethod, Interpolation, Overflow, ShadingMode, SpecularModel,
-};
+use crate::shading::{ModelChoices, ShadingMode};
 
 /// A validated scene with its meshes loaded. Plain data: nothing here knows about Vulkan.
 #[derive(Debug, Clone)]
@@ -34,13 +32,10 @@ pub struct Scene {
     pub encoding: Encoding,
     pub camera: Camera,
     pub mode: ShadingMode,
-    pub specular: SpecularModel,
-    pub flat_method: FlatMethod,
-    pub interpolation: Interpolation,
+    /// Specular model, flat method, interpolation, overflow rule and attenuation form.
+    pub model: ModelChoices,
     /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
     pub global_ambient: DVec3,
-    pub overflow: Overflow,
-    pub attenuation_form: AttenuationForm,
     pub depth_cue: Option<DepthCue>,
     pub objects: Vec<Object>,
     pub lights: Vec<Light>,

@@ -18,7 +18,7 @@ use crate::timing::{MedianCi, Spread};
 use vkshade::output;
 use vkshade::reference::{render_truth, Truth, TruthOptions};
 use vkshade::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
-use vkshade::shading::{FlatMethod, Interpolation, ShadingMode, SpecularModel};
+use vkshade::shading::{FlatMethod, Interpolation, ModelChoices, ShadingMode, SpecularModel};
 
 /// What the sweep renders: an analytic sphere or torus at a tessellation, or a mesh file.
 #[derive(Debug, Clone)]
@@ -194,12 +194,13 @@ pub fn scene(case: &Case) -> Scene {
             far: 10.0,
         },
         mode: ShadingMode::Phong,
-        specular: SpecularModel::Phong,
-        flat_method: FlatMethod::Centroid,
-        interpolation: Interpolation::Perspective,
+        model: ModelChoices {
+            specular: SpecularModel::Phong,
+            flat_method: FlatMethod::Centroid,
+            interpolation: Interpolation::Perspective,
+            ..ModelChoices::default()
+        },
         global_ambient: DVec3::splat(0.1),
-        overflow: Default::default(),
-        attenuation_form: Default::default(),
         depth_cue: None,
         objects: vec![Object {
             name: case.geometry.name(),
