@@ -74,14 +74,7 @@ fn every_object_is_destroyed_after_renders_and_refusals() {
     }
     common::assert_validation_clean(&ctx);
     drop(ctx);
-    let report = watch.report();
-    assert!(
-        report.is_clean(),
-        "objects left at device destruction: {} error(s), {} warning(s):\n{}",
-        report.errors,
-        report.warnings,
-        report.messages.join("\n")
-    );
+    common::assert_report_clean(&watch.report(), "objects left at device destruction");
 }
 
 /// The check above can fail: a renderer that is never dropped leaves its objects behind, and

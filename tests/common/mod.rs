@@ -37,10 +37,14 @@ pub fn context_with(gpu_assisted: bool) -> Context {
 
 /// Panics with every message if the validation layer said anything.
 pub fn assert_validation_clean(ctx: &Context) {
-    let report = ctx.validation_report();
+    assert_report_clean(&ctx.validation_report(), "validation layer");
+}
+
+/// Panics with every message of `report` unless it is clean; `what` names when it was taken.
+pub fn assert_report_clean(report: &vkshade::gpu::ValidationReport, what: &str) {
     assert!(
         report.is_clean(),
-        "validation layer: {} error(s), {} warning(s):\n{}",
+        "{what}: {} error(s), {} warning(s):\n{}",
         report.errors,
         report.warnings,
         report.messages.join("\n")
