@@ -1,5 +1,5 @@
 //! Every shell command the documents show runs here, in a fresh copy of the tree (`common::
-//! fresh_copy`: what a clone has, in an empty temporary folder with no `../shared` beside it),
+//! fresh_copy`: what a clone has, in an empty temporary folder with nothing beside it),
 //! and exits as the document says. The commands come from the documents themselves (fenced
 //! `sh`/`bash`/`console` blocks, and inline code that starts with one of the project's programs),
 //! parsed with pulldown-cmark; each must have a row in `EXAMPLES` saying how it is checked, and
@@ -251,7 +251,7 @@ const EXAMPLES: &[Example] = &[
     ),
     elsewhere(
         "scripts/run.sh test",
-        ".ci/run runs it in a fresh clone with no ../shared beside it (checked below)",
+        ".ci/run runs it in a fresh clone with nothing beside it (checked below)",
     ),
     elsewhere(
         "cargo test",

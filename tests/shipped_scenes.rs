@@ -1,5 +1,5 @@
 //! Every TOML file the repository ships under `assets/` renders from a fresh copy of the tree
-//! alone (`common::fresh_copy`: no `../shared` beside it), under the validation layer, and the
+//! alone (`common::fresh_copy`: nothing beside it), under the validation layer, and the
 //! images are lit: a scene in every mode through `render --mode all`, a jobs file through
 //! `render --batch`. A scene that reads a file outside the repository fails here.
 
@@ -45,25 +45,12 @@ fn assert_lit(path: &Path, background: [u8; 3]) {
     );
 }
 
-/// The 8-bit background of a scene file (`image.background`, default black), as the default
-/// linear encoding writes it.
-fn background(text: &str) -> [u8; 3] {
-    let table: toml::Table = text.parse().expect("a shipped scene parses");
-    let mut rgb = [0u8; 3];
-    if let Some(values) = table
-        .get("image")
-        .and_then(|i| i.get("background"))
-        .and_then(|b| b.as_array())
-    {
-        for (c, v) in values.iter().take(3).enumerate() {
-            let v = v
-                .as_float()
-                .or(v.as_integer().map(|i| i as f64))
-                .unwrap_or(0.0);
-            rgb[c] = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-        }
-    }
-    rgb
+/// The 8-bit background of a scene file, as the renderer writes it: the scene as the library
+/// loads it, its background through its own encoding.
+fn background(path: &Path) -> [u8; 3] {
+    let scene = vkshade::scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let bg = scene.background.as_vec3().to_array();
+    bg.map(|v| (scene.encoding.encode(v).clamp(0.0, 1.0) * 255.0).round() as u8)
 }
 
 fn is_jobs_file(path: &Path) -> bool {
@@ -108,7 +95,7 @@ fn every_shipped_scene_renders_from_the_tree_alone() {
             "{name} does not render from a fresh copy:\n{}",
             String::from_utf8_lossy(&output.stderr)
         );
-        let background = background(&std::fs::read_to_string(scene).unwrap());
+        let background = background(scene);
         for mode in ["flat", "gouraud", "phong", "quadratic"] {
             let image = base.with_file_name(format!(
                 "{}-{mode}.png",
@@ -161,9 +148,7 @@ fn every_shipped_jobs_file_renders_from_the_tree_alone() {
         let scene = table["scene"]
             .as_str()
             .expect("a shipped jobs file names its scene");
-        let scene = std::fs::read_to_string(file.parent().unwrap().join(scene)).unwrap();
-        written
-            .iter()
-            .for_each(|p| assert_lit(p, background(&scene)));
+        let background = background(&file.parent().unwrap().join(scene));
+        written.iter().for_each(|p| assert_lit(p, background));
     }
 }

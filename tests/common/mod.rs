@@ -213,7 +213,7 @@ pub fn assert_ok(o: &std::process::Output) -> String {
 
 /// A fresh copy of the tree as a clone has it: the files git tracks, plus new files not
 /// ignored, copied into an empty temporary folder (`<tmp>/vkshade`) with nothing beside it, so
-/// a path that reaches outside the repository (`../shared`, say) finds nothing. Build outputs
+/// a path that reaches outside the repository finds nothing. Build outputs
 /// (`target/`, `out/`) are ignored, so they are not copied.
 pub fn fresh_copy() -> (tempfile::TempDir, PathBuf) {
     let root = manifest_dir();
