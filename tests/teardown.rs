@@ -9,6 +9,7 @@ use vkshade::antialias::Antialias;
 use vkshade::eye::EyeScene;
 use vkshade::gpu::{Program, RenderOptions, Renderer};
 use vkshade::shading::ShadingMode;
+use vkshade::Error;
 
 const SCENE: &str = r#"
 [image]
@@ -86,6 +87,10 @@ fn a_leaked_renderer_is_reported_at_device_destruction() {
     let scene = common::scene_from(SCENE, None);
     let renderer = Renderer::new(&ctx, &EyeScene::new(&scene), &[ShadingMode::Phong]).unwrap();
     std::mem::forget(renderer);
+    assert!(
+        ctx.live_objects() > 0,
+        "the context lost count of a live renderer"
+    );
     common::assert_validation_clean(&ctx);
     drop(ctx);
     let report = watch.report();
@@ -98,4 +103,94 @@ fn a_leaked_renderer_is_reported_at_device_destruction() {
         "{:?}",
         report.messages
     );
+}
+
+/// Every step of building a renderer can fail, as a driver out of device memory fails it: make
+/// each fail in turn. After each refusal nothing the renderer made is alive: not in the
+/// context's count of objects, not in the allocator, and not, at device destruction, in the
+/// validation layer's.
+#[test]
+fn a_failure_at_any_step_of_construction_leaves_nothing_behind() {
+    let ctx = common::context();
+    let watch = ctx.validation_watch();
+    let mut scene = common::scene_from(SCENE, None);
+    // Every part there is: multisampled targets, flat's compute pass and pulled vertices,
+    // Phong's attributes after the depth pre-pass, the floor.
+    scene.antialias.msaa = 4;
+    let eye = EyeScene::new(&scene);
+    let programs = [
+        Program::from(ShadingMode::Flat),
+        Program::from(ShadingMode::Phong),
+        Program::Floor,
+    ];
+    let options = RenderOptions {
+        depth_prepass: true,
+        ..RenderOptions::default()
+    };
+    let mut failed = Vec::new();
+    for n in 1.. {
+        ctx.fail_nth_step(n);
+        let built = Renderer::with_options(&ctx, &eye, &programs, &options);
+        let reached = !ctx.failure_pending();
+        ctx.fail_nth_step(0);
+        match built {
+            Err(Error::Vulkan { call, result }) => {
+                assert!(reached, "step {n}: {call} failed, but not by injection");
+                assert_eq!(format!("{result:?}"), "ERROR_OUT_OF_DEVICE_MEMORY");
+                failed.push(call);
+            }
+            Err(e) => panic!("step {n}: the renderer failed otherwise than injected: {e}"),
+            Ok(mut r) => {
+                // Past the last step: built whole, it renders.
+                assert!(!reached, "step {n} failed but the renderer was built");
+                let (coverage, _) =
+                    common::coverage_and_mean(&r.render(ShadingMode::Phong).unwrap());
+                assert!(coverage > 0.1, "coverage {coverage}");
+                break;
+            }
+        }
+        assert_eq!(
+            ctx.live_objects(),
+            0,
+            "objects alive after step {n} ({failed:?}) failed"
+        );
+        assert_eq!(
+            ctx.allocation_count(),
+            0,
+            "memory held after step {n} failed"
+        );
+    }
+    assert_eq!(
+        ctx.live_objects(),
+        0,
+        "objects alive after the renderer was dropped"
+    );
+    for kind in [
+        "vkCreateRenderPass",
+        "vkCreateImage",
+        "vkAllocateMemory",
+        "vkBindImageMemory",
+        "vkCreateImageView",
+        "vkCreateFramebuffer",
+        "vkCreateBuffer",
+        "vkBindBufferMemory",
+        "vkCreateDescriptorSetLayout",
+        "vkCreateDescriptorPool",
+        "vkAllocateDescriptorSets",
+        "vkCreatePipelineLayout",
+        "vkCreateShaderModule",
+        "vkCreateGraphicsPipelines",
+        "vkCreateComputePipelines",
+        "vkCreateCommandPool",
+        "vkAllocateCommandBuffers",
+        "vkCreateFence",
+    ] {
+        assert!(
+            failed.contains(&kind),
+            "no step failed in {kind}: {failed:?}"
+        );
+    }
+    common::assert_validation_clean(&ctx);
+    drop(ctx);
+    common::assert_report_clean(&watch.report(), "objects left at device destruction");
 }

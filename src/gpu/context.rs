@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
+use super::owned::Steps;
 use crate::error::{Error, Result, VkContext};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -165,6 +166,8 @@ pub struct Context {
     /// The device's memory allocator (gpu-allocator), shared by its renderers; dropped before
     /// the device.
     allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Live objects and injected failures (src/gpu/owned.rs).
+    pub(crate) steps: Steps,
 }
 
 impl Context {
@@ -310,6 +313,7 @@ impl Context {
             timestamp_valid_bits,
             validating: validate,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            steps: Steps::default(),
         })
     }
 

@@ -3,6 +3,7 @@
 mod context;
 pub mod interface;
 mod memory;
+mod owned;
 mod pipeline;
 mod renderer;
 mod target;

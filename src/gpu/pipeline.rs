@@ -4,7 +4,9 @@ use std::io::Cursor;
 
 use ash::vk;
 
-use crate::error::{Error, Result, VkContext};
+use super::context::Context;
+use super::owned::Owned;
+use crate::error::{Error, Result};
 
 /// What differs between the pipelines of the shading modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,12 +42,27 @@ pub struct PipelineParams<'a> {
     pub constants: &'a [u32],
 }
 
-fn shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
+/// A shader module, needed only until the pipeline made from it exists.
+fn shader_module<'c>(ctx: &'c Context, spirv: &[u8]) -> Result<Owned<'c, vk::ShaderModule>> {
     let words = ash::util::read_spv(&mut Cursor::new(spirv))
         .map_err(|e| Error::Internal(format!("bad SPIR-V: {e}")))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
-    // SAFETY: `words` is SPIR-V produced by build.rs; the module is destroyed right after use.
-    unsafe { device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")
+    // SAFETY: `words` is SPIR-V produced by build.rs.
+    ctx.create("vkCreateShaderModule", |d| unsafe {
+        d.create_shader_module(&info, None)
+    })
+}
+
+/// Own the one pipeline a create call made.
+fn own_one<'c>(
+    ctx: &'c Context,
+    call: &'static str,
+    made: std::result::Result<Vec<vk::Pipeline>, (Vec<vk::Pipeline>, vk::Result)>,
+) -> Result<Owned<'c, vk::Pipeline>> {
+    match made {
+        Ok(pipelines) => Ok(ctx.own(pipelines[0])),
+        Err((_, result)) => Err(Error::Vulkan { call, result }),
+    }
 }
 
 /// constant_id i at byte 4·i, four bytes each.
@@ -59,33 +76,29 @@ fn specialization_entries(constants: &[u32]) -> Vec<vk::SpecializationMapEntry> 
         .collect()
 }
 
-pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::Pipeline> {
-    let vertex = shader_module(device, p.vertex_spirv)?;
-    let fragment = match p
+pub fn create_pipeline<'c>(
+    ctx: &'c Context,
+    p: &PipelineParams,
+) -> Result<Owned<'c, vk::Pipeline>> {
+    let vertex = shader_module(ctx, p.vertex_spirv)?;
+    let fragment = p
         .fragment_spirv
-        .map(|f| shader_module(device, f))
-        .transpose()
-    {
-        Ok(f) => f,
-        Err(e) => {
-            unsafe { device.destroy_shader_module(vertex, None) };
-            return Err(e);
-        }
-    };
+        .map(|f| shader_module(ctx, f))
+        .transpose()?;
     let entries = specialization_entries(p.constants);
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(p.constants));
     let mut stages = vec![vk::PipelineShaderStageCreateInfo::default()
         .stage(vk::ShaderStageFlags::VERTEX)
-        .module(vertex)
+        .module(vertex.raw())
         .name(c"main")
         .specialization_info(&specialization)];
-    if let Some(fragment) = fragment {
+    if let Some(fragment) = &fragment {
         stages.push(
             vk::PipelineShaderStageCreateInfo::default()
                 .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(fragment)
+                .module(fragment.raw())
                 .name(c"main")
                 .specialization_info(&specialization),
         );
@@ -165,53 +178,42 @@ pub fn create_pipeline(device: &ash::Device, p: &PipelineParams) -> Result<vk::P
         .layout(p.layout)
         .render_pass(p.render_pass)
         .subpass(0);
-    // SAFETY: every handle in `info` is live; shader modules may be destroyed once created.
-    let result =
-        unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) };
-    unsafe {
-        device.destroy_shader_module(vertex, None);
-        if let Some(fragment) = fragment {
-            device.destroy_shader_module(fragment, None);
-        }
-    }
-    match result {
-        Ok(pipelines) => Ok(pipelines[0]),
-        Err((_, e)) => Err(Error::Vulkan {
-            call: "vkCreateGraphicsPipelines",
-            result: e,
-        }),
-    }
+    let call = "vkCreateGraphicsPipelines";
+    ctx.injected_failure(call)?;
+    // SAFETY: every handle in `info` is live; the shader modules go when this returns.
+    let made = unsafe {
+        ctx.device
+            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
+    };
+    own_one(ctx, call, made)
 }
 
 /// A compute pipeline with the same specialization constants as the graphics pipelines.
-pub fn create_compute_pipeline(
-    device: &ash::Device,
+pub fn create_compute_pipeline<'c>(
+    ctx: &'c Context,
     spirv: &[u8],
     layout: vk::PipelineLayout,
     constants: &[u32],
-) -> Result<vk::Pipeline> {
-    let module = shader_module(device, spirv)?;
+) -> Result<Owned<'c, vk::Pipeline>> {
+    let module = shader_module(ctx, spirv)?;
     let entries = specialization_entries(constants);
     let specialization = vk::SpecializationInfo::default()
         .map_entries(&entries)
         .data(bytemuck::cast_slice(constants));
     let stage = vk::PipelineShaderStageCreateInfo::default()
         .stage(vk::ShaderStageFlags::COMPUTE)
-        .module(module)
+        .module(module.raw())
         .name(c"main")
         .specialization_info(&specialization);
     let info = vk::ComputePipelineCreateInfo::default()
         .stage(stage)
         .layout(layout);
-    // SAFETY: the module and layout are live; the module may be destroyed once created.
-    let result =
-        unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
-    unsafe { device.destroy_shader_module(module, None) };
-    match result {
-        Ok(pipelines) => Ok(pipelines[0]),
-        Err((_, e)) => Err(Error::Vulkan {
-            call: "vkCreateComputePipelines",
-            result: e,
-        }),
-    }
+    let call = "vkCreateComputePipelines";
+    ctx.injected_failure(call)?;
+    // SAFETY: the module and layout are live; the module goes when this returns.
+    let made = unsafe {
+        ctx.device
+            .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+    };
+    own_one(ctx, call, made)
 }

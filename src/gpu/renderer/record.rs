@@ -1,30 +1,81 @@
-//! Recording a frame: flat's compute pass, the optional depth pre-pass, the draw of every
-//! object with its push constants, and the copy into the readback buffer.
+//! Recording a frame into the renderer's command buffer: flat's compute pass, the optional
+//! depth pre-pass, the draw of every object with its push constants, and the copy into the
+//! readback buffer.
 
 use ash::vk;
 
-use super::{Renderer, COLORS_BUFFER, INDEX_BUFFER, VERTEX_BUFFER};
-use crate::error::{Error, Result, VkContext};
+use super::bindings::{push_stages, COLORS_BUFFER, INDEX_BUFFER, VERTEX_BUFFER};
+use super::Renderer;
+use crate::error::{Result, VkContext};
+use crate::gpu::context::Context;
 use crate::gpu::interface::FLAT_GROUP_SIZE;
+use crate::gpu::owned::Owned;
 use crate::gpu::pipeline::VertexInput;
 use crate::gpu::upload::{DrawRange, GpuPush};
 use crate::plan::Program;
+
+/// What a frame is recorded into, waited on and timed with. Fields drop in declaration order;
+/// the command buffer goes with its pool.
+pub(super) struct Commands<'c> {
+    /// Two timestamps around the frame (None where the queue has no timestamps).
+    pub query_pool: Option<Owned<'c, vk::QueryPool>>,
+    pub fence: Owned<'c, vk::Fence>,
+    pub buffer: vk::CommandBuffer,
+    pool: Owned<'c, vk::CommandPool>,
+}
+
+impl<'c> Commands<'c> {
+    pub fn new(ctx: &'c Context) -> Result<Self> {
+        // No RESET_COMMAND_BUFFER flag: the whole pool is reset before each frame is recorded.
+        let info = vk::CommandPoolCreateInfo::default().queue_family_index(ctx.queue_family);
+        // SAFETY (this and the calls below): plain creation on a live device.
+        let pool = ctx.create("vkCreateCommandPool", |d| unsafe {
+            d.create_command_pool(&info, None)
+        })?;
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool.raw())
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        let buffer = ctx.call("vkAllocateCommandBuffers", |d| unsafe {
+            d.allocate_command_buffers(&info)
+        })?[0];
+        let fence = ctx.create("vkCreateFence", |d| unsafe {
+            d.create_fence(&vk::FenceCreateInfo::default(), None)
+        })?;
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(2);
+        let query_pool = (ctx.timestamp_valid_bits > 0)
+            .then(|| {
+                ctx.create("vkCreateQueryPool", |d| unsafe {
+                    d.create_query_pool(&info, None)
+                })
+            })
+            .transpose()?;
+        Ok(Commands {
+            query_pool,
+            fence,
+            buffer,
+            pool,
+        })
+    }
+}
 
 impl Renderer<'_> {
     /// Every draw of the scene with the bound graphics pipeline.
     pub(super) fn draw_all(&self, cb: vk::CommandBuffer, indexed: bool) {
         let device = self.device();
-        for (i, range) in self.ranges.iter().enumerate() {
+        for (i, range) in self.scene.ranges.iter().enumerate() {
             // SAFETY: recording inside the render pass, with a compatible pipeline bound.
             unsafe {
                 // The draw's block: the same set, its own dynamic offset.
                 device.cmd_bind_descriptor_sets(
                     cb,
                     vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout,
+                    self.descriptors.pipeline_layout.raw(),
                     0,
-                    &[self.descriptor_set],
-                    &[(i as u64 * self.draw_stride) as u32],
+                    &[self.descriptors.set],
+                    &[self.shape.uniforms.draw_offset(i)],
                 );
                 self.push(cb, range);
                 if indexed {
@@ -53,26 +104,18 @@ impl Renderer<'_> {
         unsafe {
             self.device().cmd_push_constants(
                 cb,
-                self.pipeline_layout,
-                self.push_stages(),
+                self.descriptors.pipeline_layout.raw(),
+                push_stages(&self.plan),
                 0,
                 bytemuck::bytes_of(&push),
             )
         };
     }
 
-    pub(super) fn push_stages(&self) -> vk::ShaderStageFlags {
-        let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        if self.plan.has_compute_pass() {
-            stages |= vk::ShaderStageFlags::COMPUTE;
-        }
-        stages
-    }
-
     /// Flat mode's first step: light every triangle once into the triangle-color buffer.
-    pub(super) fn record_flat_colors(&self, cb: vk::CommandBuffer) {
+    pub(super) fn record_flat_colors(&self, cb: vk::CommandBuffer, compute: vk::Pipeline) {
         let device = self.device();
-        let colors = self.buffers[COLORS_BUFFER].buffer;
+        let colors = self.scene.buffers[COLORS_BUFFER].raw();
         let barrier = |src_stage, src_access, dst_stage, dst_access| {
             let b = vk::BufferMemoryBarrier::default()
                 .src_access_mask(src_access)
@@ -104,15 +147,15 @@ impl Renderer<'_> {
         );
         // SAFETY: live handles owned by this renderer; the set layout includes compute.
         unsafe {
-            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::COMPUTE, self.flat_compute);
-            for (i, range) in self.ranges.iter().enumerate() {
+            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::COMPUTE, compute);
+            for (i, range) in self.scene.ranges.iter().enumerate() {
                 device.cmd_bind_descriptor_sets(
                     cb,
                     vk::PipelineBindPoint::COMPUTE,
-                    self.pipeline_layout,
+                    self.descriptors.pipeline_layout.raw(),
                     0,
-                    &[self.descriptor_set],
-                    &[(i as u64 * self.draw_stride) as u32],
+                    &[self.descriptors.set],
+                    &[self.shape.uniforms.draw_offset(i)],
                 );
                 self.push(cb, range);
                 device.cmd_dispatch(cb, (range.index_count / 3).div_ceil(FLAT_GROUP_SIZE), 1, 1);
@@ -129,10 +172,8 @@ impl Renderer<'_> {
 
     pub(super) fn record(&self, pipeline: vk::Pipeline, program: Program) -> Result<()> {
         let device = self.device();
-        let cb = self.command_buffer;
-        let (Some(color), Some(readback)) = (&self.color, &self.readback) else {
-            return Err(Error::Internal("render targets were not created".into()));
-        };
+        let cb = self.commands.buffer;
+        let targets = &self.targets;
         let clear = [
             vk::ClearValue {
                 color: vk::ClearColorValue {
@@ -149,26 +190,26 @@ impl Renderer<'_> {
         ];
         let area = vk::Rect2D {
             offset: vk::Offset2D { x: 0, y: 0 },
-            extent: self.extent,
+            extent: self.shape.extent,
         };
         let pass = vk::RenderPassBeginInfo::default()
-            .render_pass(self.render_pass)
-            .framebuffer(self.framebuffer)
+            .render_pass(targets.render_pass.raw())
+            .framebuffer(targets.framebuffer.raw())
             .render_area(area)
             .clear_values(&clear);
         let viewport = vk::Viewport {
             x: 0.0,
             y: 0.0,
-            width: self.extent.width as f32,
-            height: self.extent.height as f32,
+            width: self.shape.extent.width as f32,
+            height: self.shape.extent.height as f32,
             min_depth: 0.0,
             max_depth: 1.0,
         };
-        let timed = self.query_pool != vk::QueryPool::null();
+        let queries = self.commands.query_pool.as_ref().map(Owned::raw);
         // SAFETY: all handles are live and owned by this renderer; the command buffer is idle.
         unsafe {
             device
-                .reset_command_pool(self.command_pool, vk::CommandPoolResetFlags::empty())
+                .reset_command_pool(self.commands.pool.raw(), vk::CommandPoolResetFlags::empty())
                 .vk("vkResetCommandPool")?;
             device
                 .begin_command_buffer(
@@ -177,47 +218,42 @@ impl Renderer<'_> {
                         .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
                 )
                 .vk("vkBeginCommandBuffer")?;
-            if timed {
-                device.cmd_reset_query_pool(cb, self.query_pool, 0, 2);
-                device.cmd_write_timestamp(
-                    cb,
-                    vk::PipelineStageFlags::TOP_OF_PIPE,
-                    self.query_pool,
-                    0,
-                );
+            if let Some(queries) = queries {
+                device.cmd_reset_query_pool(cb, queries, 0, 2);
+                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, queries, 0);
             }
-            if program.has_compute_pass() {
-                self.record_flat_colors(cb);
+            if let (true, Some(compute)) =
+                (program.has_compute_pass(), &self.pipelines.flat_compute)
+            {
+                self.record_flat_colors(cb, compute.raw());
             }
             device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
             let indexed = program.vertex_input() != VertexInput::None;
-            let prepass =
-                program.shades_per_fragment() && self.depth_prepass != vk::Pipeline::null();
-            if indexed || prepass {
-                device.cmd_bind_vertex_buffers(cb, 0, &[self.buffers[VERTEX_BUFFER].buffer], &[0]);
+            let prepass = match &self.pipelines.depth_prepass {
+                Some(p) if program.shades_per_fragment() => Some(p.raw()),
+                _ => None,
+            };
+            if indexed || prepass.is_some() {
+                let buffers = &self.scene.buffers;
+                device.cmd_bind_vertex_buffers(cb, 0, &[buffers[VERTEX_BUFFER].raw()], &[0]);
                 device.cmd_bind_index_buffer(
                     cb,
-                    self.buffers[INDEX_BUFFER].buffer,
+                    buffers[INDEX_BUFFER].raw(),
                     0,
                     vk::IndexType::UINT32,
                 );
             }
-            if prepass {
-                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, self.depth_prepass);
+            if let Some(prepass) = prepass {
+                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, prepass);
                 self.draw_all(cb, true);
             }
             device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
             self.draw_all(cb, indexed);
             device.cmd_end_render_pass(cb);
-            if timed {
-                device.cmd_write_timestamp(
-                    cb,
-                    vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                    self.query_pool,
-                    1,
-                );
+            if let Some(queries) = queries {
+                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, queries, 1);
             }
             let region = vk::BufferImageCopy {
                 buffer_offset: 0,
@@ -231,16 +267,16 @@ impl Renderer<'_> {
                 },
                 image_offset: vk::Offset3D::default(),
                 image_extent: vk::Extent3D {
-                    width: self.extent.width,
-                    height: self.extent.height,
+                    width: self.shape.extent.width,
+                    height: self.shape.extent.height,
                     depth: 1,
                 },
             };
             device.cmd_copy_image_to_buffer(
                 cb,
-                color.image,
+                targets.color.raw(),
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                readback.buffer,
+                targets.readback.raw(),
                 &[region],
             );
             let to_host = vk::BufferMemoryBarrier::default()
@@ -248,7 +284,7 @@ impl Renderer<'_> {
                 .dst_access_mask(vk::AccessFlags::HOST_READ)
                 .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
                 .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(readback.buffer)
+                .buffer(targets.readback.raw())
                 .offset(0)
                 .size(vk::WHOLE_SIZE);
             device.cmd_pipeline_barrier(

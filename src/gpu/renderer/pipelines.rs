@@ -1,0 +1,112 @@
+//! The pipelines a plan asks for: one per program, each specialised for the scene, plus flat's
+//! per-triangle compute pass and the depth pre-pass where used.
+
+use ash::vk;
+
+use super::fit::Shape;
+use crate::error::Result;
+use crate::gpu::context::Context;
+use crate::gpu::owned::Owned;
+use crate::gpu::pipeline::{
+    create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
+};
+use crate::plan::{Program, RenderPlan};
+use crate::shaders;
+use crate::shading::{Fetch, Interpolation};
+
+/// The Vulkan side of a program: its shaders and how its vertices arrive.
+impl Program {
+    fn stages(self, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
+        match self {
+            Program::Shade(m) => shaders::stages(m, interpolation),
+            Program::Floor => shaders::floor_stages(),
+        }
+    }
+
+    pub(super) fn vertex_input(self) -> VertexInput {
+        match self {
+            Program::Shade(m) => match m.spec().fetch {
+                Fetch::Pulled => VertexInput::None,
+                Fetch::Attributes => VertexInput::PositionNormal,
+            },
+            Program::Floor => VertexInput::Position,
+        }
+    }
+}
+
+pub(super) struct Pipelines<'c> {
+    /// One per program, in the plan's order.
+    pub shading: Vec<(Program, Owned<'c, vk::Pipeline>)>,
+    /// Flat mode's per-triangle lighting pass (None unless flat is asked for).
+    pub flat_compute: Option<Owned<'c, vk::Pipeline>>,
+    /// Depth-only pass before per-fragment shading (None unless used).
+    pub depth_prepass: Option<Owned<'c, vk::Pipeline>>,
+}
+
+impl<'c> Pipelines<'c> {
+    pub fn new(
+        ctx: &'c Context,
+        plan: &RenderPlan,
+        shape: &Shape,
+        layout: vk::PipelineLayout,
+        render_pass: vk::RenderPass,
+    ) -> Result<Self> {
+        let constants = plan
+            .features
+            .constants(plan.generic, shape.uniforms.light_capacity);
+        let graphics = |vertex_spirv, fragment_spirv, depth, vertex_input| {
+            create_pipeline(
+                ctx,
+                &PipelineParams {
+                    vertex_spirv,
+                    fragment_spirv,
+                    depth,
+                    vertex_input,
+                    layout,
+                    render_pass,
+                    samples: shape.samples,
+                    constants: &constants,
+                },
+            )
+        };
+        let prepass = plan.depth_prepass;
+        let depth_prepass = prepass
+            .then(|| {
+                graphics(
+                    shaders::floor_stages().0,
+                    None,
+                    DepthUse::TestAndWrite,
+                    VertexInput::Position,
+                )
+            })
+            .transpose()?;
+        let mut shading = Vec::with_capacity(plan.programs.len());
+        for &program in &plan.programs {
+            let (vertex, fragment) = program.stages(plan.features.interpolation);
+            let depth = if prepass && program.shades_per_fragment() {
+                DepthUse::AfterPrepass
+            } else {
+                DepthUse::TestAndWrite
+            };
+            let pipeline = graphics(vertex, Some(fragment), depth, program.vertex_input())?;
+            shading.push((program, pipeline));
+        }
+        let flat_compute = plan
+            .has_compute_pass()
+            .then(|| create_compute_pipeline(ctx, shaders::flat_compute(), layout, &constants))
+            .transpose()?;
+        Ok(Pipelines {
+            shading,
+            flat_compute,
+            depth_prepass,
+        })
+    }
+
+    /// The pipeline built for `program`, if it was asked for.
+    pub fn for_program(&self, program: Program) -> Option<vk::Pipeline> {
+        self.shading
+            .iter()
+            .find(|(p, _)| *p == program)
+            .map(|(_, pipeline)| pipeline.raw())
+    }
+}
