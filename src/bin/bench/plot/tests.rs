@@ -1,10 +1,11 @@
-//! Unit tests of the plots: the Pareto front, ticks, degenerate plots and both outputs.
+//! Unit tests of the plots: the Pareto front, ticks, label placement, degenerate plots and
+//! both outputs.
 
-use image::{Rgb, RgbImage};
-
-use super::layout::{axis_ticks, log_range, tick_label, Color, MIN_DECADES, WHITE};
-use super::png::Canvas;
+use super::chart::{log_range, tick_label, MIN_DECADES};
+use super::labels::{place_label, Box2};
 use super::{pareto_front, Plot, Point, Series};
+
+type Color = [u8; 3];
 
 fn p(x: f64, y: f64) -> Point {
     Point::new(x, y, "")
@@ -110,32 +111,48 @@ fn pareto_front_edge_cases() {
 
 #[test]
 fn tick_labels_are_short() {
-    assert_eq!(tick_label(1, -1), "0.1");
-    assert_eq!(tick_label(1, 0), "1");
-    assert_eq!(tick_label(1, 1), "10");
-    assert_eq!(tick_label(1, 3), "1000");
-    assert_eq!(tick_label(1, -3), "0.001");
-    assert_eq!(tick_label(1, -4), "1e-4");
-    assert_eq!(tick_label(2, -2), "0.02");
-    assert_eq!(tick_label(5, 4), "5e4");
+    assert_eq!(tick_label(0.1), "0.1");
+    assert_eq!(tick_label(1.0), "1");
+    assert_eq!(tick_label(10.0), "10");
+    assert_eq!(tick_label(1000.0), "1000");
+    assert_eq!(tick_label(0.001), "0.001");
+    assert_eq!(tick_label(1e-4), "1e-4");
+    assert_eq!(tick_label(0.02), "0.02");
+    assert_eq!(tick_label(5e4), "5e4");
+    assert_eq!(tick_label(2.5e6), "2.5e6");
+    assert_eq!(tick_label(f64::NAN), "");
 }
 
 #[test]
 fn log_range_degenerate_inputs() {
-    let (lo, hi) = log_range(std::iter::empty());
-    assert!(hi - lo >= MIN_DECADES && lo.is_finite());
-    let (lo, hi) = log_range([3.0].into_iter());
-    assert!(hi - lo >= MIN_DECADES && lo < 3f64.log10() && hi > 3f64.log10());
-    let (lo, hi) = log_range([0.02; 5].into_iter());
-    assert!(hi - lo >= MIN_DECADES && lo < 0.02f64.log10() && hi > 0.02f64.log10());
-    let (lo, hi) = log_range([1e-300, 1e300].into_iter());
-    assert!(lo < -300.0 && hi > 300.0);
-    // A one-decade range still gets at least two labelled ticks.
-    let ticks = axis_ticks(lo.min(0.1), 0.1 + MIN_DECADES, 500.0, 22.0);
-    assert!(ticks.iter().filter(|t| t.label.is_some()).count() >= 2);
-    let ticks = axis_ticks(-0.2, 0.8, 500.0, 22.0);
-    let labels: Vec<_> = ticks.iter().filter_map(|t| t.label.clone()).collect();
-    assert_eq!(labels, ["1", "2", "5"]);
+    let decades = |(lo, hi): (f64, f64)| hi.log10() - lo.log10();
+    let r = log_range(std::iter::empty());
+    assert!(decades(r) >= MIN_DECADES && r.0 > 0.0 && r.1.is_finite());
+    let r = log_range([3.0].into_iter());
+    assert!(decades(r) >= MIN_DECADES - 1e-9 && r.0 < 3.0 && r.1 > 3.0);
+    let r = log_range([0.02; 5].into_iter());
+    assert!(decades(r) >= MIN_DECADES - 1e-9 && r.0 < 0.02 && r.1 > 0.02);
+    let r = log_range([1e-300, 1e300].into_iter());
+    assert!(r.0 <= 1e-300 && r.1 >= 1e300 && r.0 > 0.0 && r.1.is_finite());
+}
+
+#[test]
+fn labels_avoid_what_is_taken_and_stay_inside() {
+    let frame = Box2 {
+        min: (0.0, 0.0),
+        max: (200.0, 100.0),
+    };
+    // Free space: the first spot, right of the marker and above it.
+    let free = place_label((100.0, 50.0), (20.0, 10.0), 10.0, &[], &[], &frame);
+    assert_eq!(free.min, (110.0, 35.0));
+    // That spot taken: another one, which overlaps nothing.
+    let taken = [free];
+    let other = place_label((100.0, 50.0), (20.0, 10.0), 10.0, &taken, &[], &frame);
+    assert_ne!(other, free);
+    assert!(other.max.0 <= free.min.0 || other.min.1 >= free.max.1);
+    // At the frame's right edge the label goes left.
+    let edge = place_label((195.0, 50.0), (20.0, 10.0), 10.0, &[], &[], &frame);
+    assert!(edge.max.0 <= 200.0 && edge.min.0 >= 0.0, "{edge:?}");
 }
 
 #[test]
@@ -174,9 +191,9 @@ fn degenerate_plots_do_not_panic() {
     ];
     for plot in &plots {
         for (w, h) in [(900, 600), (1, 1), (0, 0), (40, 30), (3000, 200)] {
-            let img = plot.to_png(w, h);
+            let img = plot.to_png(w, h).unwrap();
             assert_eq!(img.dimensions(), (w.max(1), h.max(1)));
-            assert!(plot.to_svg(w, h).starts_with("<svg"));
+            assert!(plot.to_svg(w, h).unwrap().starts_with("<svg"));
         }
     }
 }
@@ -221,67 +238,50 @@ fn svg_is_xml_with_names_and_escapes() {
     let mut plot = demo();
     plot.series[1].name = "gouraud <&> 'v2'".into();
     plot.series[0].points[2].label = "a&b".into();
-    let svg = plot.to_svg(900, 600);
+    let svg = plot.to_svg(900, 600).unwrap();
     assert!(svg.starts_with("<svg"));
     assert!(svg.trim_end().ends_with("</svg>"));
     assert_xml_ish(&svg);
-    assert!(svg.contains(">flat</text>"));
-    assert!(svg.contains(">phong</text>"));
-    assert!(svg.contains(">gouraud &lt;&amp;&gt; &apos;v2&apos;</text>"));
-    assert!(svg.contains(">a&amp;b</text>"));
-    assert!(svg.contains(">Pareto front</text>"));
-    assert!(svg.contains("stroke-dasharray"));
+    // Each text element's content, without the line breaks plotters writes around it.
+    let texts: Vec<&str> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|t| Some(t.split_once('>')?.1.split_once("</text>")?.0.trim()))
+        .collect();
+    for expected in [
+        "flat",
+        "phong",
+        "gouraud &lt;&amp;&gt; &apos;v2&apos;",
+        "a&amp;b",
+        "Pareto front",
+    ] {
+        assert!(
+            texts.contains(&expected),
+            "no text {expected:?} in {texts:?}"
+        );
+    }
+    assert!(
+        texts.contains(&"1e-4") || texts.contains(&"0.001"),
+        "{texts:?}"
+    );
     assert!(svg.contains("<polyline") && svg.contains("<circle") && svg.contains("<line"));
-    assert!(svg.contains(">1e-4</text>") || svg.contains(">0.001</text>"));
     assert!(!svg.contains("NaN") && !svg.contains("inf"));
 }
 
 #[test]
-fn png_has_size_and_series_colours_at_their_points() {
+fn png_has_size_series_colours_and_text() {
     let plot = demo();
     let (w, h) = (900, 600);
-    let img = plot.to_png(w, h);
+    let img = plot.to_png(w, h).unwrap();
     assert_eq!(img.dimensions(), (w, h));
-    let first = *img.get_pixel(0, 0);
-    assert!(img.pixels().any(|p| *p != first), "uniform image");
-
-    let ax = plot.axes(w, h);
+    // Each curve and its markers are drawn in the series' colour.
     for s in &plot.series {
-        for pt in [&s.points[0], &s.points[4]] {
-            let (x, y) = ax.data_px(pt.x, pt.y);
-            let (x, y) = (x as i64, y as i64);
-            let found = (-3..=3).any(|dy| {
-                (-3..=3).any(|dx| {
-                    let (px, py) = ((x + dx) as u32, (y + dy) as u32);
-                    img.get_pixel(px, py).0 == s.color
-                })
-            });
-            assert!(found, "no {} pixel near ({x}, {y})", s.name);
-        }
+        let n = img.pixels().filter(|p| p.0 == s.color).count();
+        assert!(n > 200, "{} has {n} pixels of its colour", s.name);
     }
     // Text is there: dark pixels in the title row.
-    let title_dark = (0..w).any(|x| (12..28).any(|y| img.get_pixel(x, y).0[0] < 100));
+    let title_dark = (0..w).any(|x| (8..30).any(|y| img.get_pixel(x, y).0[0] < 100));
     assert!(title_dark);
-}
-
-#[test]
-fn png_lines_are_continuous() {
-    let mut c = Canvas(RgbImage::from_pixel(50, 50, Rgb(WHITE)));
-    c.segment((2.3, 3.1), (47.8, 40.2), 1.0, [0, 0, 0], None);
-    // Every column between the ends holds a drawn pixel, and consecutive drawn pixels
-    // touch (8-connected).
-    let mut last: Option<(i64, i64)> = None;
-    for x in 2..48u32 {
-        let ys: Vec<u32> = (0..50)
-            .filter(|&y| c.0.get_pixel(x, y).0 == [0, 0, 0])
-            .collect();
-        assert!(!ys.is_empty(), "gap at column {x}");
-        let (y_first, y_last) = (i64::from(ys[0]), i64::from(*ys.last().unwrap_or(&0)));
-        if let Some((lx, ly)) = last {
-            assert!(i64::from(x) - lx == 1 && (y_first - ly).abs() <= 1);
-        }
-        last = Some((i64::from(x), y_last));
-    }
 }
 
 #[test]
