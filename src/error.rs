@@ -64,12 +64,24 @@ pub enum Error {
         warnings: u32,
         messages: Vec<String>,
     },
+    /// A job that would need more memory than its budget (`--max-memory`): the message gives
+    /// the estimate by part, the budget and what to lower.
+    #[error("{message}")]
+    Budget {
+        need: u64,
+        budget: u64,
+        message: String,
+    },
     /// An output name that cannot be written with the options given.
     #[error("{}: {message}", path.display())]
     Output { path: PathBuf, message: String },
     /// A renderer asked for what it was not built for (the caller's mistake, not the input's).
     #[error("{0}")]
     Usage(String),
+    /// The progress log (standard output, for the binaries) could not be written: a closed
+    /// pipe or a full device.
+    #[error("cannot write the progress log: {source}")]
+    Log { source: std::io::Error },
     /// The GPU stopped answering.
     #[error("the GPU did not finish a frame within {seconds} s: the device may be lost")]
     DeviceLost { seconds: u64 },

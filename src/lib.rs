@@ -9,6 +9,7 @@ pub mod shading;
 pub use error::{Error, Result};
 pub mod antialias;
 pub mod batch;
+pub mod budget;
 pub mod encoding;
 pub mod eye;
 pub mod features;

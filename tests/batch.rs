@@ -153,7 +153,8 @@ fn batch_reuses_one_context_and_renderer_across_jobs() {
     let mut b = batch::load(&write_jobs(&dir, JOBS)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(b.images.len(), 7);
     assert_eq!(b.scenes.len(), 1, "one scene file, loaded once");
-    let summary = batch::run(&mut b, &validating(), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let summary =
+        batch::run(&mut b, &validating(), &mut |_| Ok(())).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         summary,
         Summary {
@@ -184,7 +185,8 @@ fn batch_reuses_one_context_and_renderer_across_jobs() {
         [[jobs]]\nscene = \"scene.toml\"\noutput = \"c.png\"\ncamera = { eye = [0.0, 3.0, 3.0] }\n\n\
         [[jobs]]\nscene = \"scene.toml\"\noutput = \"d.png\"\nwidth = 32\n";
     let mut b = batch::load(&write_jobs(&dir, jobs)).unwrap_or_else(|e| panic!("{e}"));
-    let summary = batch::run(&mut b, &validating(), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let summary =
+        batch::run(&mut b, &validating(), &mut |_| Ok(())).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((summary.contexts, summary.renderers), (1, 3));
     assert_eq!(decode(&dir.join("d.png")).dimensions(), (32, 48));
 }

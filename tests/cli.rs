@@ -298,8 +298,13 @@ fn missing_scene_file_is_named() {
 fn zero_width_override_is_rejected() {
     let dir = temp_dir("zero-width");
     let o = render(&dir, &["--width", "0", "-o", "x.png"]);
-    let err = assert_fails(&o);
-    assert!(err.contains("--width 0"), "{err}");
+    // A usage error: exit 2, naming the flag and its range (tests/cli_conventions.rs has more).
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("'0' for '--width") && err.contains("1.."),
+        "{err}"
+    );
     assert!(listing(&dir).is_empty());
     let _ = std::fs::remove_dir_all(&dir);
 }

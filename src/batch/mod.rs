@@ -57,9 +57,14 @@ struct Kept<'c> {
 }
 
 /// Render this shard's images of `batch` whose outputs do not exist yet; `log` gets one line
-/// per image. Stops at the first failure: images written until then stay, and a rerun
-/// continues where this one stopped.
-pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> Result<Summary> {
+/// per image, and a failure to write it (say, a closed pipe) stops the run. Stops at the first
+/// failure: images written until then stay, and a rerun continues where this one stopped.
+pub fn run(
+    batch: &mut Batch,
+    options: &Options,
+    log: &mut dyn FnMut(&str) -> std::io::Result<()>,
+) -> Result<Summary> {
+    let mut log = |line: &str| log(line).map_err(|source| Error::Log { source });
     let shard = options.shard.unwrap_or(Shard::ALL);
     let mine: Vec<usize> = (0..batch.images.len())
         .filter(|&k| shard.contains(k))
@@ -72,7 +77,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
     for k in mine {
         let image = &batch.images[k];
         if image.output.is_file() {
-            log(&format!("exists              {}", image.output.display()));
+            log(&format!("exists              {}", image.output.display()))?;
             summary.skipped += 1;
         } else {
             todo.push(k);
@@ -147,7 +152,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
             "image     {:>9.1} ms  -> {}",
             t.elapsed().as_secs_f64() * 1e3,
             image.output.display()
-        ));
+        ))?;
     }
     Ok(summary)
 }

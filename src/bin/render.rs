@@ -1,13 +1,15 @@
 //! `render`: a scene file to PNG images, one per shading mode asked for.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{bail, Context as _, Result};
-use clap::Parser;
+use clap::{CommandFactory, Parser};
 
 use vkshade::antialias::{self, Filter};
+use vkshade::budget::{self, Budget};
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::gpu::{Context, ContextOptions, Renderer};
@@ -15,6 +17,10 @@ use vkshade::output;
 use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
+
+macro_rules! say {
+    ($($arg:tt)*) => { say(format_args!($($arg)*))? };
+}
 
 const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
 
@@ -33,7 +39,8 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render scene.toml --png16 --encoding srgb  a 16-bit PNG, sRGB-encoded\n  \
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n  \
         render --batch jobs.toml --shard 0/4    the first of four shares of a jobs file\n\n\
-        Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
+        Exit codes: 0 success (also when standard output is a pipe closed early), 1 bad input\n  \
+        or rendering failure, 2 bad command line (see the README's table)."
 )]
 struct Args {
     /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
@@ -47,11 +54,11 @@ struct Args {
     /// comma-separated list (e.g. phong,quadratic) or all renders each and a side-by-side sheet.
     #[arg(long, value_parser = parse_modes)]
     mode: Option<Modes>,
-    /// Override the image width in pixels.
-    #[arg(long)]
+    /// Override the image width in pixels (at least 1).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     width: Option<u32>,
-    /// Override the image height in pixels.
-    #[arg(long)]
+    /// Override the image height in pixels (at least 1).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     height: Option<u32>,
     /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
     #[arg(long)]
@@ -80,12 +87,12 @@ struct Args {
     shard: Option<vkshade::batch::Shard>,
     /// Multisampling: samples per pixel (1 off; the device offers a subset, lavapipe 1 and 4).
     /// Overrides the scene's image.msaa.
-    #[arg(long)]
-    msaa: Option<i64>,
+    #[arg(long, value_parser = parse_msaa)]
+    msaa: Option<u32>,
     /// Supersampling: render K× wider and higher and filter down (1 off, up to 8). Overrides
     /// the scene's image.supersample.
-    #[arg(long, value_name = "K")]
-    supersample: Option<i64>,
+    #[arg(long, value_name = "K", value_parser = parse_supersample)]
+    supersample: Option<u32>,
     /// The supersampling filter: box or tent. Overrides the scene's image.filter.
     #[arg(long, value_parser = parse_filter)]
     filter: Option<Filter>,
@@ -96,6 +103,20 @@ struct Args {
     /// Write 16-bit PNGs instead of 8-bit ones.
     #[arg(long)]
     png16: bool,
+    /// Refuse a job whose estimated memory (geometry, render targets, frames, outputs) is
+    /// above SIZE, e.g. 8G or 512M. Default: 90% of the memory available at start.
+    #[arg(long, value_name = "SIZE", value_parser = budget::parse_size)]
+    max_memory: Option<u64>,
+}
+
+fn parse_msaa(text: &str) -> std::result::Result<u32, String> {
+    let n: i64 = text.parse().map_err(|e| format!("{text:?}: {e}"))?;
+    antialias::check_msaa(n)
+}
+
+fn parse_supersample(text: &str) -> std::result::Result<u32, String> {
+    let k: i64 = text.parse().map_err(|e| format!("{text:?}: {e}"))?;
+    antialias::check_supersample(k)
 }
 
 fn parse_filter(text: &str) -> std::result::Result<Filter, String> {
@@ -107,11 +128,25 @@ fn parse_encoding(text: &str) -> std::result::Result<Encoding, String> {
         .ok_or_else(|| format!("{text:?} is not an encoding: use linear or srgb"))
 }
 
+/// Exit status of a run whose standard output was closed by its reader (`render | head`):
+/// quiet success, as a Unix tool that stops when nobody reads on.
+const STDOUT_CLOSED: ExitCode = ExitCode::SUCCESS;
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
+    // clap's `requires` does not fire when a scene is given too, so check it here.
+    if args.shard.is_some() && args.batch.is_none() {
+        Args::command()
+            .error(
+                clap::error::ErrorKind::MissingRequiredArgument,
+                "--shard I/N needs --batch JOBS: it picks a share of a jobs file's images",
+            )
+            .exit();
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if closed_pipe(&e) => STDOUT_CLOSED,
         Err(e) => {
             // The chain, skipping causes a message already quotes (our errors embed their
             // io::Error source, which `{:#}` would print a second time).
@@ -121,10 +156,28 @@ fn main() -> ExitCode {
                     message = format!("{message}: {cause}");
                 }
             }
-            eprintln!("error: {message}");
+            // Nothing more can be done if standard error is closed too.
+            let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Whether `e` is standard output's reader having gone away.
+fn closed_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// One line of progress on standard output; a failure to write it (a closed pipe, a full
+/// device) ends the run instead of panicking as `println!` does.
+fn say(line: std::fmt::Arguments) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(line)
+        .and_then(|()| out.write_all(b"\n"))
+        .context("cannot write to standard output")
 }
 
 fn ms(since: Instant) -> f64 {
@@ -136,27 +189,31 @@ fn run(args: &Args) -> Result<()> {
         return run_batch(args, jobs);
     }
     let t = Instant::now();
+    let budget = args
+        .max_memory
+        .map_or_else(Budget::from_machine, Budget::new);
     let (mut scene, name) = match &args.scene {
         Some(path) => {
             let name = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or("render".into());
-            (scene::load(path)?, name)
+            (scene::load_within(path, budget)?, name)
         }
         None => {
             let here = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
             (
-                scene::parse(
+                scene::parse_within(
                     DEFAULT_SCENE,
                     Path::new("assets/scenes/default.toml"),
                     &here,
+                    budget,
                 )?,
                 "default".into(),
             )
         }
     };
-    apply_overrides(&mut scene, args)?;
+    apply_overrides(&mut scene, args);
     let modes = match &args.mode {
         None => vec![scene.mode],
         Some(Modes(list)) => list.clone(),
@@ -182,7 +239,7 @@ fn run(args: &Args) -> Result<()> {
             .map(|m| with_suffix(&base, m.name(), format.extension()))
             .collect(),
     };
-    println!(
+    say!(
         "scene     {:>9.1} ms  {} objects, {} triangles, {} lights, {}×{}",
         ms(t),
         scene.objects.len(),
@@ -194,10 +251,10 @@ fn run(args: &Args) -> Result<()> {
 
     let t = Instant::now();
     let eye = EyeScene::new(&scene);
-    println!("eye space {:>9.1} ms", ms(t));
+    say!("eye space {:>9.1} ms", ms(t));
     let aa = scene.antialias;
     if aa != Default::default() || scene.encoding != Encoding::Linear {
-        println!(
+        say!(
             "image                   anti-aliasing {}, encoding {}",
             aa.label(),
             scene.encoding.name()
@@ -214,9 +271,21 @@ fn run(args: &Args) -> Result<()> {
             target: format.color_target(scene.encoding, &scene.antialias),
         },
     );
+    // The whole job against the budget, before the device is opened.
+    let need = job_need(&scene, modes.len(), plan.target, format);
+    let what = match &args.scene {
+        Some(path) => format!("{} in {} mode(s)", path.display(), modes.len()),
+        None => format!("the default scene in {} mode(s)", modes.len()),
+    };
+    budget.check(
+        &what,
+        &need,
+        "lower image.width/height (--width/--height), image.supersample, image.msaa or the \
+         number of modes",
+    )?;
     if args.explain {
-        print!("{}", plan.features.explain());
-        println!(
+        say!("{}", plan.features.explain().trim_end_matches('\n'));
+        say!(
             "{}",
             explain_target(plan.target, format, &scene, args.generic)
         );
@@ -231,7 +300,7 @@ fn run(args: &Args) -> Result<()> {
     }
     .validate_from_env();
     let ctx = Context::new(&options)?;
-    println!(
+    say!(
         "vulkan    {:>9.1} ms  {}{}",
         ms(t),
         ctx.device_name(),
@@ -244,7 +313,7 @@ fn run(args: &Args) -> Result<()> {
 
     let t = Instant::now();
     let mut renderer = Renderer::with_plan(&ctx, &eye, plan)?;
-    println!(
+    say!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),
         modes.len(),
@@ -256,7 +325,7 @@ fn run(args: &Args) -> Result<()> {
         let t = Instant::now();
         let frame = renderer.render(mode)?;
         let timings = frame.timings;
-        println!(
+        say!(
             "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
             mode.name(),
             ms(t),
@@ -273,7 +342,7 @@ fn run(args: &Args) -> Result<()> {
     let report = ctx.validation_report();
     if !report.is_clean() {
         for m in &report.messages {
-            eprintln!("{m}");
+            let _ = writeln!(std::io::stderr(), "{m}");
         }
         bail!(
             "validation layer reported {} error(s) and {} warning(s); nothing was written",
@@ -285,7 +354,7 @@ fn run(args: &Args) -> Result<()> {
     for (frame, path) in frames.iter().zip(&outputs) {
         let t = Instant::now();
         output::write_frame(path, frame, format, scene.encoding)?;
-        println!(
+        say!(
             "{:<9} {:>9.1} ms  -> {}",
             format.extension(),
             ms(t),
@@ -298,9 +367,51 @@ fn run(args: &Args) -> Result<()> {
         let path = with_suffix(&base, "sheet", "png");
         let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&frames).collect();
         output::write_png(&path, &output::sheet_encoded(&labelled, scene.encoding))?;
-        println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
+        say!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
+    }
+    if let Some(peak) = budget::peak_resident_bytes() {
+        say!(
+            "memory                  peak {}, estimate {}, {}",
+            budget::size(peak),
+            budget::size(need.total()),
+            budget.describe()
+        );
     }
     Ok(())
+}
+
+/// What rendering `scene` in `modes` modes into `target` and writing them as `format` needs.
+fn job_need(
+    scene: &Scene,
+    modes: usize,
+    target: ColorTarget,
+    format: output::ImageFormat,
+) -> budget::Need {
+    let parts = scene.objects.iter().flat_map(|o| &o.parts);
+    let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
+        (
+            v + p.mesh.positions.len() as u64,
+            t + p.mesh.triangle_count() as u64,
+        )
+    });
+    // Bytes per pixel to encode one output: the converted image and its encoded bytes; with
+    // several modes, the side-by-side sheet (8-bit) of all of them too.
+    let output_texel = match format {
+        output::ImageFormat::Png8 => 6,
+        output::ImageFormat::Png16 => 12,
+        output::ImageFormat::Pfm => 24,
+        output::ImageFormat::Exr => 32,
+    } + if modes > 1 { 6 * modes as u64 } else { 0 };
+    budget::Pixels {
+        width: scene.width,
+        height: scene.height,
+        supersample: scene.antialias.supersample,
+        msaa: scene.antialias.msaa,
+        texel: target.bytes_per_pixel(),
+        images: modes as u64,
+        output_texel,
+    }
+    .need(budget::geometry_bytes(vertices, triangles))
 }
 
 fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
@@ -320,8 +431,10 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
         },
         shard: args.shard,
     };
-    let s = vkshade::batch::run(&mut batch, &options, &mut |line| println!("{line}"))?;
-    println!(
+    let s = vkshade::batch::run(&mut batch, &options, &mut |line| {
+        writeln!(std::io::stdout(), "{line}")
+    })?;
+    say!(
         "batch     {:>9.1} ms  {} images in shard {}: {} rendered, {} skipped; {} Vulkan context(s), {} renderer(s)",
         ms(t),
         s.images,
@@ -383,14 +496,13 @@ fn parse_modes(text: &str) -> std::result::Result<Modes, String> {
     Ok(Modes(modes))
 }
 
-fn apply_overrides(scene: &mut Scene, args: &Args) -> Result<()> {
+fn apply_overrides(scene: &mut Scene, args: &Args) {
+    // The flags' values were checked when parsed (a bad one is a usage error, exit 2).
     if let Some(n) = args.msaa {
-        scene.antialias.msaa =
-            antialias::check_msaa(n).map_err(|m| anyhow::anyhow!("--msaa {m}"))?;
+        scene.antialias.msaa = n;
     }
     if let Some(k) = args.supersample {
-        scene.antialias.supersample =
-            antialias::check_supersample(k).map_err(|m| anyhow::anyhow!("--supersample {m}"))?;
+        scene.antialias.supersample = k;
     }
     if let Some(f) = args.filter {
         scene.antialias.filter = f;
@@ -398,18 +510,12 @@ fn apply_overrides(scene: &mut Scene, args: &Args) -> Result<()> {
     if let Some(e) = args.encoding {
         scene.encoding = e;
     }
-    for (flag, value, field) in [
-        ("--width", args.width, &mut scene.width),
-        ("--height", args.height, &mut scene.height),
-    ] {
-        if let Some(v) = value {
-            if v == 0 {
-                bail!("{flag} 0: the image needs at least one pixel");
-            }
-            *field = v;
-        }
+    if let Some(w) = args.width {
+        scene.width = w;
     }
-    Ok(())
+    if let Some(h) = args.height {
+        scene.height = h;
+    }
 }
 
 /// Where the image goes; with several modes each name gets "-<mode>" before the extension.

@@ -34,6 +34,28 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The vertices and triangles `mesh` makes, known before making it (for memory budgets).
+    pub fn counts(&self) -> (u64, u64) {
+        let t = |n: u32, min: u32| u64::from(clamp(n, min));
+        match *self {
+            Shape::Sphere { segments, rings } => {
+                let (s, r) = (t(segments, 3), t(rings, 2));
+                (s * (r - 1) + 2, 2 * s * (r - 1))
+            }
+            Shape::Torus {
+                segments, sides, ..
+            } => {
+                let (s, k) = (t(segments, 3), t(sides, 3));
+                (s * k, 2 * s * k)
+            }
+            Shape::Plane { divisions, .. } => {
+                let d = t(divisions, 1);
+                ((d + 1) * (d + 1), 2 * d * d)
+            }
+            Shape::Cube { .. } => (24, 12),
+        }
+    }
+
     pub fn mesh(&self) -> Mesh {
         match *self {
             Shape::Sphere { segments, rings } => sphere(segments, rings),
@@ -312,6 +334,31 @@ mod tests {
             sphere(8, 4)
         );
         assert_eq!(Shape::Cube { size: 1.5 }.mesh(), cube(1.5));
+        for shape in [
+            Shape::Sphere {
+                segments: 7,
+                rings: 4,
+            },
+            Shape::Sphere {
+                segments: 1,
+                rings: 0,
+            },
+            Shape::Torus {
+                major_radius: 1.0,
+                minor_radius: 0.2,
+                segments: 5,
+                sides: 3,
+            },
+            Shape::Plane {
+                size: 2.0,
+                divisions: 3,
+            },
+            Shape::Cube { size: 1.0 },
+        ] {
+            let m = shape.mesh();
+            let counts = (m.positions.len() as u64, m.triangle_count() as u64);
+            assert_eq!(shape.counts(), counts, "{shape:?}");
+        }
         assert_eq!(
             Shape::Plane {
                 size: 3.0,

@@ -3,6 +3,7 @@
 //! Every field is documented in README.md. Unknown fields are rejected, and every bad value is
 //! reported with the file, the field and what to do about it.
 
+use std::cell::Cell;
 use std::path::Path;
 
 use glam::{DMat4, DQuat, DVec3, EulerRot};
@@ -11,6 +12,7 @@ use super::{
     Attenuation, Camera, DepthCue, Flaps, Light, LightKind, Material, Object, Part, Scene,
 };
 use crate::antialias::{self, Antialias, Filter};
+use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::mesh::{self, NormalOptions, NormalSource, Shape};
 use crate::shading::ModelChoices;
@@ -44,20 +46,35 @@ const MAX_ATTENUATION: f64 = 1e30;
 /// Largest image side accepted at load; the device may allow less (checked when rendering).
 const MAX_IMAGE_SIDE: i64 = 16384;
 
-/// Read, parse and validate a scene file, loading its meshes.
+/// Read, parse and validate a scene file, loading its meshes, within the machine's memory
+/// budget (`Budget::from_machine`).
 pub fn load(path: &Path) -> Result<Scene> {
+    load_within(path, Budget::from_machine())
+}
+
+/// As `load`, refusing before it is built geometry that would not fit `budget`.
+pub fn load_within(path: &Path, budget: Budget) -> Result<Scene> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })?;
     let base = path.parent().unwrap_or(Path::new("."));
-    parse(&text, path, base)
+    parse_within(&text, path, base, budget)
 }
 
 /// Parse and validate scene text. `file` names it in errors; mesh paths resolve against `base`.
 pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
+    parse_within(text, file, base, Budget::from_machine())
+}
+
+/// As `parse`, within `budget` for the geometry.
+pub fn parse_within(text: &str, file: &Path, base: &Path, budget: Budget) -> Result<Scene> {
     let raw: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
-    let v = Validator { file };
+    let v = Validator {
+        file,
+        budget,
+        geometry: Cell::new(0),
+    };
     v.scene(raw, base)
 }
 
@@ -119,9 +136,33 @@ fn one_line(s: &str, max: usize) -> String {
 
 struct Validator<'a> {
     file: &'a Path,
+    budget: Budget,
+    /// Geometry bytes taken so far by the objects built.
+    geometry: Cell<u64>,
 }
 
 impl Validator<'_> {
+    /// Count `vertices` and `triangles` of `field` against the budget, refusing before the
+    /// total would not fit.
+    fn reserve(&self, field: &str, vertices: u64, triangles: u64) -> Result<()> {
+        let total = self
+            .geometry
+            .get()
+            .saturating_add(budget::geometry_bytes(vertices, triangles));
+        let need = budget::Need {
+            geometry: total,
+            ..Default::default()
+        };
+        let what = format!("{}: {field}: the geometry so far", self.file.display());
+        self.budget.check(
+            &what,
+            &need,
+            "lower the tessellation or the number of objects",
+        )?;
+        self.geometry.set(total);
+        Ok(())
+    }
+
     fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
         Error::Scene {
             file: self.file.to_path_buf(),
@@ -343,6 +384,13 @@ impl Validator<'_> {
                 for w in &loaded.warnings {
                     log::warn!("{w}");
                 }
+                let (vertices, triangles) = loaded.parts.iter().fold((0, 0), |(v, t), p| {
+                    (
+                        v + p.mesh.positions.len() as u64,
+                        t + p.mesh.triangle_count() as u64,
+                    )
+                });
+                self.reserve(&f("mesh"), vertices, triangles)?;
                 loaded
                     .parts
                     .into_iter()
@@ -364,6 +412,8 @@ impl Validator<'_> {
                         f("normals")
                     );
                 }
+                let (vertices, triangles) = shape.counts();
+                self.reserve(&f("shape"), vertices, triangles)?;
                 vec![Part {
                     name: "shape".into(),
                     mesh: normals.apply(shape.mesh()),

@@ -10,7 +10,7 @@ use glam::{DMat4, DVec3};
 pub use crate::material::Material;
 pub use camera::Camera;
 pub use depth_cue::DepthCue;
-pub use file::{load, parse};
+pub use file::{load, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
 

@@ -1,0 +1,302 @@
+//! The memory a render job needs, estimated before anything large is allocated, against a
+//! budget: `--max-memory`, or by default most of the memory the machine has available. A job
+//! over budget is refused with the figure, the limit and what to lower, instead of being killed
+//! by the kernel part-way through.
+//!
+//! The estimate is an upper bound calibrated on lavapipe, where device memory is host memory
+//! (tests/memory_budget.rs checks it against the peak resident size of real runs): a fixed
+//! part (process, Vulkan driver, shader compilation), the geometry in all its copies (mesh,
+//! eye space, upload, device buffers), the render targets, the frames read back, and the
+//! encoded outputs.
+
+use crate::error::{Error, Result};
+
+/// The process, the Vulkan driver and shader compilation (about 90 MiB measured).
+pub const FIXED_BYTES: u64 = 128 << 20;
+/// Per triangle and per vertex, over every copy of the geometry and the allocator's blocks
+/// (70–135 bytes per triangle of a closed mesh, whose vertices are half its triangles,
+/// measured from 1 M to 17 M triangles).
+pub const TRIANGLE_BYTES: u64 = 64;
+pub const VERTEX_BYTES: u64 = 112;
+/// A float RGBA frame as read back, per pixel.
+const FRAME_TEXEL: u64 = 16;
+
+/// How many bytes a job may use, and where that figure came from (for the message).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    pub bytes: u64,
+    pub origin: Origin,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Origin {
+    /// Given on the command line (`--max-memory`).
+    Flag,
+    /// 90% of the memory the machine had available (MemAvailable) at start.
+    Available,
+    /// The machine does not say: no limit.
+    Unknown,
+}
+
+impl Budget {
+    pub fn new(bytes: u64) -> Self {
+        Budget {
+            bytes,
+            origin: Origin::Flag,
+        }
+    }
+
+    /// 90% of the memory available now (Linux's MemAvailable), or no limit where unknown.
+    pub fn from_machine() -> Self {
+        match available_memory() {
+            Some(bytes) => Budget {
+                bytes: bytes / 10 * 9,
+                origin: Origin::Available,
+            },
+            None => Budget {
+                bytes: u64::MAX,
+                origin: Origin::Unknown,
+            },
+        }
+    }
+
+    /// Refuse `need` if it does not fit; `what` names the job, `fix` what to lower.
+    pub fn check(&self, what: &str, need: &Need, fix: &str) -> Result<()> {
+        let total = need.total();
+        if total <= self.bytes {
+            return Ok(());
+        }
+        Err(Error::Budget {
+            need: total,
+            budget: self.bytes,
+            message: format!(
+                "{what} needs about {} of memory ({}), over {}: {fix}, or raise --max-memory",
+                size(total),
+                need.parts(),
+                self.describe()
+            ),
+        })
+    }
+
+    /// "the memory budget of 21.3 GiB (90% of available memory)".
+    pub fn describe(&self) -> String {
+        let origin = match self.origin {
+            Origin::Flag => "--max-memory",
+            Origin::Available => "90% of the memory available",
+            Origin::Unknown => "no limit",
+        };
+        format!("the memory budget of {} ({origin})", size(self.bytes))
+    }
+}
+
+/// What a job needs, by part, in bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Need {
+    pub geometry: u64,
+    pub targets: u64,
+    pub frames: u64,
+    pub outputs: u64,
+}
+
+impl Need {
+    pub fn total(&self) -> u64 {
+        FIXED_BYTES
+            .saturating_add(self.geometry)
+            .saturating_add(self.targets)
+            .saturating_add(self.frames)
+            .saturating_add(self.outputs)
+    }
+
+    fn parts(&self) -> String {
+        let named = [
+            ("geometry", self.geometry),
+            ("render targets", self.targets),
+            ("frames", self.frames),
+            ("encoded outputs", self.outputs),
+        ];
+        let parts: Vec<String> = named
+            .iter()
+            .filter(|(_, b)| *b > 0)
+            .map(|(n, b)| format!("{n} {}", size(*b)))
+            .collect();
+        parts.join(", ")
+    }
+}
+
+/// Memory for `triangles` and `vertices` of geometry, in all its copies.
+pub fn geometry_bytes(vertices: u64, triangles: u64) -> u64 {
+    vertices
+        .saturating_mul(VERTEX_BYTES)
+        .saturating_add(triangles.saturating_mul(TRIANGLE_BYTES))
+}
+
+/// What rendering and writing `images` images of `width`×`height` needs, besides geometry:
+/// targets at `supersample`² times the size with `msaa` samples of `texel` bytes (plus 4 for
+/// depth), every frame kept until written, and `output_texel` bytes per pixel to encode one.
+pub struct Pixels {
+    pub width: u32,
+    pub height: u32,
+    pub supersample: u32,
+    pub msaa: u32,
+    pub texel: u64,
+    pub images: u64,
+    pub output_texel: u64,
+}
+
+impl Pixels {
+    pub fn need(&self, geometry: u64) -> Need {
+        let pixels = u64::from(self.width) * u64::from(self.height);
+        let k = u64::from(self.supersample.max(1));
+        let target = pixels.saturating_mul(k * k);
+        let msaa = u64::from(self.msaa.max(1));
+        let resolve = if msaa > 1 { self.texel } else { 0 };
+        // Color and depth attachments, the resolve target and the readback buffer.
+        let targets = target.saturating_mul(msaa * (self.texel + 4) + resolve + self.texel);
+        // Each image's frame, and while one is filtered down, its full-size frame too.
+        let big = if k > 1 { target * FRAME_TEXEL } else { 0 };
+        let frames = (pixels * FRAME_TEXEL)
+            .saturating_mul(self.images)
+            .saturating_add(big);
+        Need {
+            geometry,
+            targets,
+            frames,
+            outputs: pixels.saturating_mul(self.output_texel),
+        }
+    }
+}
+
+/// `bytes` written short: "512 B", "3.2 MiB", "1.5 GiB".
+pub fn size(bytes: u64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut value = bytes as f64;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < UNITS.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    if unit == 0 {
+        format!("{bytes} B")
+    } else {
+        format!("{value:.1} {}", UNITS[unit])
+    }
+}
+
+/// A size as `--max-memory` takes it: a number of bytes with an optional unit K, M, G or T
+/// (powers of 1024; "KiB", "MB", "gb" and the like mean the same), e.g. "8G", "512MiB", "1.5g".
+pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let value: f64 = number
+        .parse()
+        .map_err(|_| format!("{text:?} is not a size: write e.g. 8G, 512M or 2000000000"))?;
+    let unit = unit.trim().to_ascii_lowercase();
+    let unit = unit.trim_end_matches('b').trim_end_matches('i');
+    let scale: u64 = match unit {
+        "" => 1,
+        "k" => 1 << 10,
+        "m" => 1 << 20,
+        "g" => 1 << 30,
+        "t" => 1 << 40,
+        _ => return Err(format!("{text:?}: unknown unit: use K, M, G or T")),
+    };
+    let bytes = value * scale as f64;
+    if !(bytes.is_finite() && bytes >= 1.0) || bytes >= u64::MAX as f64 {
+        return Err(format!("{text:?} is out of range: give at least one byte"));
+    }
+    Ok(bytes as u64)
+}
+
+/// The memory available to start new work (Linux: MemAvailable in /proc/meminfo).
+pub fn available_memory() -> Option<u64> {
+    meminfo_field(
+        &std::fs::read_to_string("/proc/meminfo").ok()?,
+        "MemAvailable:",
+    )
+}
+
+/// This process's peak resident size so far (Linux: VmHWM in /proc/self/status).
+pub fn peak_resident_bytes() -> Option<u64> {
+    meminfo_field(
+        &std::fs::read_to_string("/proc/self/status").ok()?,
+        "VmHWM:",
+    )
+}
+
+/// The "NAME:  1234 kB" line's value in bytes.
+fn meminfo_field(text: &str, name: &str) -> Option<u64> {
+    let line = text.lines().find(|l| l.starts_with(name))?;
+    let kb: u64 = line[name.len()..]
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb * 1024)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_with_units() {
+        assert_eq!(parse_size("123"), Ok(123));
+        assert_eq!(parse_size("8G"), Ok(8 << 30));
+        assert_eq!(parse_size("512MiB"), Ok(512 << 20));
+        assert_eq!(parse_size("1.5g"), Ok(3 << 29));
+        assert_eq!(parse_size(" 2 kb "), Ok(2048));
+        assert!(parse_size("lots").is_err());
+        assert!(parse_size("0").is_err());
+        assert!(parse_size("3X").unwrap_err().contains("unit"));
+        assert!(parse_size("1e30T").is_err());
+    }
+
+    #[test]
+    fn sizes_print_short() {
+        assert_eq!(size(512), "512 B");
+        assert_eq!(size(3 << 20), "3.0 MiB");
+        assert_eq!(size(3 << 29), "1.5 GiB");
+    }
+
+    #[test]
+    fn meminfo_lines_are_read() {
+        let text = "MemTotal:       24000000 kB\nMemAvailable:   20000000 kB\n";
+        assert_eq!(
+            meminfo_field(text, "MemAvailable:"),
+            Some(20_000_000 * 1024)
+        );
+        assert_eq!(meminfo_field(text, "VmHWM:"), None);
+        assert!(available_memory().is_some_and(|b| b > 0));
+        assert!(peak_resident_bytes().is_some_and(|b| b > 0));
+    }
+
+    #[test]
+    fn an_over_budget_job_names_the_figure_the_limit_and_the_fix() {
+        let need = Pixels {
+            width: 1000,
+            height: 1000,
+            supersample: 2,
+            msaa: 4,
+            texel: 16,
+            images: 4,
+            output_texel: 6,
+        }
+        .need(geometry_bytes(1000, 2000));
+        let e = Budget::new(100 << 20)
+            .check("scene.toml", &need, "lower image.width/height")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("scene.toml needs about"), "{e}");
+        assert!(e.contains("render targets") && e.contains("frames"), "{e}");
+        assert!(e.contains("100.0 MiB (--max-memory)"), "{e}");
+        assert!(
+            e.contains("lower image.width/height, or raise --max-memory"),
+            "{e}"
+        );
+        assert!(Budget::new(u64::MAX).check("x", &need, "").is_ok());
+    }
+}
