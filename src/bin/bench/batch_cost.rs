@@ -241,7 +241,7 @@ pub fn run_batch_cost(args: &crate::Args) -> anyhow::Result<()> {
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     let text = cost.markdown(&setup);
-    println!("{text}");
+    crate::out(&text)?;
     if args.report {
         let path = root.join("assets/bench/batch.md");
         vkshade::output::write_atomically(&path, text.as_bytes())?;

@@ -120,11 +120,28 @@ fn main() -> ExitCode {
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output went away (`bench | head`): stop quietly.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Results on standard output; a failure to write them (a closed pipe, a full device) is an
+/// error, not a panic as `println!`'s.
+fn out(text: &str) -> Result<()> {
+    use anyhow::Context as _;
+    use std::io::Write as _;
+    writeln!(std::io::stdout(), "{text}").context("cannot write to standard output")
 }
 
 /// A progress line for logs, where the progress bar is hidden (not a terminal).

@@ -214,7 +214,7 @@ pub fn run_specialization(args: &Args) -> Result<()> {
         bail!("validation layer: {}", report.messages.join("\n"));
     }
     drop(ctx);
-    println!("{table}");
+    crate::out(&table)?;
     let path = args.out.join("specialization.md");
     output::write_atomically(&path, table.as_bytes())?;
     eprintln!("wrote {}", path.display());

@@ -392,12 +392,12 @@ pub fn run(args: &Args) -> Result<()> {
             &output::to_rgb8(truth_frame),
         )?;
     }
-    println!("{table}\n{aa_table}\n{special_table}");
-    println!(
+    crate::out(&format!("{table}\n{aa_table}\n{special_table}"))?;
+    crate::out(&format!(
         "wrote {} and plots, heat maps in {}",
         csv.display(),
         args.out.display()
-    );
+    ))?;
     if args.report {
         write_report(
             &results,
