@@ -1,6 +1,7 @@
 #version 450
-// Flat shading, step 1: one invocation per triangle lights it once, at its centroid with its
-// face normal, or as the average of its three vertices' colors, and stores the color.
+// Flat shading, step 1: one dispatch per slice of an object (src/gpu/slices.rs: within
+// maxComputeWorkGroupCount); one invocation per triangle lights it once, at its centroid with
+// its face normal, or as the average of its three vertices' colors, and stores the color.
 // (Lighting in the vertex shader would light each triangle three times, under divergent
 // control flow: measured about 5× slower on lavapipe.)
 #include "scene.glsl"
@@ -36,5 +37,5 @@ void main() {
         vec3 N = unit_or(normal_matrix * cross(p[1] - p[0], p[2] - p[0]), V);
         color = illuminate(center, N, V, draw.material);
     }
-    triangle_colors[pc.first_index / 3u + t] = vec4(color, 1.0);
+    triangle_colors[pc.first_triangle + t] = vec4(color, 1.0);
 }

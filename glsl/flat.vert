@@ -10,6 +10,6 @@ layout(location = 0) flat out vec3 out_color;
 void main() {
     uint t = uint(gl_VertexIndex) / 3u;
     vec3 p = fetch(corner_vertex(t, uint(gl_VertexIndex) % 3u), 0u);
-    out_color = triangle_colors[pc.first_index / 3u + t].rgb;
+    out_color = triangle_colors[pc.first_triangle + t].rgb;
     gl_Position = frame.projection * (draw.model_view * vec4(p, 1.0));
 }

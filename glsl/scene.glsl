@@ -38,10 +38,13 @@ layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
     uvec4 params;          // x: light count, y: specular model, z: flat method, w: overflow
 } frame;
 
+// One slice of an object (src/gpu/slices.rs), in elements from the start of the storage
+// windows its descriptor set binds: the windows keep each binding within maxStorageBufferRange.
 layout(push_constant) uniform PushConstants {
-    uint first_index;     // flat, quadratic: where this draw's triangles start in the index buffer
-    int vertex_offset;    // flat, quadratic: added to every index
-    uint triangle_count;  // flat, quadratic: triangles in this draw
+    uint first_index;     // flat, quadratic: where this slice's triangles start in the index window
+    int vertex_offset;    // flat, quadratic: added to every index, within the vertex window
+    uint triangle_count;  // flat, quadratic: triangles in this slice
+    uint first_triangle;  // flat: this slice's first slot in the triangle-color window
 } pc;
 
 const bool USE_ATTENUATION = GENERIC || ATTENUATION;

@@ -11,7 +11,7 @@ vec3 fetch(uint vertex, uint offset) {
     return vec3(vertex_data[base], vertex_data[base + 1u], vertex_data[base + 2u]);
 }
 
-// The vertex index of corner k of this draw's triangle t.
+// The vertex index, within the vertex window, of corner k of this slice's triangle t.
 uint corner_vertex(uint t, uint k) {
     return uint(int(index_data[pc.first_index + 3u * t + k]) + pc.vertex_offset);
 }

@@ -9,6 +9,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
+use super::limits::DeviceLimits;
 use super::owned::Steps;
 use crate::error::{Error, Result, VkContext};
 
@@ -168,6 +169,8 @@ pub struct Context {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     /// Live objects and injected failures (src/gpu/owned.rs).
     pub(crate) steps: Steps,
+    /// What renderers fit their work to (src/gpu/limits.rs; tests may lower them).
+    pub(crate) limits: Mutex<DeviceLimits>,
 }
 
 impl Context {
@@ -267,6 +270,7 @@ impl Context {
         let (physical, queue_family) = pick_device(&instance, options.device_name.as_deref())?;
         // SAFETY: `physical` was enumerated from this instance.
         let properties = unsafe { instance.get_physical_device_properties(physical) };
+        let limits = DeviceLimits::query(&instance, physical, &properties);
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let timestamp_valid_bits = families[queue_family as usize].timestamp_valid_bits;
 
@@ -314,6 +318,7 @@ impl Context {
             validating: validate,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             steps: Steps::default(),
+            limits: Mutex::new(limits),
         })
     }
 
@@ -360,7 +365,7 @@ impl Context {
 
     /// Largest width or height of an image this device can render.
     pub fn max_image_side(&self) -> u32 {
-        self.properties.limits.max_image_dimension2_d
+        self.limits().image_side
     }
 
     /// Makes one deliberately invalid call (a zero-sized buffer), so tests can prove that the

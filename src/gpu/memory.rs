@@ -47,6 +47,8 @@ impl Drop for Memory<'_> {
 pub struct Buffer<'c> {
     buffer: Owned<'c, vk::Buffer>,
     memory: Memory<'c>,
+    /// The size it was created with.
+    size: u64,
 }
 
 impl<'c> Buffer<'c> {
@@ -58,8 +60,9 @@ impl<'c> Buffer<'c> {
         location: MemoryLocation,
     ) -> Result<Self> {
         // Vulkan forbids zero-sized buffers; an empty array still needs a binding.
+        let size = size.max(16);
         let info = vk::BufferCreateInfo::default()
-            .size(size.max(16))
+            .size(size)
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: plain creation on a live device.
@@ -73,7 +76,11 @@ impl<'c> Buffer<'c> {
         ctx.call("vkBindBufferMemory", |d| unsafe {
             d.bind_buffer_memory(buffer.raw(), a.memory(), a.offset())
         })?;
-        Ok(Buffer { buffer, memory })
+        Ok(Buffer {
+            buffer,
+            memory,
+            size,
+        })
     }
 
     /// A host-visible buffer filled with `bytes`.
@@ -91,6 +98,11 @@ impl<'c> Buffer<'c> {
 
     pub fn raw(&self) -> vk::Buffer {
         self.buffer.raw()
+    }
+
+    /// Its size in bytes (at least 16: an empty array still gets a buffer).
+    pub fn size(&self) -> u64 {
+        self.size
     }
 
     /// The buffer's bytes, for a host-visible buffer.

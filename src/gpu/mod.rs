@@ -2,10 +2,12 @@
 
 mod context;
 pub mod interface;
+mod limits;
 mod memory;
 mod owned;
 mod pipeline;
 mod renderer;
+mod slices;
 mod target;
 mod upload;
 
@@ -13,5 +15,6 @@ pub use crate::plan::{Program, RenderOptions, RenderPlan};
 pub use context::{
     Context, ContextOptions, ValidationReport, ValidationWatch, FILTERED_MESSAGES, VALIDATE_ENV,
 };
+pub use limits::DeviceLimits;
 pub use renderer::{msaa_sample_counts, Renderer};
 pub use target::ColorTarget;

@@ -79,9 +79,12 @@ impl<'c> Renderer<'c> {
     /// pipelines and commands. Refuses first what the device cannot hold.
     pub fn with_plan(ctx: &'c Context, scene: &EyeScene, plan: RenderPlan) -> Result<Self> {
         let shape = Shape::fit(ctx, scene, &plan)?;
+        let packed = upload::pack(scene, shape.slices)?;
+        shape.fit_buffers(ctx, &plan, &packed)?;
         let targets = Targets::new(ctx, &shape)?;
-        let buffers = SceneBuffers::upload(ctx, &plan, &shape.uniforms, &upload::pack(scene))?;
-        let descriptors = Descriptors::new(ctx, &plan, &buffers)?;
+        let buffers = SceneBuffers::upload(ctx, &plan, &shape.uniforms, &shape.windows, &packed)?;
+        drop(packed);
+        let descriptors = Descriptors::new(ctx, &plan, &shape.windows, &buffers)?;
         let pipelines = Pipelines::new(
             ctx,
             &plan,
@@ -112,12 +115,12 @@ impl<'c> Renderer<'c> {
         // The pipelines are specialised for the scene's Features (light kinds and counts,
         // switches): those must stay as they are, like the meshes and the image size.
         let extent = self.shape.extent;
-        let same = scene.draws.len() == self.scene.ranges.len()
+        let same = scene.draws.len() == self.scene.index_counts.len()
             && scene
                 .draws
                 .iter()
-                .zip(&self.scene.ranges)
-                .all(|(d, r)| d.mesh.indices.len() as u32 == r.index_count)
+                .zip(&self.scene.index_counts)
+                .all(|(d, &n)| d.mesh.indices.len() == n)
             && Features::of(scene, &self.plan.features.modes) == self.plan.features
             && scene.antialias.supersample.max(1) == self.plan.supersample()
             && scene.antialias.msaa == self.shape.samples.as_raw()
@@ -152,6 +155,14 @@ impl<'c> Renderer<'c> {
     /// animation does not grow).
     pub fn allocation_count(&self) -> usize {
         self.ctx.allocation_count()
+    }
+
+    /// Testing aid: the slices the objects were cut into and the storage-buffer windows they
+    /// are bound through (src/gpu/slices.rs); one slice per object and one window unless the
+    /// scene passes a device limit.
+    #[doc(hidden)]
+    pub fn slicing(&self) -> (usize, usize) {
+        (self.scene.slices.len(), self.scene.windows.len())
     }
 
     /// The color target frames are rendered into.

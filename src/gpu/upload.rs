@@ -4,6 +4,8 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
 use super::interface::{light_kind, params};
+use super::slices::{self, Slice, SliceLimits};
+use crate::error::Result;
 use crate::eye::EyeScene;
 use crate::scene::{cone_cos, DepthCue, Flaps, LightKind, Material};
 use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
@@ -63,21 +65,16 @@ pub struct GpuVertex {
     pub normal: [f32; 3],
 }
 
-/// Push constants (glsl `PushConstants`).
+/// Push constants (glsl `PushConstants`): one slice (src/gpu/slices.rs), in elements from
+/// the start of the storage-buffer window it is bound through.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct GpuPush {
     pub first_index: u32,
     pub vertex_offset: i32,
     pub triangle_count: u32,
-}
-
-/// Where one draw's triangles sit in the shared vertex and index buffers.
-#[derive(Debug, Clone, Copy)]
-pub struct DrawRange {
-    pub first_index: u32,
-    pub index_count: u32,
-    pub vertex_offset: i32,
+    /// The slice's first slot in the triangle-color window.
+    pub first_triangle: u32,
 }
 
 // `Light.position.w` holds the kind as a float (src/gpu/interface.rs has the codes).
@@ -93,7 +90,8 @@ pub struct Packed {
     pub draws: Vec<GpuDraw>,
     pub vertices: Vec<GpuVertex>,
     pub indices: Vec<u32>,
-    pub ranges: Vec<DrawRange>,
+    /// Each object as one or more slices of the vertex and index arrays.
+    pub slices: Vec<Slice>,
 }
 
 fn v4(v: DVec3, w: f32) -> [f32; 4] {
@@ -131,38 +129,28 @@ pub struct Uniforms {
     pub draws: Vec<GpuDraw>,
 }
 
-pub fn pack(scene: &EyeScene) -> Packed {
+/// Everything the pipelines read, each object cut into slices within `limits`.
+pub fn pack(scene: &EyeScene, limits: SliceLimits) -> Result<Packed> {
     let Uniforms {
         frame,
         lights,
         draws,
     } = pack_uniforms(scene);
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    let mut ranges = Vec::new();
-    for d in &scene.draws {
-        ranges.push(DrawRange {
-            first_index: indices.len() as u32,
-            index_count: d.mesh.indices.len() as u32,
-            vertex_offset: vertices.len() as i32,
-        });
-        vertices.extend(
-            d.mesh
-                .positions
-                .iter()
-                .zip(&d.mesh.normals)
-                .map(|(&position, &normal)| GpuVertex { position, normal }),
-        );
-        indices.extend_from_slice(&d.mesh.indices);
-    }
-    Packed {
+    let sliced = slices::pack(scene.draws.iter().map(|d| d.mesh), limits, |m, v| {
+        GpuVertex {
+            position: m.positions[v],
+            // A mesh has one normal per position (src/mesh); a missing one must not panic.
+            normal: m.normals.get(v).copied().unwrap_or_default(),
+        }
+    })?;
+    Ok(Packed {
         frame,
         lights,
         draws,
-        vertices,
-        indices,
-        ranges,
-    }
+        vertices: sliced.vertices,
+        indices: sliced.indices,
+        slices: sliced.slices,
+    })
 }
 
 pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {

@@ -1,5 +1,6 @@
 //! The scene's buffers (frame uniforms, lights, draws, vertices, indices and flat's triangle
-//! colors, at their binding numbers) and the descriptor set and pipeline layout that bind them.
+//! colors, at their binding numbers) and the descriptor sets and pipeline layout that bind
+//! them: one set per storage-buffer window (src/gpu/slices.rs), most scenes have one.
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -9,7 +10,8 @@ use crate::gpu::context::Context;
 use crate::gpu::interface::binding;
 use crate::gpu::memory::Buffer;
 use crate::gpu::owned::Owned;
-use crate::gpu::upload::{DrawRange, GpuDraw, GpuLight, GpuPush, Packed};
+use crate::gpu::slices::{self, Slice, Window, WindowSize, WindowSizes};
+use crate::gpu::upload::{GpuDraw, GpuLight, GpuPush, GpuVertex, Packed};
 use crate::plan::RenderPlan;
 
 // Slots in `SceneBuffers::buffers`, which are also the descriptor binding numbers
@@ -58,8 +60,13 @@ pub(super) struct SceneBuffers<'c> {
     /// At their binding numbers: frame, lights, draws, vertices, indices, and for flat mode
     /// the triangle colors.
     pub buffers: Vec<Buffer<'c>>,
-    /// Each object's part of the vertex and index buffers.
-    pub ranges: Vec<DrawRange>,
+    /// The objects' slices of the vertex and index buffers, in draw order.
+    pub slices: Vec<Slice>,
+    /// The storage-buffer windows, and each slice's window (its descriptor set).
+    pub windows: Vec<Window>,
+    pub slice_windows: Vec<usize>,
+    /// Each object's index count (what `Renderer::update` holds a scene to).
+    pub index_counts: Vec<usize>,
 }
 
 impl<'c> SceneBuffers<'c> {
@@ -67,6 +74,7 @@ impl<'c> SceneBuffers<'c> {
         ctx: &'c Context,
         plan: &RenderPlan,
         uniforms: &UniformLayout,
+        window_sizes: &WindowSizes,
         packed: &Packed,
     ) -> Result<Self> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -112,9 +120,17 @@ impl<'c> SceneBuffers<'c> {
                 MemoryLocation::GpuOnly,
             )?);
         }
+        let (windows, slice_windows) = slices::windows(&packed.slices, window_sizes);
+        let mut index_counts = vec![0; packed.draws.len()];
+        for slice in &packed.slices {
+            index_counts[slice.draw] += slice.index_count as usize;
+        }
         Ok(SceneBuffers {
             buffers,
-            ranges: packed.ranges.clone(),
+            slices: packed.slices.clone(),
+            windows,
+            slice_windows,
+            index_counts,
         })
     }
 }
@@ -128,16 +144,22 @@ pub(super) fn push_stages(plan: &RenderPlan) -> vk::ShaderStageFlags {
     stages
 }
 
-/// Fields drop in declaration order; the set goes with its pool.
+/// Fields drop in declaration order; the sets go with their pool.
 pub(super) struct Descriptors<'c> {
     pub pipeline_layout: Owned<'c, vk::PipelineLayout>,
-    pub set: vk::DescriptorSet,
+    /// One per storage-buffer window, in the order of `SceneBuffers::windows`.
+    pub sets: Vec<vk::DescriptorSet>,
     _pool: Owned<'c, vk::DescriptorPool>,
     _set_layout: Owned<'c, vk::DescriptorSetLayout>,
 }
 
 impl<'c> Descriptors<'c> {
-    pub fn new(ctx: &'c Context, plan: &RenderPlan, scene: &SceneBuffers) -> Result<Self> {
+    pub fn new(
+        ctx: &'c Context,
+        plan: &RenderPlan,
+        window_sizes: &WindowSizes,
+        scene: &SceneBuffers,
+    ) -> Result<Self> {
         let compute = if plan.has_compute_pass() {
             vk::ShaderStageFlags::COMPUTE
         } else {
@@ -176,80 +198,112 @@ impl<'c> Descriptors<'c> {
         let set_layout = ctx.create("vkCreateDescriptorSetLayout", |d| unsafe {
             d.create_descriptor_set_layout(&info, None)
         })?;
+        let sets = scene.windows.len() as u32;
         let mut sizes = vec![
             vk::DescriptorPoolSize {
                 ty: ubo,
-                descriptor_count: 2,
+                descriptor_count: 2 * sets,
             },
             vk::DescriptorPoolSize {
                 ty: dynamic,
-                descriptor_count: 1,
+                descriptor_count: sets,
             },
         ];
         if used > 3 {
             sizes.push(vk::DescriptorPoolSize {
                 ty: ssbo,
-                descriptor_count: used as u32 - 3,
+                descriptor_count: (used as u32 - 3) * sets,
             });
         }
         let info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
+            .max_sets(sets)
             .pool_sizes(&sizes);
         let pool = ctx.create("vkCreateDescriptorPool", |d| unsafe {
             d.create_descriptor_pool(&info, None)
         })?;
-        let layouts = [set_layout.raw()];
+        let layouts = vec![set_layout.raw(); scene.windows.len()];
         let info = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(pool.raw())
             .set_layouts(&layouts);
-        let set = ctx.call("vkAllocateDescriptorSets", |d| unsafe {
+        let allocated = ctx.call("vkAllocateDescriptorSets", |d| unsafe {
             d.allocate_descriptor_sets(&info)
-        })?[0];
-        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = scene.buffers[..used]
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                [vk::DescriptorBufferInfo {
-                    buffer: b.raw(),
-                    offset: 0,
-                    // The dynamic draw block shows one Draw at a time, at its per-draw offset.
-                    range: if i == DRAWS_BUFFER {
-                        DRAW_SIZE
-                    } else {
-                        vk::WHOLE_SIZE
-                    },
-                }]
-            })
-            .collect();
-        let writes: Vec<_> = infos
-            .iter()
-            .enumerate()
-            .map(|(i, info)| {
-                vk::WriteDescriptorSet::default()
-                    .dst_set(set)
-                    .dst_binding(i as u32)
-                    .descriptor_type(types[i])
-                    .buffer_info(info)
-            })
-            .collect();
-        // SAFETY: the set and buffers are live; buffer order matches the binding numbers.
-        unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
+        })?;
+        for (&set, window) in allocated.iter().zip(&scene.windows) {
+            let infos: Vec<[vk::DescriptorBufferInfo; 1]> = scene.buffers[..used]
+                .iter()
+                .enumerate()
+                .map(|(i, b)| [buffer_info(i, b, window, window_sizes)])
+                .collect();
+            let writes: Vec<_> = infos
+                .iter()
+                .enumerate()
+                .map(|(i, info)| {
+                    vk::WriteDescriptorSet::default()
+                        .dst_set(set)
+                        .dst_binding(i as u32)
+                        .descriptor_type(types[i])
+                        .buffer_info(info)
+                })
+                .collect();
+            // SAFETY: the set and buffers are live; buffer order matches the binding numbers.
+            unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
+        }
         let push = [vk::PushConstantRange {
             stage_flags: push_stages(plan),
             offset: 0,
             size: size_of::<GpuPush>() as u32,
         }];
         let info = vk::PipelineLayoutCreateInfo::default()
-            .set_layouts(&layouts)
+            .set_layouts(&layouts[..1])
             .push_constant_ranges(&push);
         let pipeline_layout = ctx.create("vkCreatePipelineLayout", |d| unsafe {
             d.create_pipeline_layout(&info, None)
         })?;
         Ok(Descriptors {
             pipeline_layout,
-            set,
+            sets: allocated,
             _pool: pool,
             _set_layout: set_layout,
         })
+    }
+}
+
+/// What binding `slot` of `window`'s set shows of `buffer`: a storage buffer from the window's
+/// start, at most the window's capacity (so within maxStorageBufferRange) and never past the
+/// buffer's end; a uniform buffer whole, the dynamic draw block one Draw at a time.
+fn buffer_info(
+    slot: usize,
+    buffer: &Buffer,
+    window: &Window,
+    sizes: &WindowSizes,
+) -> vk::DescriptorBufferInfo {
+    let storage = |size: Option<WindowSize>, first: u64, element: u64| {
+        // A window exists for every storage binding the layout has (renderer/fit.rs).
+        let capacity = size.map_or(u64::MAX / element, |w| w.capacity);
+        let offset = first * element;
+        vk::DescriptorBufferInfo {
+            buffer: buffer.raw(),
+            offset,
+            range: (capacity * element).min(buffer.size().saturating_sub(offset)),
+        }
+    };
+    match slot {
+        VERTEX_BUFFER => storage(
+            sizes.vertices,
+            window.first_vertex,
+            size_of::<GpuVertex>() as u64,
+        ),
+        INDEX_BUFFER => storage(sizes.indices, window.first_index, 4),
+        COLORS_BUFFER => storage(sizes.colors, window.first_triangle, 16),
+        _ => vk::DescriptorBufferInfo {
+            buffer: buffer.raw(),
+            offset: 0,
+            // The dynamic draw block shows one Draw at a time, at its per-draw offset.
+            range: if slot == DRAWS_BUFFER {
+                DRAW_SIZE
+            } else {
+                vk::WHOLE_SIZE
+            },
+        },
     }
 }

@@ -1,5 +1,7 @@
-//! What a plan comes to on this device: the render size, sample count, color target and
-//! uniform layout, or a refusal naming the setting to change, before anything is created.
+//! What a plan comes to on this device: the render size, sample count, color target, uniform
+//! layout, and how large a slice of an object and a storage-buffer window may be
+//! (src/gpu/slices.rs); or a refusal naming the setting to change, before anything is created.
+//! Every device limit the renderer depends on is read here (src/gpu/limits.rs lists them).
 
 use ash::vk;
 
@@ -8,7 +10,10 @@ use super::DEPTH_FORMAT;
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::context::Context;
-use crate::gpu::upload::{GpuDraw, GpuLight};
+use crate::gpu::interface::FLAT_GROUP_SIZE;
+use crate::gpu::limits::DeviceLimits;
+use crate::gpu::slices::{SliceLimits, WindowSize, WindowSizes};
+use crate::gpu::upload::{GpuDraw, GpuFrame, GpuLight, GpuPush, GpuVertex, Packed};
 use crate::plan::{ColorTarget, RenderPlan};
 
 /// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
@@ -23,6 +28,10 @@ pub(super) struct Shape {
     /// The color target's format (what was asked for, if the device offers it).
     pub target: ColorTarget,
     pub uniforms: UniformLayout,
+    /// The most one slice of an object may hold.
+    pub slices: SliceLimits,
+    /// The storage buffers' windows.
+    pub windows: WindowSizes,
 }
 
 impl Shape {
@@ -33,7 +42,9 @@ impl Shape {
                 "a renderer needs at least one shading mode".into(),
             ));
         }
-        let max = ctx.max_image_side();
+        let limits = ctx.limits();
+        check_interface(ctx, plan, &limits)?;
+        let max = limits.image_side;
         if scene.width > max || scene.height > max {
             return Err(Error::DeviceLimit {
                 setting: "image.width/height",
@@ -88,6 +99,22 @@ impl Shape {
         let resolve = if aa.msaa > 1 { texel } else { 0 };
         let needed = pixels * (u64::from(aa.msaa) * (texel + 4) + resolve + texel);
         let heap = ctx.largest_heap_bytes();
+        // The largest of the targets, each its own allocation: the multisampled color or depth
+        // attachment, or the single-sample color target and readback buffer.
+        let largest = pixels * (u64::from(aa.msaa) * texel.max(4)).max(texel);
+        if largest > limits.memory_allocation_size {
+            return Err(Error::DeviceLimit {
+                setting: "image.width/height",
+                message: format!(
+                    "image {}×{} needs a {} render target, more than this device allocates at \
+                     once ({}): lower image.width/height, image.msaa or image.supersample",
+                    scene.width,
+                    scene.height,
+                    size(largest),
+                    size(limits.memory_allocation_size)
+                ),
+            });
+        }
         if needed > heap {
             return Err(Error::DeviceLimit {
                 setting: "image.width/height",
@@ -102,8 +129,7 @@ impl Shape {
                 ),
             });
         }
-        let limits = &ctx.properties.limits;
-        let device_capacity = limits.max_uniform_buffer_range / size_of::<GpuLight>() as u32;
+        let device_capacity = limits.uniform_buffer_range / size_of::<GpuLight>() as u32;
         let light_capacity = if plan.generic {
             GENERIC_LIGHT_CAPACITY.min(device_capacity)
         } else {
@@ -122,12 +148,17 @@ impl Shape {
                         "specialised"
                     },
                     light_capacity.min(device_capacity),
-                    limits.max_uniform_buffer_range
+                    limits.uniform_buffer_range
                 ),
             });
         }
-        let align = limits.min_uniform_buffer_offset_alignment.max(1);
+        let align = ctx
+            .properties
+            .limits
+            .min_uniform_buffer_offset_alignment
+            .max(1);
         let draw_size = size_of::<GpuDraw>() as u64;
+        let (slices, windows) = slicing(ctx, plan, &limits)?;
         Ok(Shape {
             extent: vk::Extent2D { width, height },
             samples,
@@ -136,8 +167,226 @@ impl Shape {
                 light_capacity,
                 draw_stride: draw_size.div_ceil(align) * align,
             },
+            slices,
+            windows,
         })
     }
+
+    /// Refuse scene buffers the device cannot allocate, now that they are packed.
+    pub fn fit_buffers(&self, ctx: &Context, plan: &RenderPlan, packed: &Packed) -> Result<()> {
+        let most = ctx.limits().memory_allocation_size;
+        let triangles = packed.indices.len() as u64 / 3;
+        let buffers = [
+            ("vertices", packed.vertices.len() as u64 * VERTEX_BYTES),
+            ("indices", packed.indices.len() as u64 * 4),
+            (
+                "triangle colors",
+                if plan.has_compute_pass() {
+                    triangles * COLOR_BYTES
+                } else {
+                    0
+                },
+            ),
+            (
+                "per-object uniforms",
+                packed.draws.len() as u64 * self.uniforms.draw_stride,
+            ),
+        ];
+        for (name, bytes) in buffers {
+            if bytes > most {
+                return Err(Error::DeviceLimit {
+                    setting: "objects",
+                    message: format!(
+                        "the scene's {name} take {}, more than this device allocates at once \
+                         ({}): use fewer or coarser objects (shape segments, rings, sides, \
+                         divisions; a decimated mesh)",
+                        size(bytes),
+                        size(most)
+                    ),
+                });
+            }
+        }
+        // Draw blocks are bound at 32-bit dynamic offsets.
+        if packed.draws.len() as u64 * self.uniforms.draw_stride > u64::from(u32::MAX) {
+            return Err(Error::DeviceLimit {
+                setting: "objects",
+                message: format!(
+                    "{} objects: their uniform blocks pass 4 GiB, beyond 32-bit offsets: use \
+                     fewer objects",
+                    packed.draws.len()
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A byte count for a message: MiB, or KiB below one MiB.
+fn size(bytes: u64) -> String {
+    if bytes >= 1 << 20 {
+        format!("{} MiB", bytes >> 20)
+    } else {
+        format!("{} KiB", bytes.div_ceil(1024))
+    }
+}
+
+/// Bytes of one packed vertex, one index and one triangle color.
+const VERTEX_BYTES: u64 = size_of::<GpuVertex>() as u64;
+const INDEX_BYTES: u64 = 4;
+const COLOR_BYTES: u64 = 16;
+
+/// How large a slice and a storage window may be: each slice must fit one flat dispatch
+/// (maxComputeWorkGroupCount[0] groups of FLAT_GROUP_SIZE triangles), its indices and colors
+/// and vertices one window of maxStorageBufferRange bytes starting at an aligned offset at or
+/// below its first element, and its index values one indexed draw (maxDrawIndexedIndexValue).
+fn slicing(
+    ctx: &Context,
+    plan: &RenderPlan,
+    limits: &DeviceLimits,
+) -> Result<(SliceLimits, WindowSizes)> {
+    let range = u64::from(limits.storage_buffer_range);
+    let align = ctx
+        .properties
+        .limits
+        .min_storage_buffer_offset_alignment
+        .max(1);
+    let window = |bytes| WindowSize::new(bytes, range, align);
+    let pulls = plan.pulls_vertices();
+    let windows = WindowSizes {
+        vertices: pulls.then(|| window(VERTEX_BYTES)),
+        indices: pulls.then(|| window(INDEX_BYTES)),
+        colors: plan.has_compute_pass().then(|| window(COLOR_BYTES)),
+    };
+    let mut triangles = u64::from(u32::MAX);
+    let mut vertices = u64::from(u32::MAX);
+    if plan.has_compute_pass() {
+        triangles = triangles
+            .min(u64::from(limits.compute_work_group_count_x) * u64::from(FLAT_GROUP_SIZE));
+    }
+    if let Some(w) = windows.indices {
+        triangles = triangles.min(w.per_slice() / 3);
+    }
+    if let Some(w) = windows.colors {
+        triangles = triangles.min(w.per_slice());
+    }
+    if let Some(w) = windows.vertices {
+        vertices = vertices.min(w.per_slice());
+    }
+    if plan.reads_attributes() {
+        vertices = vertices.min(u64::from(limits.draw_indexed_index_value) + 1);
+    }
+    if triangles == 0 || vertices < 3 {
+        return Err(Error::DeviceLimit {
+            setting: "device",
+            message: format!(
+                "this device ({}) cannot hold one triangle in a draw (storage buffer range {} \
+                 bytes, {} compute groups, largest index {}): use another device (--device)",
+                ctx.device_name(),
+                limits.storage_buffer_range,
+                limits.compute_work_group_count_x,
+                limits.draw_indexed_index_value
+            ),
+        });
+    }
+    let slices = SliceLimits {
+        triangles: triangles as u32,
+        vertices: vertices.min(u64::from(u32::MAX)) as u32,
+    };
+    Ok((slices, windows))
+}
+
+/// The fixed needs of the pipelines and descriptor set against the device: every conformant
+/// device meets them (they are within Vulkan's required minima), so a refusal here means a
+/// device that is not.
+fn check_interface(ctx: &Context, plan: &RenderPlan, limits: &DeviceLimits) -> Result<()> {
+    let pulls = plan.pulls_vertices();
+    let compute = plan.has_compute_pass();
+    // frame, lights, draws; vertices and indices where pulled; triangle colors for flat.
+    let uniform_buffers = 3;
+    let storage_buffers = 2 * u32::from(pulls) + u32::from(compute);
+    let uniform_block = size_of::<GpuFrame>().max(size_of::<GpuDraw>()) as u32;
+    let needs = [
+        (
+            "push constant bytes",
+            size_of::<GpuPush>() as u32,
+            limits.push_constants_size,
+        ),
+        ("bound descriptor sets", 1, limits.bound_descriptor_sets),
+        (
+            "uniform buffers per stage",
+            uniform_buffers,
+            limits.per_stage_uniform_buffers,
+        ),
+        (
+            "storage buffers per stage",
+            storage_buffers,
+            limits.per_stage_storage_buffers,
+        ),
+        (
+            // The fragment stage's color attachment counts too.
+            "resources per stage",
+            uniform_buffers + storage_buffers + 1,
+            limits.per_stage_resources,
+        ),
+        (
+            "uniform buffers per set",
+            uniform_buffers,
+            limits.set_uniform_buffers,
+        ),
+        (
+            "dynamic uniform buffers per set",
+            1,
+            limits.set_uniform_buffers_dynamic,
+        ),
+        (
+            "storage buffers per set",
+            storage_buffers,
+            limits.set_storage_buffers,
+        ),
+        (
+            "uniform block bytes",
+            uniform_block,
+            limits.uniform_buffer_range,
+        ),
+        ("vertex attributes", 2, limits.vertex_input_attributes),
+        (
+            "vertex stride bytes",
+            VERTEX_BYTES as u32,
+            limits.vertex_input_binding_stride,
+        ),
+        // Quadratic's varyings: 8 locations of 4 components.
+        (
+            "vertex output components",
+            32,
+            limits.vertex_output_components,
+        ),
+        (
+            "fragment input components",
+            32,
+            limits.fragment_input_components,
+        ),
+        ("color attachments", 1, limits.color_attachments),
+        (
+            "compute group size",
+            if compute { FLAT_GROUP_SIZE } else { 0 },
+            limits
+                .compute_work_group_size_x
+                .min(limits.compute_work_group_invocations),
+        ),
+    ];
+    for (what, needed, allowed) in needs {
+        if needed > allowed {
+            return Err(Error::DeviceLimit {
+                setting: "device",
+                message: format!(
+                    "this device ({}) allows {allowed} {what}, and vkshade needs {needed}: use \
+                     another device (--device)",
+                    ctx.device_name()
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The multisample counts this device offers for both render targets (float color, float

@@ -11,7 +11,8 @@ use crate::gpu::context::Context;
 use crate::gpu::interface::FLAT_GROUP_SIZE;
 use crate::gpu::owned::Owned;
 use crate::gpu::pipeline::VertexInput;
-use crate::gpu::upload::{DrawRange, GpuPush};
+use crate::gpu::slices::Slice;
+use crate::gpu::upload::GpuPush;
 use crate::plan::Program;
 
 /// What a frame is recorded into, waited on and timed with. Fields drop in declaration order;
@@ -62,54 +63,66 @@ impl<'c> Commands<'c> {
 }
 
 impl Renderer<'_> {
-    /// Every draw of the scene with the bound graphics pipeline.
+    /// Every slice of every object with the bound graphics pipeline.
     pub(super) fn draw_all(&self, cb: vk::CommandBuffer, indexed: bool) {
         let device = self.device();
-        for (i, range) in self.scene.ranges.iter().enumerate() {
+        for i in 0..self.scene.slices.len() {
+            let slice = self.bind_slice(cb, vk::PipelineBindPoint::GRAPHICS, i);
             // SAFETY: recording inside the render pass, with a compatible pipeline bound.
             unsafe {
-                // The draw's block: the same set, its own dynamic offset.
-                device.cmd_bind_descriptor_sets(
-                    cb,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.descriptors.pipeline_layout.raw(),
-                    0,
-                    &[self.descriptors.set],
-                    &[self.shape.uniforms.draw_offset(i)],
-                );
-                self.push(cb, range);
                 if indexed {
+                    // The slice's indices count from its first vertex, which fits vkCmdDrawIndexed's
+                    // signed offset (src/gpu/slices.rs).
                     device.cmd_draw_indexed(
                         cb,
-                        range.index_count,
+                        slice.index_count,
                         1,
-                        range.first_index,
-                        range.vertex_offset,
+                        slice.first_index,
+                        slice.vertex_offset as i32,
                         0,
                     );
                 } else {
-                    device.cmd_draw(cb, range.index_count, 1, 0, 0);
+                    device.cmd_draw(cb, slice.index_count, 1, 0, 0);
                 }
             }
         }
     }
 
-    pub(super) fn push(&self, cb: vk::CommandBuffer, range: &DrawRange) {
+    /// Bind slice `i`'s window (its descriptor set) with its object's draw block, and push
+    /// where the slice sits in that window.
+    fn bind_slice(&self, cb: vk::CommandBuffer, point: vk::PipelineBindPoint, i: usize) -> Slice {
+        let slice = self.scene.slices[i];
+        let window = self.scene.windows[self.scene.slice_windows[i]];
+        // Window starts are at or below the slice's first elements (src/gpu/slices.rs), and
+        // fit u32 like the slices.
         let push = GpuPush {
-            first_index: range.first_index,
-            vertex_offset: range.vertex_offset,
-            triangle_count: range.index_count / 3,
+            first_index: slice.first_index - window.first_index as u32,
+            vertex_offset: (slice.vertex_offset - window.first_vertex as u32) as i32,
+            triangle_count: slice.triangle_count(),
+            first_triangle: slice.first_triangle() - window.first_triangle as u32,
         };
-        // SAFETY: the layout's one push-constant range covers every stage in `push_stages`.
+        let layout = self.descriptors.pipeline_layout.raw();
+        // SAFETY: recording outside or inside a render pass (both allowed), a compatible
+        // pipeline bound; the layout's one push-constant range covers every stage in
+        // `push_stages`.
         unsafe {
+            self.device().cmd_bind_descriptor_sets(
+                cb,
+                point,
+                layout,
+                0,
+                &[self.descriptors.sets[self.scene.slice_windows[i]]],
+                &[self.shape.uniforms.draw_offset(slice.draw)],
+            );
             self.device().cmd_push_constants(
                 cb,
-                self.descriptors.pipeline_layout.raw(),
+                layout,
                 push_stages(&self.plan),
                 0,
                 bytemuck::bytes_of(&push),
-            )
-        };
+            );
+        }
+        slice
     }
 
     /// Flat mode's first step: light every triangle once into the triangle-color buffer.
@@ -148,17 +161,12 @@ impl Renderer<'_> {
         // SAFETY: live handles owned by this renderer; the set layout includes compute.
         unsafe {
             device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::COMPUTE, compute);
-            for (i, range) in self.scene.ranges.iter().enumerate() {
-                device.cmd_bind_descriptor_sets(
-                    cb,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.descriptors.pipeline_layout.raw(),
-                    0,
-                    &[self.descriptors.set],
-                    &[self.shape.uniforms.draw_offset(i)],
-                );
-                self.push(cb, range);
-                device.cmd_dispatch(cb, (range.index_count / 3).div_ceil(FLAT_GROUP_SIZE), 1, 1);
+            for i in 0..self.scene.slices.len() {
+                // A slice holds at most maxComputeWorkGroupCount[0] groups' triangles
+                // (renderer/fit.rs), so one dispatch covers it.
+                let slice = self.bind_slice(cb, vk::PipelineBindPoint::COMPUTE, i);
+                let groups = slice.triangle_count().div_ceil(FLAT_GROUP_SIZE);
+                device.cmd_dispatch(cb, groups, 1, 1);
             }
         }
         // The colors are written before the vertex shader reads them.
