@@ -313,15 +313,22 @@ fn render_anti_aliasing_options() {
         // A device without 4× multisampling says what it offers.
         assert!(assert_fails(&o).contains("offers"));
     }
+    let err = assert_fails(&render(&dir, &with_small(&["--png16", "-o", "x.pfm"])));
+    assert!(err.contains("drop --png16"), "{err}");
+    // Bad flag values are usage errors (exit 2) that name the flag and the range.
     for (args, says) in [
-        (vec!["--msaa", "3"], "--msaa 3 is not a sample count"),
+        (
+            vec!["--msaa", "3"],
+            "'3' for '--msaa <MSAA>': 3 is not a sample count",
+        ),
         (
             vec!["--supersample", "9"],
-            "--supersample 9 is out of range",
+            "'9' for '--supersample <K>': 9 is out of range",
         ),
-        (vec!["--png16", "-o", "x.pfm"], "drop --png16"),
     ] {
-        let err = assert_fails(&render(&dir, &with_small(&args)));
+        let o = render(&dir, &with_small(&args));
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(says), "{args:?}: {err}");
     }
     // A value clap cannot parse is a usage error, exit 2.
