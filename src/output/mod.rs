@@ -1,9 +1,20 @@
 //! Image files from the linear float frame: 8- and 16-bit PNG (through a colour encoding),
-//! float OpenEXR and PFM (the unclamped, unquantised values), side-by-side sheets, written
-//! atomically.
+//! float OpenEXR and PFM (the unclamped, unquantised values), side-by-side sheets. Written
+//! whole (`write`), only to regular files (`target`), with the temporary files of writes in
+//! flight listed for a signal's clean-up (`inflight`); `complete` tells whether an existing
+//! output is a whole image.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+mod complete;
+mod inflight;
+mod target;
+mod write;
+
+use std::path::Path;
+
+pub use complete::{existing, Existing};
+pub use inflight::abandon_writes;
+pub use target::{resolve, Identity};
+pub use write::{write_atomically, write_set, TEST_PAUSE_VARIABLE};
 
 use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -108,26 +119,57 @@ impl ImageFormat {
             ImageFormat::Pfm => "pfm",
         }
     }
+
+    /// Refuse to write this format under `path` where the name asks for another (by the same
+    /// rule as `for_path`), so an `.exr` never holds PNG bytes.
+    pub fn check_name(self, path: &Path) -> Result<()> {
+        let named = ImageFormat::for_path(path, false)?;
+        let png = |f| matches!(f, ImageFormat::Png8 | ImageFormat::Png16);
+        if named == self || (png(named) && png(self)) {
+            return Ok(());
+        }
+        Err(Error::Output {
+            path: path.to_path_buf(),
+            message: format!(
+                "the name asks for {} but the image is {}: name it .{}",
+                named.extension(),
+                self.extension(),
+                self.extension()
+            ),
+        })
+    }
 }
 
-/// Write `frame` to `path` as `format` (atomically, like `write_png`).
+/// Write `frame` to `path` as `format` (whole, like `write_png`); refused where the name asks
+/// for another format.
 pub fn write_frame(
     path: &Path,
     frame: &Frame,
     format: ImageFormat,
     encoding: Encoding,
 ) -> Result<()> {
+    write_atomically(path, &encode_frame(path, frame, format, encoding)?)
+}
+
+/// The bytes of `frame` as `format`, to be written under `path` (refused where the name asks
+/// for another format).
+pub fn encode_frame(
+    path: &Path,
+    frame: &Frame,
+    format: ImageFormat,
+    encoding: Encoding,
+) -> Result<Vec<u8>> {
+    format.check_name(path)?;
     let image_error = |e: image::ImageError| Error::Image {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    let bytes = match format {
+    Ok(match format {
         ImageFormat::Png8 => encode_png(&to_rgb8_encoded(frame, encoding)).map_err(image_error)?,
         ImageFormat::Png16 => encode_png16(&to_rgb16(frame, encoding)).map_err(image_error)?,
         ImageFormat::Exr => encode_exr(frame).map_err(image_error)?,
         ImageFormat::Pfm => encode_pfm(frame),
-    };
-    write_atomically(path, &bytes)
+    })
 }
 
 /// OpenEXR of the frame's RGBA, every value as the f32 it is.
@@ -302,108 +344,23 @@ pub fn encode_png16(image: &Rgb16Image) -> std::result::Result<Vec<u8>, image::I
 }
 
 /// Write `image` to `path` as PNG, through a temporary file renamed into place, so an
-/// existing file is replaced whole or not at all.
+/// existing file is replaced whole or not at all; refused for an `.exr` or `.pfm` name.
 pub fn write_png(path: &Path, image: &RgbImage) -> Result<()> {
-    let bytes = encode_png(image).map_err(|e| Error::Image {
+    write_atomically(path, &encode_png_for(path, image)?)
+}
+
+/// `image` as PNG bytes, to be written under `path` (refused for a float name).
+pub fn encode_png_for(path: &Path, image: &RgbImage) -> Result<Vec<u8>> {
+    ImageFormat::Png8.check_name(path)?;
+    encode_png(image).map_err(|e| Error::Image {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
-    write_atomically(path, &bytes)
-}
-
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let err = |source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if !dir.is_dir() {
-        return Err(Error::Write {
-            path: path.to_path_buf(),
-            source: std::io::Error::new(
-                std::io::ErrorKind::NotFound,
-                format!("folder {} does not exist: create it first", dir.display()),
-            ),
-        });
-    }
-    // Two processes (on two machines sharing a folder, say) may write the same output at once:
-    // each writes its own temporary file beside it (created exclusively, with a random name),
-    // renamed into place when complete; on any error the guard deletes it.
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&temporary_prefix(path))
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-        .map_err(err)?;
-    tmp.write_all(bytes)
-        .and_then(|_| tmp.as_file().sync_all())
-        .map_err(err)?;
-    tmp.persist(path).map_err(|e| err(e.error))?;
-    Ok(())
-}
-
-/// `.NAME.` for the temporary file beside `path`, NAME cut (at a character boundary) so that the
-/// whole temporary name, with tempfile's 6 random characters and `.tmp`, stays within the 255
-/// bytes a file name may have.
-fn temporary_prefix(path: &Path) -> String {
-    const NAME_MAX: usize = 255;
-    const ADDED: usize = 2 + 6 + 4; // the two dots, the random part, ".tmp"
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let mut end = name.len().min(NAME_MAX - ADDED);
-    while !name.is_char_boundary(end) {
-        end -= 1;
-    }
-    format!(".{}.", &name[..end])
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn names_up_to_the_file_name_limit_write_and_leave_no_temporary_file() {
-        let dir = std::env::temp_dir().join(format!("vkshade-name-max-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        // 255 bytes: the longest name a file may have; multi-byte characters at the cut too.
-        for name in ["a".repeat(251) + ".png", "é".repeat(125) + "x.png"] {
-            let path = dir.join(&name);
-            write_atomically(&path, b"image").unwrap_or_else(|e| panic!("{}: {e}", name.len()));
-            assert_eq!(std::fs::read(&path).unwrap(), b"image");
-        }
-        let left: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .filter(|n| n.to_string_lossy().ends_with(".tmp"))
-            .collect();
-        assert!(left.is_empty(), "temporary files left: {left:?}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn simultaneous_writers_of_one_file_never_mix_their_bytes() {
-        let dir = std::env::temp_dir().join(format!("vkshade-atomic-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("out.png");
-        // One process id for all: only the exclusive creation keeps their temporary files apart.
-        let contents: Vec<Vec<u8>> = (0..8u8).map(|k| vec![k; 1 << 20]).collect();
-        std::thread::scope(|s| {
-            for bytes in &contents {
-                let path = &path;
-                s.spawn(move || write_atomically(path, bytes).unwrap());
-            }
-        });
-        let written = std::fs::read(&path).unwrap();
-        assert!(contents.contains(&written), "the file mixes writers' bytes");
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
-        assert_eq!(left.len(), 1, "temporary files left behind");
-        let _ = std::fs::remove_dir_all(&dir);
-    }
 
     #[test]
     fn each_output_renders_into_the_narrowest_target_that_keeps_its_file() {
