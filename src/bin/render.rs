@@ -33,7 +33,8 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render scene.toml --png16 --encoding srgb  a 16-bit PNG, sRGB-encoded\n  \
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n  \
         render --batch jobs.toml --shard 0/4    the first of four shares of a jobs file\n\n\
-        Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line."
+        Exit codes: 0 success, 1 bad input or rendering failure, 2 bad command line, \
+        130 interrupted (SIGINT), 143 terminated (SIGTERM)."
 )]
 struct Args {
     /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
@@ -110,6 +111,10 @@ fn parse_encoding(text: &str) -> std::result::Result<Encoding, String> {
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
+    if let Err(e) = clean_up_on_signals() {
+        eprintln!("error: cannot handle signals: {e}");
+        return ExitCode::FAILURE;
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -125,6 +130,23 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// On SIGINT or SIGTERM, remove the temporary files of writes in flight (a set being renamed
+/// finishes, or is put back, first), then end by that signal after all: a shell reports 130 or
+/// 143, and a script that ran `render` sees it was interrupted (the convention for SIGINT).
+fn clean_up_on_signals() -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            output::abandon_writes();
+            // The default action again, raised: the process ends here.
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            std::process::exit(128 + signal);
+        }
+    });
+    Ok(())
 }
 
 fn ms(since: Instant) -> f64 {
@@ -182,6 +204,12 @@ fn run(args: &Args) -> Result<()> {
             .map(|m| with_suffix(&base, m.name(), format.extension()))
             .collect(),
     };
+    // The sheet is for looking at: always an 8-bit PNG.
+    let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
+    // Refuse a name that is not a file (a FIFO, /dev/null) before any work.
+    for path in outputs.iter().chain(&sheet) {
+        output::resolve(path)?;
+    }
     println!(
         "scene     {:>9.1} ms  {} objects, {} triangles, {} lights, {}×{}",
         ms(t),
@@ -282,24 +310,35 @@ fn run(args: &Args) -> Result<()> {
         );
     }
 
+    // Every file of the run, or none: a failure leaves the old ones as they were.
+    let mut files = Vec::new();
     for (frame, path) in frames.iter().zip(&outputs) {
         let t = Instant::now();
-        output::write_frame(path, frame, format, scene.encoding)?;
-        println!(
-            "{:<9} {:>9.1} ms  -> {}",
-            format.extension(),
-            ms(t),
-            path.display()
-        );
+        let bytes = output::encode_frame(path, frame, format, scene.encoding)?;
+        files.push((format.extension(), path.clone(), bytes, ms(t)));
     }
-    if modes.len() > 1 {
+    if let Some(path) = sheet {
         let t = Instant::now();
-        // The sheet is for looking at: always an 8-bit PNG.
-        let path = with_suffix(&base, "sheet", "png");
         let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&frames).collect();
-        output::write_png(&path, &output::sheet_encoded(&labelled, scene.encoding))?;
-        println!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
+        let image = output::sheet_encoded(&labelled, scene.encoding);
+        files.push((
+            "sheet",
+            path.clone(),
+            output::encode_png_for(&path, &image)?,
+            ms(t),
+        ));
     }
+    let t = Instant::now();
+    let set: Vec<(&Path, &[u8])> = files.iter().map(|f| (f.1.as_path(), &f.2[..])).collect();
+    output::write_set(&set)?;
+    let write_ms = ms(t);
+    for (what, path, _, encode_ms) in &files {
+        println!("{what:<9} {encode_ms:>9.1} ms  -> {}", path.display());
+    }
+    println!(
+        "written   {write_ms:>9.1} ms  {} file(s), renamed into place together",
+        files.len()
+    );
     Ok(())
 }
 
