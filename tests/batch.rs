@@ -160,6 +160,7 @@ fn batch_reuses_one_context_and_renderer_across_jobs() {
             images: 7,
             rendered: 7,
             skipped: 0,
+            redone: 0,
             contexts: 1,
             renderers: 1
         },
@@ -275,6 +276,128 @@ fn rerun_skips_existing_outputs_and_rerenders_deleted_ones() {
     {
         assert_eq!(stamp(name), before[name], "{name} was rewritten");
     }
+}
+
+#[test]
+fn rerun_renders_again_over_empty_truncated_and_wrong_size_outputs() {
+    let dir = temp_dir("resume");
+    write_jobs(&dir, JOBS);
+    assert_ok(&render(&dir, &["--batch", "jobs.toml"]));
+    let out = dir.join("out");
+    let before: BTreeMap<_, _> = IMAGES
+        .iter()
+        .map(|n| (*n, std::fs::read(out.join(n)).expect("read")))
+        .collect();
+    // A killed copy's 0-byte file, a truncated one, and a whole image of another size.
+    std::fs::write(out.join("left.png"), b"").unwrap();
+    let plain = &before["plain.png"];
+    std::fs::write(out.join("plain.png"), &plain[..plain.len() / 2]).unwrap();
+    image::RgbImage::new(10, 10)
+        .save(out.join("lamp.png"))
+        .unwrap();
+    let again = assert_ok(&render(&dir, &["--batch", "jobs.toml", "--validate"]));
+    let mut redone = rendered(&again);
+    redone.sort();
+    assert_eq!(
+        redone,
+        ["out/lamp.png", "out/left.png", "out/plain.png"],
+        "{again}"
+    );
+    for (name, why) in [
+        ("left.png", "is empty"),
+        ("plain.png", "does not decode"),
+        ("lamp.png", "is 10×10, not 64×48"),
+    ] {
+        assert!(
+            again.contains(&format!("incomplete          out/{name}: {why}")),
+            "{name}: {again}"
+        );
+    }
+    for name in IMAGES {
+        let old = image::load_from_memory(&before[name]).unwrap().to_rgb8();
+        assert!(image_diff(&decode(&out.join(name)), &old) <= 1, "{name}");
+    }
+    assert_eq!(files(&out), IMAGES, "no temporary files left");
+}
+
+#[test]
+fn batch_writes_each_output_in_the_format_its_name_asks_for() {
+    let dir = temp_dir("formats");
+    let jobs = "scene = \"scene.toml\"\n\
+        [[jobs]]\noutput = \"a.png\"\n\
+        [[jobs]]\noutput = \"a.exr\"\n\
+        [[jobs]]\noutput = \"a.pfm\"\n\
+        [[jobs]]\noutput = \"spin.EXR\"\nframes = 2\norbit = {}\n";
+    let file = write_jobs(&dir, jobs);
+    let mut b = batch::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let s = batch::run(&mut b, &validating(), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    // The PNG renders into an 8-bit target, the float files share the float one.
+    assert_eq!((s.rendered, s.renderers), (5, 2), "{s:?}");
+    let guessed = |name: &str| {
+        image::ImageReader::open(dir.join(name))
+            .unwrap()
+            .with_guessed_format()
+            .unwrap()
+            .format()
+    };
+    assert_eq!(guessed("a.png"), Some(image::ImageFormat::Png));
+    for name in ["a.exr", "spin-0000.EXR", "spin-0001.EXR"] {
+        assert_eq!(guessed(name), Some(image::ImageFormat::OpenExr), "{name}");
+    }
+    let png = decode(&dir.join("a.png"));
+    let exr = image::open(dir.join("a.exr")).unwrap().into_rgba32f();
+    let pfm = vkshade::output::decode_pfm(&std::fs::read(dir.join("a.pfm")).unwrap()).unwrap();
+    assert_eq!((pfm.width, pfm.height), png.dimensions());
+    for (x, y, p) in png.enumerate_pixels() {
+        let e = exr.get_pixel(x, y);
+        let f = pfm.pixel(x, y);
+        for c in 0..3 {
+            assert!((e[c] * 255.0 - f32::from(p[c])).abs() <= 1.0, "({x}, {y})");
+            assert_eq!(e[c].to_bits(), f[c].to_bits(), "({x}, {y})");
+        }
+    }
+    // Each is whole in its own format: a rerun skips them all.
+    let mut b = batch::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let s = batch::run(&mut b, &validating(), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((s.skipped, s.contexts), (5, 0), "{s:?}");
+}
+
+#[test]
+fn outputs_that_name_one_file_collide_however_spelled() {
+    let dir = temp_dir("identity");
+    let top = "scene = \"scene.toml\"\n";
+    let two =
+        |a: &str, b: &str| format!("{top}[[jobs]]\noutput = \"{a}\"\n[[jobs]]\noutput = \"{b}\"\n");
+    let absolute = dir.join("a.png");
+    std::fs::create_dir(dir.join("sub")).unwrap();
+    std::fs::write(dir.join("real.png"), b"x").unwrap();
+    std::os::unix::fs::symlink("real.png", dir.join("link.png")).unwrap();
+    for (a, b) in [
+        ("a.png", "sub/../a.png"),
+        ("a.png", "./new/../a.png"),
+        ("a.png", absolute.to_str().unwrap()),
+        ("real.png", "link.png"),
+    ] {
+        let file = write_jobs(&dir, &two(a, b));
+        let err = batch::load(&file).expect_err(b).to_string();
+        assert!(
+            err.contains("jobs[1].output") && err.contains("also written by jobs[0]"),
+            "{a} and {b}: {err}"
+        );
+        // The other spelling is named where it differs.
+        assert!(err.contains(" (as ") || !b.contains(".."), "{err}");
+    }
+    let file = write_jobs(&dir, &two("a.png", "sub/a.png"));
+    batch::load(&file).unwrap_or_else(|e| panic!("{e}"));
+
+    // An output that is not a regular file is refused before the device is opened.
+    let made = Command::new("mkfifo").arg(dir.join("pipe.png")).status();
+    assert!(made.expect("mkfifo").success());
+    let file = write_jobs(&dir, &two("ok.png", "pipe.png"));
+    let mut b = batch::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let err = batch::run(&mut b, &validating(), &mut |_| {}).expect_err("a FIFO");
+    assert!(err.to_string().contains("FIFO"), "{err}");
+    assert!(!dir.join("ok.png").exists(), "rendered before refusing");
 }
 
 #[test]

@@ -12,6 +12,7 @@ use serde::Deserialize;
 
 use super::camera_path::{CameraPath, Orbit};
 use crate::error::{Error, Result};
+use crate::output::{Identity, ImageFormat};
 use crate::scene::{self, toml_error, unit_vector, Camera, Light, LightKind, Scene};
 use crate::shading::ShadingMode;
 
@@ -112,6 +113,8 @@ pub struct Image {
     pub frame: Option<u32>,
     pub camera: Camera,
     pub output: PathBuf,
+    /// What the output's name asks for (`ImageFormat::for_path`, as for `render -o`).
+    pub format: ImageFormat,
 }
 
 /// Read and validate a jobs file, loading every scene it names. Paths in it are relative to
@@ -148,7 +151,8 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
         images: Vec::new(),
     };
     let mut scene_index: HashMap<PathBuf, usize> = HashMap::new();
-    let mut writers: HashMap<PathBuf, usize> = HashMap::new();
+    // By identity, not spelling: `sub/../a.png`, `/abs/a.png` and `a.png` are one file.
+    let mut writers: HashMap<Identity, (usize, PathBuf)> = HashMap::new();
     for (i, spanned) in raw.jobs.into_iter().enumerate() {
         let line = text[..spanned.span().start.min(text.len())]
             .matches('\n')
@@ -244,20 +248,28 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
                 None => job.output.clone(),
                 Some(f) => numbered(&job.output, f, frames),
             });
-            if let Some(other) = writers.insert(output.clone(), i) {
+            if let Some((other, name)) = writers.insert(Identity::of(&output), (i, output.clone()))
+            {
+                let same = match name == output {
+                    true => String::new(),
+                    false => format!(" (as {})", name.display()),
+                };
                 return Err(err(
                     at("output"),
                     format!(
-                        "{} is also written by jobs[{other}]: give each image its own output",
+                        "{} is also written by jobs[{other}]{same}: give each image its own output",
                         output.display()
                     ),
                 ));
             }
+            let format = ImageFormat::for_path(&output, false)
+                .map_err(|e| err(at("output"), e.to_string()))?;
             batch.images.push(Image {
                 job: i,
                 frame,
                 camera,
                 output,
+                format,
             });
         }
         batch.jobs.push(Job {

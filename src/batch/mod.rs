@@ -2,9 +2,9 @@
 //! renderer (uploaded meshes, pipelines, targets) reused for every image of the same scene
 //! file and size, moved with `Renderer::update`.
 //!
-//! Each image is independent and idempotent: an output that exists is skipped (outputs are
-//! written to a temporary file and renamed, so an existing one is complete), and `--shard I/N`
-//! takes a deterministic share. Together those let Slurm arrays, Kubernetes indexed Jobs or GNU
+//! Each image is independent and idempotent: an output that exists as a whole image (it
+//! decodes completely, at the job's size) is skipped, anything else at its name is rendered
+//! again, and `--shard I/N` takes a deterministic share. Together those let Slurm arrays, Kubernetes indexed Jobs or GNU
 //! parallel spread a batch over processes and machines, and rerun it after a failure.
 
 mod camera_path;
@@ -14,6 +14,8 @@ mod shard;
 use std::path::Path;
 use std::time::Instant;
 
+use rayon::prelude::*;
+
 pub use camera_path::{CameraPath, Orbit};
 pub use jobs::{load, parse, Batch, Image, Job};
 pub use shard::Shard;
@@ -21,8 +23,8 @@ pub use shard::Shard;
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::{Context, ContextOptions, Renderer};
-use crate::output;
-use crate::plan::{Program, RenderOptions, RenderPlan};
+use crate::output::{self, Existing};
+use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
 
 /// Renderers kept at once: each holds its meshes and full-size targets on the device, so a
@@ -42,17 +44,23 @@ pub struct Summary {
     /// Images in this shard.
     pub images: usize,
     pub rendered: usize,
-    /// Images whose output already existed.
+    /// Images whose output already existed, whole.
     pub skipped: usize,
+    /// Of those rendered, images whose output existed but was not a whole image (empty,
+    /// truncated, another size).
+    pub redone: usize,
     /// Vulkan contexts (instance and device) created: 1, or 0 when nothing was left to render.
     pub contexts: usize,
     /// Renderers created (mesh upload, pipelines, targets).
     pub renderers: usize,
 }
 
-/// A renderer and the scene file and image size it was built for.
+/// What a renderer is built for: the scene file, the image size, the color target.
+type Key = (usize, u32, u32, ColorTarget);
+
+/// A renderer and what it was built for.
 struct Kept<'c> {
-    key: (usize, u32, u32),
+    key: Key,
     renderer: Renderer<'c>,
 }
 
@@ -68,15 +76,37 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
         images: mine.len(),
         ..Summary::default()
     };
+    // Refuse what is not a file (a FIFO, a device) before any work; check the rest in parallel.
+    for &k in &mine {
+        output::resolve(&batch.images[k].output)?;
+    }
+    let found: Vec<(usize, Existing)> = mine
+        .par_iter()
+        .map(|&k| {
+            let image = &batch.images[k];
+            let job = &batch.jobs[image.job];
+            let found = output::existing(&image.output, image.format, job.width, job.height);
+            (k, found)
+        })
+        .collect();
     let mut todo = Vec::new();
-    for k in mine {
-        let image = &batch.images[k];
-        if image.output.is_file() {
-            log(&format!("exists              {}", image.output.display()));
-            summary.skipped += 1;
-        } else {
-            todo.push(k);
+    for (k, found) in found {
+        let path = batch.images[k].output.display();
+        match found {
+            Existing::Complete => {
+                log(&format!("exists              {path}"));
+                summary.skipped += 1;
+                continue;
+            }
+            Existing::Incomplete(why) => {
+                log(&format!(
+                    "incomplete          {path}: {why}; rendering it again"
+                ));
+                summary.redone += 1;
+            }
+            Existing::Missing => {}
         }
+        todo.push(k);
     }
     if todo.is_empty() {
         return Ok(summary);
@@ -88,21 +118,27 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
         let t = Instant::now();
         let image = &batch.images[k];
         let job = &batch.jobs[image.job];
-        let key = (job.scene, job.width, job.height);
+        let key = key_of(batch, k);
         // Name the job in a failure the scene file could not foresee (e.g. too large for the device).
         let in_job = |e: Error| Error::Job {
             file: batch.file.clone(),
             job: image.job,
             source: Box::new(e),
         };
+        let slot = kept.iter().position(|r| r.key == key);
+        // For a new renderer, every mode the batch uses with this key, so one serves them all.
+        let modes = match slot {
+            None => modes_for(batch, key),
+            Some(_) => Vec::new(),
+        };
         let scene = &mut batch.scenes[job.scene];
         scene.camera = image.camera;
         scene.lights.clone_from(&job.lights);
         scene.width = job.width;
         scene.height = job.height;
-        let (encoding, antialias) = (scene.encoding, scene.antialias);
+        let encoding = scene.encoding;
         let eye = EyeScene::new(scene);
-        let slot = match kept.iter().position(|r| r.key == key) {
+        let slot = match slot {
             Some(i) => {
                 kept[i].renderer.update(&eye).map_err(in_job)?;
                 i
@@ -111,15 +147,10 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
                 if kept.len() == MAX_RENDERERS {
                     kept.remove(0);
                 }
-                // Every mode the batch uses with this scene at this size, so one renderer
-                // serves them all.
-                let programs: Vec<Program> = modes_for(&batch.jobs, &batch.images, key)
-                    .into_iter()
-                    .map(Program::from)
-                    .collect();
-                // Every image is an 8-bit PNG: render into what that needs (see ColorTarget).
+                let programs: Vec<Program> = modes.into_iter().map(Program::from).collect();
+                // Into what the output's format needs (see ColorTarget).
                 let render = RenderOptions {
-                    target: output::ImageFormat::Png8.color_target(encoding, &antialias),
+                    target: key.3,
                     ..options.render
                 };
                 let plan = RenderPlan::new(&eye, &programs, &render);
@@ -141,7 +172,7 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
             });
         }
         create_parent(&image.output)?;
-        output::write_png(&image.output, &output::to_rgb8_encoded(&frame, encoding))?;
+        output::write_frame(&image.output, &frame, image.format, encoding)?;
         summary.rendered += 1;
         log(&format!(
             "image     {:>9.1} ms  -> {}",
@@ -152,13 +183,22 @@ pub fn run(batch: &mut Batch, options: &Options, log: &mut dyn FnMut(&str)) -> R
     Ok(summary)
 }
 
-/// The modes of the images of scene `key.0` at size `key.1`×`key.2`, in first-use order.
-fn modes_for(jobs: &[Job], images: &[Image], key: (usize, u32, u32)) -> Vec<ShadingMode> {
+/// What image `k` needs of a renderer.
+fn key_of(batch: &Batch, k: usize) -> Key {
+    let image = &batch.images[k];
+    let job = &batch.jobs[image.job];
+    let scene = &batch.scenes[job.scene];
+    let target = image.format.color_target(scene.encoding, &scene.antialias);
+    (job.scene, job.width, job.height, target)
+}
+
+/// The modes of the images with `key`, in first-use order.
+fn modes_for(batch: &Batch, key: Key) -> Vec<ShadingMode> {
     let mut modes = Vec::new();
-    for image in images {
-        let job = &jobs[image.job];
-        if (job.scene, job.width, job.height) == key && !modes.contains(&job.mode) {
-            modes.push(job.mode);
+    for (k, image) in batch.images.iter().enumerate() {
+        let mode = batch.jobs[image.job].mode;
+        if key_of(batch, k) == key && !modes.contains(&mode) {
+            modes.push(mode);
         }
     }
     modes
