@@ -179,6 +179,39 @@ fn format_follows_the_extension() {
 }
 
 #[test]
+fn every_writer_refuses_a_name_that_asks_for_another_format() {
+    let dir = temp_dir("names");
+    let f = awkward();
+    let png = output::to_rgb8(&f);
+    for name in ["a.exr", "a.PFM"] {
+        let err = output::write_png(&dir.join(name), &png)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(name) && err.contains("name it .png"), "{err}");
+    }
+    for (name, format) in [
+        ("a.pfm", ImageFormat::Png8),
+        ("a.exr", ImageFormat::Pfm),
+        ("a.png", ImageFormat::Exr),
+        ("a", ImageFormat::Pfm),
+    ] {
+        let err = output::write_frame(&dir.join(name), &f, format, Encoding::Linear)
+            .expect_err(name)
+            .to_string();
+        assert!(err.contains("the name asks for"), "{name}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "a refused write left a file"
+    );
+    // 8- and 16-bit PNG both go under any PNG name.
+    output::write_frame(&dir.join("b.png"), &f, ImageFormat::Png16, Encoding::Linear).unwrap();
+    output::write_frame(&dir.join("b"), &f, ImageFormat::Png8, Encoding::Linear).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn scene_encoding_field() {
     let text =
         |image: &str| format!("[image]\n{image}\n[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\n");
