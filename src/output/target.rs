@@ -14,8 +14,8 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
     let refuse = |what: String| Error::Output {
         path: path.to_path_buf(),
         message: format!(
-            "{what}, not a regular file: images are written only to regular files (a new \
-             file beside it, renamed over it): give the name of a file, or a new name"
+            "{what}: images are written only to regular files (replaced whole, through a new \
+             file beside them): give the name of a file, or a new name"
         ),
     };
     let meta = match std::fs::symlink_metadata(path) {
@@ -32,7 +32,10 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
         return Ok(path.to_path_buf());
     }
     if !meta.file_type().is_symlink() {
-        return Err(refuse(format!("is {}", kind(meta.file_type()))));
+        return Err(refuse(format!(
+            "is {}, not a regular file",
+            kind(meta.file_type())
+        )));
     }
     let link = std::fs::read_link(path).unwrap_or_default();
     match std::fs::canonicalize(path) {
@@ -62,7 +65,7 @@ fn kind(t: FileType) -> &'static str {
             return "a FIFO (named pipe)";
         }
         if t.is_char_device() {
-            return "a character device (like /dev/null)";
+            return "a character device (such as /dev/null or a terminal)";
         }
         if t.is_block_device() {
             return "a block device";
