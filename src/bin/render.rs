@@ -41,7 +41,8 @@ struct Args {
     scene: Option<PathBuf>,
     /// Output image: .exr or .pfm writes the float image (unclamped, unquantised, linear),
     /// anything else an 8-bit PNG. With several modes, the mode name is added before the extension.
-    /// Default: out/<scene name>.png
+    /// A regular file or a new name (a link is written through to its file; a FIFO, a device
+    /// such as /dev/null or a folder is refused). Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// Shading mode: flat, gouraud, phong or quadratic (default: the scene's); a
@@ -72,7 +73,8 @@ struct Args {
     #[arg(long)]
     device: Option<String>,
     /// Render every image of a jobs file (TOML, see README) in this one process, skipping
-    /// outputs that already exist. Image options (anti-aliasing, encoding) come from each
+    /// outputs that are already whole images (an empty or truncated one is rendered again).
+    /// Each output's format follows its name, as with -o. Image options (anti-aliasing, encoding) come from each
     /// job's scene file, not from the command line.
     #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16"])]
     batch: Option<PathBuf>,
