@@ -250,9 +250,10 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
             });
             if let Some((other, name)) = writers.insert(Identity::of(&output), (i, output.clone()))
             {
-                let same = match name == output {
-                    true => String::new(),
-                    false => format!(" (as {})", name.display()),
+                let same = if name == output {
+                    String::new()
+                } else {
+                    format!(" (as {})", name.display())
                 };
                 return Err(err(
                     at("output"),

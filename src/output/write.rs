@@ -73,9 +73,11 @@ fn stage(set: &[(&Path, &[u8])]) -> Result<Vec<Staged>> {
         file.write_all(bytes)
             .and_then(|_| file.sync_all())
             .map_err(err)?;
-        let old = match set.len() > 1 && target.is_file() {
-            true => Some(Temporary::backup(&target).map_err(err)?),
-            false => None,
+        // A set of one needs no backup: its one rename either happens or not.
+        let old = if set.len() > 1 && target.is_file() {
+            Some(Temporary::backup(&target).map_err(err)?)
+        } else {
+            None
         };
         staged.push(Staged {
             name: name.to_path_buf(),
