@@ -202,8 +202,9 @@ fn sigint_and_sigterm_mid_write_remove_the_temporary_files() {
         let staged = wait_for_pause(&mut child, &marker);
         assert_eq!(staged.len(), 1);
         assert!(staged[0].exists(), "{} is not there", staged[0].display());
-        let sent = Command::new("kill")
-            .args([format!("-{signal}"), child.id().to_string()])
+        // The shell's own kill: no package beyond sh needed.
+        let sent = Command::new("sh")
+            .args(["-c", &format!("kill -{signal} {}", child.id())])
             .status()
             .expect("kill");
         assert!(sent.success());
