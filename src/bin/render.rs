@@ -40,14 +40,16 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         render scene.toml --explain             what the scene needs and what the pipelines leave out\n  \
         render --batch jobs.toml --shard 0/4    the first of four shares of a jobs file\n\n\
         Exit codes: 0 success (also when standard output is a pipe closed early), 1 bad input\n  \
-        or rendering failure, 2 bad command line (see the README's table)."
+        or rendering failure, 2 bad command line; interrupted by SIGINT or SIGTERM, it ends by\n  \
+        that signal (a shell shows 130 or 143). See the README's table."
 )]
 struct Args {
     /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
     scene: Option<PathBuf>,
     /// Output image: .exr or .pfm writes the float image (unclamped, unquantised, linear),
     /// anything else an 8-bit PNG. With several modes, the mode name is added before the extension.
-    /// Default: out/<scene name>.png
+    /// A regular file or a new name (a link is written through to its file; a FIFO, a device
+    /// such as /dev/null or a folder is refused). Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// Shading mode: flat, gouraud, phong or quadratic (default: the scene's); a
@@ -78,7 +80,8 @@ struct Args {
     #[arg(long)]
     device: Option<String>,
     /// Render every image of a jobs file (TOML, see README) in this one process, skipping
-    /// outputs that already exist. Image options (anti-aliasing, encoding) come from each
+    /// outputs that are already whole images (an empty or truncated one is rendered again).
+    /// Each output's format follows its name, as with -o. Image options (anti-aliasing, encoding) come from each
     /// job's scene file, not from the command line.
     #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16"])]
     batch: Option<PathBuf>,
@@ -144,6 +147,10 @@ fn main() -> ExitCode {
             )
             .exit();
     }
+    if let Err(e) = clean_up_on_signals() {
+        eprintln!("error: cannot handle signals: {e}");
+        return ExitCode::FAILURE;
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if closed_pipe(&e) => STDOUT_CLOSED,
@@ -178,6 +185,23 @@ fn say(line: std::fmt::Arguments) -> Result<()> {
     out.write_fmt(line)
         .and_then(|()| out.write_all(b"\n"))
         .context("cannot write to standard output")
+}
+
+/// On SIGINT or SIGTERM, remove the temporary files of writes in flight (a set being renamed
+/// finishes, or is put back, first), then end by that signal after all: a shell reports 130 or
+/// 143, and a script that ran `render` sees it was interrupted (the convention for SIGINT).
+fn clean_up_on_signals() -> std::io::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            output::abandon_writes();
+            // The default action again, raised: the process ends here.
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            std::process::exit(128 + signal);
+        }
+    });
+    Ok(())
 }
 
 fn ms(since: Instant) -> f64 {
@@ -239,6 +263,12 @@ fn run(args: &Args) -> Result<()> {
             .map(|m| with_suffix(&base, m.name(), format.extension()))
             .collect(),
     };
+    // The sheet is for looking at: always an 8-bit PNG.
+    let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
+    // Refuse a name that is not a file (a FIFO, /dev/null) before any work.
+    for path in outputs.iter().chain(&sheet) {
+        output::resolve(path)?;
+    }
     say!(
         "scene     {:>9.1} ms  {} objects, {} triangles, {} lights, {}×{}",
         ms(t),
@@ -351,24 +381,35 @@ fn run(args: &Args) -> Result<()> {
         );
     }
 
+    // Every file of the run, or none: a failure leaves the old ones as they were.
+    let mut files = Vec::new();
     for (frame, path) in frames.iter().zip(&outputs) {
         let t = Instant::now();
-        output::write_frame(path, frame, format, scene.encoding)?;
-        say!(
-            "{:<9} {:>9.1} ms  -> {}",
-            format.extension(),
-            ms(t),
-            path.display()
-        );
+        let bytes = output::encode_frame(path, frame, format, scene.encoding)?;
+        files.push((format.extension(), path.clone(), bytes, ms(t)));
     }
-    if modes.len() > 1 {
+    if let Some(path) = sheet {
         let t = Instant::now();
-        // The sheet is for looking at: always an 8-bit PNG.
-        let path = with_suffix(&base, "sheet", "png");
         let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&frames).collect();
-        output::write_png(&path, &output::sheet_encoded(&labelled, scene.encoding))?;
-        say!("sheet     {:>9.1} ms  -> {}", ms(t), path.display());
+        let image = output::sheet_encoded(&labelled, scene.encoding);
+        files.push((
+            "sheet",
+            path.clone(),
+            output::encode_png_for(&path, &image)?,
+            ms(t),
+        ));
     }
+    let t = Instant::now();
+    let set: Vec<(&Path, &[u8])> = files.iter().map(|f| (f.1.as_path(), &f.2[..])).collect();
+    output::write_set(&set)?;
+    let write_ms = ms(t);
+    for (what, path, _, encode_ms) in &files {
+        say!("{what:<9} {encode_ms:>9.1} ms  -> {}", path.display());
+    }
+    say!(
+        "written   {write_ms:>9.1} ms  {} file(s), renamed into place together",
+        files.len()
+    );
     if let Some(peak) = budget::peak_resident_bytes() {
         say!(
             "memory                  peak {}, estimate {}, {}",
@@ -394,21 +435,25 @@ fn job_need(
             t + p.mesh.triangle_count() as u64,
         )
     });
-    // Bytes per pixel to encode one output: the converted image and its encoded bytes; with
-    // several modes, the side-by-side sheet (8-bit) of all of them too.
-    let output_texel = match format {
-        output::ImageFormat::Png8 => 6,
-        output::ImageFormat::Png16 => 12,
-        output::ImageFormat::Pfm => 24,
-        output::ImageFormat::Exr => 32,
-    } + if modes > 1 { 6 * modes as u64 } else { 0 };
+    // Bytes per pixel of the outputs: every file's encoded bytes are kept until the set is
+    // renamed into place (at most the converted image's size), plus one converted image at a
+    // time; with several modes, the side-by-side sheet (8-bit) of all of them too.
+    let converted = match format {
+        output::ImageFormat::Png8 => 3,
+        output::ImageFormat::Png16 => 6,
+        output::ImageFormat::Pfm => 12,
+        output::ImageFormat::Exr => 16,
+    };
+    let modes = modes as u64;
+    let sheet = if modes > 1 { 6 * modes } else { 0 };
+    let output_texel = converted * (modes + 1) + sheet;
     budget::Pixels {
         width: scene.width,
         height: scene.height,
         supersample: scene.antialias.supersample,
         msaa: scene.antialias.msaa,
         texel: target.bytes_per_pixel(),
-        images: modes as u64,
+        images: modes,
         output_texel,
     }
     .need(budget::geometry_bytes(vertices, triangles))
