@@ -2,31 +2,36 @@
 
 use std::path::PathBuf;
 
+use crate::input::shown;
+
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {source}", shown(path))]
     Read {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{}: cannot write: {source}", path.display())]
+    #[error("{}: cannot write: {source}", shown(path))]
     Write {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// An input file that is not read: a folder, pipe or device, or larger than its limit.
+    #[error("{}: {message}", shown(path))]
+    Input { path: PathBuf, message: String },
     /// A scene file that parsed but holds a bad value, or did not parse.
-    #[error("{}: {field}: {message}", file.display())]
+    #[error("{}: {field}: {message}", shown(file))]
     Scene {
         file: PathBuf,
         field: String,
         message: String,
     },
     /// An OBJ/MTL file that cannot be used.
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {message}", shown(path))]
     Mesh { path: PathBuf, message: String },
-    #[error("image encoding failed for {}: {message}", path.display())]
+    #[error("image encoding failed for {}: {message}", shown(path))]
     Image { path: PathBuf, message: String },
     /// Vulkan is not usable here: the message says which package to install.
     #[error("{0}")]
@@ -46,7 +51,7 @@ pub enum Error {
         message: String,
     },
     /// A failure in one job of a jobs file, named by its index.
-    #[error("{}: jobs[{job}]: {source}", file.display())]
+    #[error("{}: jobs[{job}]: {source}", shown(file))]
     Job {
         file: PathBuf,
         job: usize,
@@ -55,7 +60,7 @@ pub enum Error {
     /// The validation layer reported messages while rendering `path`; it was not written.
     #[error(
         "validation layer reported {errors} error(s) and {warnings} warning(s) rendering {}; it was not written:\n{}",
-        path.display(),
+        shown(path),
         messages.join("\n")
     )]
     Validation {
@@ -65,7 +70,7 @@ pub enum Error {
         messages: Vec<String>,
     },
     /// An output name that cannot be written with the options given.
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {message}", shown(path))]
     Output { path: PathBuf, message: String },
     /// A renderer asked for what it was not built for (the caller's mistake, not the input's).
     #[error("{0}")]

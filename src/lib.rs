@@ -14,6 +14,7 @@ pub mod eye;
 pub mod features;
 pub mod frame;
 pub mod gpu;
+pub mod input;
 pub mod material;
 pub mod metrics;
 pub mod output;

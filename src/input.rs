@@ -1,0 +1,158 @@
+//! Reading the user's input files: regular files only, bounded in size, and their names
+//! escaped wherever a message shows them.
+
+use std::fmt::Write as _;
+use std::io::Read;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// Largest scene file: hand-written scenes are kilobytes; meshes belong in OBJ files.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+/// Largest jobs file: room for about a hundred thousand jobs or keyframes.
+pub const MAX_JOBS_BYTES: u64 = 16 << 20;
+/// Largest MTL file.
+pub const MAX_MTL_BYTES: u64 = 16 << 20;
+/// Largest OBJ file: about 50 million triangles as text; it is held in memory while parsed.
+pub const MAX_OBJ_BYTES: u64 = 4 << 30;
+
+/// A path as messages print it: lossy UTF-8 with control characters escaped (`\n`,
+/// `\u{1b}`), so a file name cannot move the cursor or recolour the terminal.
+pub fn shown(path: &Path) -> String {
+    escaped(&path.to_string_lossy())
+}
+
+/// `text` from a file (a material name) with control characters escaped, as [`shown`].
+pub fn escaped(text: &str) -> String {
+    let mut out = String::new();
+    for c in text.chars() {
+        if c.is_control() {
+            let _ = write!(out, "{}", c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `bytes` as a short size: `512 B`, `3.0 KiB`, `16.0 MiB`, `4.0 GiB`.
+pub fn size(bytes: u64) -> String {
+    const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];
+    if bytes < 1024 {
+        return format!("{bytes} B");
+    }
+    let mut value = bytes as f64 / 1024.0;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < UNITS.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    format!("{value:.1} {}", UNITS[unit])
+}
+
+/// Why `path` cannot be read as a file, or None for a regular file (links followed). Checked
+/// before opening: opening a FIFO waits for a writer, and a device never ends.
+fn not_regular(meta: &std::fs::Metadata) -> Option<&'static str> {
+    let t = meta.file_type();
+    if t.is_file() {
+        return None;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return Some("a FIFO (named pipe)");
+        }
+        if t.is_char_device() {
+            return Some("a character device");
+        }
+        if t.is_block_device() {
+            return Some("a block device");
+        }
+        if t.is_socket() {
+            return Some("a socket");
+        }
+    }
+    Some(if t.is_dir() {
+        "a folder"
+    } else {
+        "not a regular file"
+    })
+}
+
+/// The text of the file `path`, `what` (e.g. "a scene file") of at most `limit` bytes. A
+/// folder, pipe or device, a larger file and text that is not UTF-8 are errors naming the
+/// file; `fix` says what to do about a file over the limit.
+pub fn read_text(path: &Path, what: &str, limit: u64, fix: &str) -> Result<String> {
+    let read_error = |source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let refuse = |message: String| Error::Input {
+        path: path.to_path_buf(),
+        message,
+    };
+    let kind_error = |kind: &str| {
+        refuse(format!(
+            "is {kind}, not a regular file: give the path of {what} (a pipe or device \
+             would be read without end)"
+        ))
+    };
+    let too_large = |bytes: u64| {
+        refuse(format!(
+            "is {} ({bytes} bytes), over the {} limit for {what}: {fix}",
+            size(bytes),
+            size(limit)
+        ))
+    };
+    let meta = std::fs::metadata(path).map_err(read_error)?;
+    if let Some(kind) = not_regular(&meta) {
+        return Err(kind_error(kind));
+    }
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    // Checked again on the opened file: the name may have been replaced in between.
+    let meta = file.metadata().map_err(read_error)?;
+    if let Some(kind) = not_regular(&meta) {
+        return Err(kind_error(kind));
+    }
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
+    }
+    // A file that grows while read is cut at one byte past the limit, and refused.
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        read_error(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "stream did not contain valid UTF-8 (byte {})",
+                e.utf8_error().valid_up_to()
+            ),
+        ))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shown_escapes_control_characters() {
+        let name = Path::new("a\nb\u{1b}[31mc\td.toml");
+        assert_eq!(shown(name), "a\\nb\\u{1b}[31mc\\td.toml");
+        assert_eq!(shown(Path::new("plain/ü.obj")), "plain/ü.obj");
+    }
+
+    #[test]
+    fn sizes_read_short() {
+        assert_eq!(size(512), "512 B");
+        assert_eq!(size(16 << 20), "16.0 MiB");
+        assert_eq!(size(MAX_OBJ_BYTES), "4.0 GiB");
+        assert_eq!(size(3 << 10 | 512), "3.5 KiB");
+    }
+}
