@@ -110,18 +110,27 @@ impl Shape {
             (scene.lights.len() as u32).max(1)
         };
         if scene.lights.len() as u32 > light_capacity.min(device_capacity) {
+            let most = light_capacity.min(device_capacity);
+            // The specialised pipelines hold what the device allows; the generic one may hold less.
+            let fix = if plan.generic && device_capacity > most {
+                format!(
+                    "remove lights down to {most}, or render without --generic (a specialised \
+                     pipeline holds up to {device_capacity} here)"
+                )
+            } else {
+                format!("remove lights down to {most} (merge nearby lights into one)")
+            };
             return Err(Error::DeviceLimit {
                 setting: "lights",
                 message: format!(
-                    "{} lights: this {} pipeline holds at most {} (the device's uniform buffer \
-                     range is {} bytes)",
+                    "lights: the scene has {} lights, but this {} pipeline holds at most {most} \
+                     (the device's uniform buffer range is {} bytes): {fix}",
                     scene.lights.len(),
                     if plan.generic {
                         "generic"
                     } else {
                         "specialised"
                     },
-                    light_capacity.min(device_capacity),
                     limits.max_uniform_buffer_range
                 ),
             });
