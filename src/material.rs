@@ -4,6 +4,16 @@
 
 use glam::DVec3;
 
+/// Largest color, intensity or reflectance channel and material factor, in scene and MTL files
+/// alike: with the attenuation guard (f_att ≤ 1e20) and the few hundred lights a uniform block
+/// holds (512 on lavapipe), every sum in the shaders stays below f32's 3.4e38.
+pub const MAX_COEFFICIENT: f64 = 1e6;
+
+/// Largest specular or spot exponent: e = 1e6 already makes a highlight about 1e-3 rad wide;
+/// far beyond it the highlight is narrower than f32 resolves the angle, and an e past f32's
+/// range turns the lit centre into NaN (inf · 0).
+pub const MAX_EXPONENT: f64 = 1e6;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
     pub ka: DVec3,

@@ -5,7 +5,7 @@ mod obj;
 mod shapes;
 
 pub use normals::{generate_normals, vertex_normals, NormalOptions, NormalSource, Weighting};
-pub use obj::{load_obj, load_obj_with, LoadedObj, ObjPart};
+pub use obj::{load_obj, load_obj_in, load_obj_with, LoadedObj, ObjPart};
 pub use shapes::{cube, plane, sphere, torus, Shape, MAX_TESSELLATION};
 
 /// An indexed triangle mesh in object space: one position and one unit normal per vertex,

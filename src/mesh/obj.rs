@@ -1,14 +1,16 @@
 //! Wavefront OBJ loading (through tobj) with MTL materials for the classic model.
 
 use std::cell::RefCell;
+use std::collections::HashSet;
 use std::io::Cursor;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
 use super::{generate_normals, Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
-use crate::material::Material;
+use crate::input::{self, shown};
+use crate::material::{Material, MAX_COEFFICIENT, MAX_EXPONENT};
 
 /// One object, group or material run of an OBJ file, triangulated.
 #[derive(Debug, Clone)]
@@ -33,7 +35,9 @@ pub struct LoadedObj {
 ///
 /// Materials come from the `mtllib` files, read for Ka, Kd, Ks, Ke and Ns (fields a material
 /// leaves out take [`Material::default`]'s value). Texture maps are not used. A material
-/// library that is missing or broken is a warning, never a failure.
+/// library that is missing or broken, and a `usemtl` naming no material of the libraries, are
+/// warnings, never failures. OBJ files over `input::MAX_OBJ_BYTES`, MTL files over
+/// `input::MAX_MTL_BYTES` and anything but regular files are not read.
 pub fn load_obj(path: &Path) -> Result<LoadedObj> {
     load_obj_with(path, &NormalOptions::default())
 }
@@ -42,28 +46,85 @@ pub fn load_obj(path: &Path) -> Result<LoadedObj> {
 /// one and the source is [`NormalSource::File`], else [`generate_normals`] with its weighting
 /// and crease (which may add vertices where it splits).
 pub fn load_obj_with(path: &Path, normals: &NormalOptions) -> Result<LoadedObj> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_owned(),
-        source,
-    })?;
+    load(path, normals, None)
+}
+
+/// As [`load_obj_with`], for an OBJ a scene in `scene_folder` names: a material library that
+/// lies outside both that folder's tree and the OBJ's own folder tree is warned about (an
+/// OBJ's `mtllib` may point anywhere on the disk).
+pub fn load_obj_in(path: &Path, normals: &NormalOptions, scene_folder: &Path) -> Result<LoadedObj> {
+    load(path, normals, Some(scene_folder))
+}
+
+fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Result<LoadedObj> {
+    let text = input::read_text(
+        path,
+        "an OBJ file",
+        input::MAX_OBJ_BYTES,
+        "decimate the mesh (e.g. Blender's Decimate modifier) or split it into several OBJ files",
+    )?;
     let fail = |message: String| Error::Mesh {
         path: path.to_owned(),
         message,
     };
+    let folder = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    // Where material libraries may lie without a warning.
+    let trees: Vec<PathBuf> = [Some(folder), scene_folder]
+        .into_iter()
+        .flatten()
+        .filter_map(|d| std::fs::canonicalize(d).ok())
+        .collect();
 
-    // tobj's loader callback is `Fn`, hence the RefCell to collect its warnings.
+    // tobj's loader callback is `Fn`, hence the RefCells to collect its warnings and, per
+    // `mtllib` line, the names of the materials it loaded (None where it failed).
     let warnings = RefCell::new(Vec::new());
+    let libraries: RefCell<Vec<Option<Vec<String>>>> = RefCell::new(Vec::new());
     let load_mtl = |name: &Path| {
-        let full = path.parent().map_or(name.to_owned(), |dir| dir.join(name));
-        let result = std::fs::read_to_string(&full)
-            .map_err(|e| e.to_string())
-            .and_then(|mtl| short_color_line(&mtl).map_or(Ok(mtl), Err))
-            .and_then(|mtl| tobj::load_mtl_buf(&mut Cursor::new(mtl)).map_err(|e| e.to_string()));
+        let full = folder.join(name);
+        let result = input::read_text(
+            &full,
+            "an MTL file",
+            input::MAX_MTL_BYTES,
+            "remove unused materials or split the library",
+        )
+        .map_err(|e| match e {
+            Error::Read { source, .. } => source.to_string(),
+            Error::Input { message, .. } => message,
+            other => other.to_string(),
+        })
+        .and_then(|mtl| short_color_line(&mtl).map_or(Ok(mtl), Err))
+        .and_then(|mtl| {
+            tobj::load_mtl_buf(&mut Cursor::new(&mtl)).map_err(|e| {
+                let line = failing_line(&mtl, |prefix| {
+                    tobj::load_mtl_buf(&mut Cursor::new(prefix)).err() == Some(e)
+                });
+                at_line(line, &e.to_string())
+            })
+        });
+        if let Ok(real) = std::fs::canonicalize(&full) {
+            if !trees.is_empty() && !trees.iter().any(|t| real.starts_with(t)) {
+                warnings.borrow_mut().push(format!(
+                    "{}: material library {} lies outside the scene's and the OBJ's folders: \
+                     check the mtllib line, or copy the library beside the OBJ",
+                    shown(path),
+                    shown(&real)
+                ));
+            }
+        }
+        libraries.borrow_mut().push(
+            result
+                .as_ref()
+                .ok()
+                .map(|(m, _)| m.iter().map(|m| m.name.clone()).collect()),
+        );
         result.map_err(|reason| {
             warnings.borrow_mut().push(format!(
                 "{}: material library {} not loaded ({reason}); its materials are not used",
-                path.display(),
-                full.display()
+                shown(path),
+                shown(&full)
             ));
             tobj::LoadError::OpenFileFailed
         })
@@ -76,6 +137,7 @@ pub fn load_obj_with(path: &Path, normals: &NormalOptions) -> Result<LoadedObj> 
     let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(&text), &options, load_mtl)
         .map_err(|e| fail(describe(e, &text)))?;
     let mut warnings = warnings.into_inner();
+    warnings.extend(unknown_materials(&text, &libraries.into_inner(), path));
 
     // Failed libraries were warned about above; whatever did load is still used.
     let materials: Vec<Material> = materials
@@ -121,8 +183,8 @@ pub fn load_obj_with(path: &Path, normals: &NormalOptions) -> Result<LoadedObj> 
                     warnings.push(format!(
                         "{}: part `{}`: file normals are incomplete, zero or not finite; \
                          regenerated from the faces",
-                        path.display(),
-                        model.name
+                        shown(path),
+                        input::escaped(&model.name)
                     ));
                 }
                 generate_normals(
@@ -146,7 +208,7 @@ pub fn load_obj_with(path: &Path, normals: &NormalOptions) -> Result<LoadedObj> 
         warnings.push(format!(
             "{}: the file's normals are used, so the weighting and crease_deg asked for do not \
              apply: add source = \"generate\" to regenerate them from the faces",
-            path.display()
+            shown(path)
         ));
     }
     Ok(LoadedObj { parts, warnings })
@@ -228,10 +290,6 @@ fn unit_normals(raw: &[f32], count: usize) -> Option<Vec<[f32; 3]>> {
         .collect()
 }
 
-/// Largest MTL coefficient accepted, as for scene colors (see `MAX_COLOR` in scene/file.rs):
-/// sums of such terms stay finite in f32.
-const MAX_COEFFICIENT: f64 = 1e6;
-
 /// An MTL material as the classic model's coefficients. A non-finite, negative or too large
 /// value makes the whole material fall back to the default, with a warning, so no NaN or Inf
 /// reaches shading.
@@ -251,15 +309,15 @@ fn material(m: &tobj::Material, path: &Path, warnings: &mut Vec<String>) -> Mate
     if colors
         .iter()
         .all(|v| v.is_finite() && v.min_element() >= 0.0 && v.max_element() <= MAX_COEFFICIENT)
-        && out.shininess.is_finite()
-        && out.shininess >= 0.0
+        && (0.0..=MAX_EXPONENT).contains(&out.shininess)
     {
         return out;
     }
     warnings.push(format!(
-        "{}: material `{}` has a negative, non-finite or above-1e6 value; the default material is used",
-        path.display(),
-        m.name
+        "{}: material `{}` has a negative, non-finite or above-1e6 value (Ka, Kd, Ks, Ke \
+         channels and Ns are 0 to 1e6); the default material is used",
+        shown(path),
+        input::escaped(&m.name)
     ));
     d
 }
@@ -287,9 +345,95 @@ fn describe(e: tobj::LoadError, text: &str) -> String {
             let total = text.lines().filter(|l| is_vertex(l)).count() as i64;
             find_line(text, |line, before| face_out_of_range(line, before, total))
         }
+        // Parse errors are a line's own: the shortest prefix that fails the same way ends
+        // there. (Only these: a prefix drops attributes later faces use, which tobj checks
+        // with arithmetic that overflows on the huge indices the other errors may involve;
+        // here attribute_out_of_range has ruled those out.)
+        E::PositionParseError
+        | E::ScalingByZeroError
+        | E::ColorParseError
+        | E::NormalParseError
+        | E::TexcoordParseError
+        | E::FaceParseError
+        | E::MaterialParseError
+        | E::InvalidPolygon => failing_line(text, |prefix| {
+            let no_mtl = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
+            tobj::load_obj_buf(&mut Cursor::new(prefix), &tobj::GPU_LOAD_OPTIONS, no_mtl).err()
+                == Some(e)
+        }),
         _ => None,
     };
     at_line(line, message)
+}
+
+/// The 1-based number of the line that ends the shortest prefix of `text` for which `fails` is
+/// true, by bisection (`fails` must hold for every longer prefix, as a parse error does once
+/// its line is in); None when it does not hold for the whole text. Runs only on the error path.
+fn failing_line(text: &str, fails: impl Fn(&str) -> bool) -> Option<usize> {
+    let ends: Vec<usize> = text
+        .match_indices('\n')
+        .map(|(i, _)| i + 1)
+        .chain((!text.ends_with('\n')).then_some(text.len()))
+        .collect();
+    let (mut lo, mut hi) = (0, ends.len());
+    if hi == 0 || !fails(&text[..ends[hi - 1]]) {
+        return None;
+    }
+    // fails(prefix of hi lines) holds; find the smallest such count.
+    while lo + 1 < hi {
+        let mid = (lo + hi) / 2;
+        if fails(&text[..ends[mid - 1]]) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}
+
+/// Warnings for `usemtl` lines naming no material of the libraries loaded before them (tobj
+/// then gives the part no material, silently). `libraries` holds, per `mtllib` line in order,
+/// the names it loaded, or None where it failed (already warned about: its names are not
+/// reported again). Each name is reported once, at its first line.
+fn unknown_materials(text: &str, libraries: &[Option<Vec<String>>], path: &Path) -> Vec<String> {
+    let mut known: HashSet<&str> = HashSet::new();
+    let (mut seen, mut failed) = (0, false);
+    let mut reported = HashSet::new();
+    let mut warnings = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        // As tobj reads the name: everything after the first space.
+        let rest = line.split_once(' ').unwrap_or_default().1.trim();
+        match line.split_whitespace().next() {
+            Some("mtllib") => {
+                match libraries.get(seen) {
+                    Some(Some(names)) => known.extend(names.iter().map(String::as_str)),
+                    _ => failed = true,
+                }
+                seen += 1;
+            }
+            Some("usemtl")
+                if !failed
+                    && !rest.is_empty()
+                    && !known.contains(rest)
+                    && reported.insert(rest) =>
+            {
+                let libs = if seen == 0 {
+                    "the file names no mtllib before it"
+                } else {
+                    "its material libraries have no such material"
+                };
+                warnings.push(format!(
+                    "{}: line {}: usemtl `{}`: {libs}; the part gets the default material \
+                     (or the scene's): check the name",
+                    shown(path),
+                    i + 1,
+                    input::escaped(rest)
+                ));
+            }
+            _ => {}
+        }
+    }
+    warnings
 }
 
 fn at_line(line: Option<usize>, message: &str) -> String {
