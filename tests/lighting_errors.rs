@@ -405,3 +405,128 @@ fn attenuation_above_the_cap() {
         &["lights[0].attenuation", "from 0 to 1e30"],
     );
 }
+
+// ---- strict values: lengths and ranges ----------------------------------------------------
+
+#[test]
+fn light_beyond_f32_range_is_refused() {
+    // At 1e20 the shaders' squared distances overflow f32: the light would shade nothing.
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 1e20, 0]"),
+        &[
+            "lights[0].position",
+            "beyond ±1e18",
+            "kind = \"directional\"",
+        ],
+    );
+    assert_error(
+        &light("kind = \"spot\"\nposition = [1e38, 0, 0]\ndirection = [-1, 0, 0]"),
+        &["lights[0].position", "beyond ±1e18"],
+    );
+}
+
+#[test]
+fn light_vectors_of_the_wrong_length_are_refused() {
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 1, 0]\ndiffuse = [1, 1, 1, 1]"),
+        &["lights[0].diffuse", "has 4 number(s)", "give exactly 3"],
+    );
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 1, 0]\nattenuation = [1, 0, 0, 5]"),
+        &["lights[0].attenuation", "has 4 number(s)", "[a, b, c]"],
+    );
+    assert_error(
+        &light("kind = \"directional\"\ndirection = [0, -1]"),
+        &["lights[0].direction", "has 2 number(s)"],
+    );
+    assert_error(
+        &light("kind = \"warn\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\nflaps = { x = [-1, 1, 5] }"),
+        &["lights[0].flaps.x", "has 3 number(s)", "give exactly 2, [min, max]"],
+    );
+}
+
+#[test]
+fn material_vector_of_the_wrong_length_is_refused() {
+    assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ kd = [1, 0, 0, 0] }}")),
+        &[
+            "objects[0].material.kd",
+            "has 4 number(s)",
+            "give exactly 3",
+        ],
+    );
+    assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ color = [1, 0] }}")),
+        &["objects[0].material.color", "has 2 number(s)"],
+    );
+}
+
+#[test]
+fn exponents_beyond_the_cap_are_refused() {
+    assert_error(
+        &object(&format!("{SPHERE}\nmaterial = {{ shininess = 1e300 }}")),
+        &[
+            "objects[0].material.shininess",
+            "outside 0 to 1e6",
+            "e.g. 10",
+        ],
+    );
+    assert_error(
+        &light("kind = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\nexponent = 1e10"),
+        &["lights[0].exponent", "outside 0 to 1e6"],
+    );
+}
+
+#[test]
+fn depth_cue_planes_f32_cannot_tell_apart_are_refused() {
+    assert_error(
+        &with_camera("[depth_cue]\ncolor = [0, 0, 0]\nfront = 1e6\nback = 1000000.01"),
+        &[
+            "depth_cue.back",
+            "greater than depth_cue.front",
+            "millionth",
+        ],
+    );
+    assert_error(
+        &with_camera("[depth_cue]\ncolor = [0, 0, 0]\nfront = 1\nback = 1e30"),
+        &["depth_cue.back", "at most 4e18"],
+    );
+}
+
+#[test]
+fn light_count_beyond_the_pipeline_names_lights_and_the_fix() {
+    use vkshade::eye::EyeScene;
+    use vkshade::gpu::Renderer;
+    use vkshade::plan::{Program, RenderOptions};
+    use vkshade::shading::ShadingMode;
+
+    // Lavapipe (CPU Vulkan) is part of this project's test setup.
+    let ctx = common::context();
+    let lights = "[[lights]]\nkind = \"point\"\nposition = [0, 1, 5]\n".repeat(300);
+    let scene = parse(&with_camera(&format!("[[objects]]\n{SPHERE}\n{lights}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let eye = EyeScene::new(&scene);
+    let programs = [Program::from(ShadingMode::Phong)];
+    let options = RenderOptions {
+        generic: true,
+        ..Default::default()
+    };
+    let err = Renderer::with_options(&ctx, &eye, &programs, &options)
+        .err()
+        .expect("300 lights exceed the generic pipeline's 256");
+    assert!(
+        matches!(
+            err,
+            vkshade::Error::DeviceLimit {
+                setting: "lights",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    let message = err.to_string();
+    for needle in ["lights: ", "300 lights", "at most", "remove lights down to"] {
+        assert!(message.contains(needle), "lacks {needle:?}: {message}");
+    }
+    common::assert_validation_clean(&ctx);
+}

@@ -45,7 +45,7 @@ fn eye_equals_target() {
 fn fov_zero() {
     assert_error(
         &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nfov_y_deg = 0.0"),
-        &["camera.fov_y_deg", "(0, 180)", "use e.g. 45"],
+        &["camera.fov_y_deg", "0.01 to 179.99 degrees", "use e.g. 45"],
     );
 }
 
@@ -578,8 +578,142 @@ fn integers_are_accepted_where_floats_are_expected() {
 fn eye_and_target_too_far_apart_is_rejected() {
     assert_error(
         &camera("eye = [-1e308, 0.0, 0.0]\ntarget = [1e308, 0.0, 0.0]"),
-        &["camera.target", "too far"],
+        &[
+            "camera.eye",
+            "beyond ±1e18",
+            "move the scene towards the origin",
+        ],
     );
+}
+
+// ---- strict values: lengths and ranges ----------------------------------------------------
+
+#[test]
+fn vector_longer_than_three_is_refused() {
+    // serde alone would read [0, 0, 5] and drop the fourth number.
+    assert_error(
+        &camera("eye = [0, 0, 5, 1]\ntarget = [0, 0, 0]"),
+        &["camera.eye", "has 4 number(s)", "give exactly 3"],
+    );
+    assert_error(
+        &object(&format!("{SPHERE}\ntranslate = [1, 2, 3, 4]")),
+        &["objects[0].translate", "has 4 number(s)", "exactly 3"],
+    );
+    assert_error(
+        &object(&format!("{SPHERE}\nscale = [1, 1, 1, 1]")),
+        &["objects[0].scale", "has 4 number(s)"],
+    );
+    assert_error(
+        &with_camera("[image]\nbackground = [0, 0, 0, 1]"),
+        &["image.background", "has 4 number(s)"],
+    );
+}
+
+#[test]
+fn vector_shorter_than_three_is_refused() {
+    assert_error(
+        &with_camera("[shading]\nglobal_ambient = [0.1, 0.1]"),
+        &[
+            "shading.global_ambient",
+            "has 2 number(s)",
+            "give exactly 3",
+        ],
+    );
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = []"),
+        &["camera.up", "has 0 number(s)"],
+    );
+}
+
+#[test]
+fn camera_beyond_f32_range_is_refused() {
+    assert_error(
+        &camera("eye = [0, 0, 1e38]\ntarget = [0, 0, 0]"),
+        &["camera.eye", "beyond ±1e18", "use larger units"],
+    );
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 1e20, 0]"),
+        &["camera.target", "beyond ±1e18"],
+    );
+}
+
+#[test]
+fn tiny_fov_is_refused() {
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nfov_y_deg = 1e-30"),
+        &["camera.fov_y_deg", "0.01 to 179.99", "use e.g. 45"],
+    );
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nfov_y_deg = 179.999"),
+        &["camera.fov_y_deg", "0.01 to 179.99"],
+    );
+}
+
+#[test]
+fn near_plane_out_of_depth_range_is_refused() {
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nnear = 1e-30"),
+        &["camera.near", "1e-12 to 1e18", "f32 depth"],
+    );
+    assert_error(
+        &camera("eye = [0, 0, 5]\ntarget = [0, 0, 0]\nnear = 1e19\nfar = 1e20"),
+        &["camera.near", "clips everything"],
+    );
+}
+
+#[test]
+fn translate_beyond_f32_range_is_refused() {
+    assert_error(
+        &object(&format!("{SPHERE}\ntranslate = [1e38, 0, 0]")),
+        &["objects[0].translate", "beyond ±1e18", "towards the origin"],
+    );
+}
+
+#[test]
+fn object_reaching_beyond_the_range_is_refused() {
+    // Each value is in range; the placed vertices are not.
+    assert_error(
+        &object(&format!("{SPHERE}\nscale = 1e18\ntranslate = [1e17, 0, 0]")),
+        &["objects[0]: reaches", "±1e18", "lower scale"],
+    );
+}
+
+#[test]
+fn scale_out_of_range_is_refused() {
+    assert_error(
+        &object(&format!("{SPHERE}\nscale = 1e-20")),
+        &["objects[0].scale", "too small", "1e-15"],
+    );
+    assert_error(
+        &object(&format!("{SPHERE}\nscale = [1, 1e30, 1]")),
+        &["objects[0].scale", "too large", "1e18"],
+    );
+}
+
+#[test]
+fn huge_rotation_is_refused() {
+    assert_error(
+        &object(&format!("{SPHERE}\nrotate_deg = [0, 1e300, 0]")),
+        &["objects[0].rotate_deg", "±1e6", "modulo 360"],
+    );
+}
+
+#[test]
+fn tiny_shape_size_is_refused() {
+    assert_error(
+        &object("shape = { kind = \"torus\", minor_radius = 1e-30 }"),
+        &["objects[0].shape.minor_radius", "too small", "1e-15"],
+    );
+}
+
+#[test]
+fn values_at_the_range_limits_are_accepted() {
+    let text = format!(
+        "[camera]\neye = [0, 0, 1e17]\ntarget = [0, 0, -1e18]\nfov_y_deg = 0.01\n\
+         near = 1e-12\nfar = 1e30\n[[objects]]\n{SPHERE}\nscale = 1e-15\n\
+         rotate_deg = [1e6, -1e6, 0]\ntranslate = [1e18, -1e18, 0]\n"
+    );
+    parse(&text).unwrap_or_else(|e| panic!("{e}"));
 }
 
 #[test]
@@ -592,4 +726,48 @@ fn huge_shape_size_is_rejected() {
         &object("shape = { kind = \"cube\", size = 1e39 }"),
         &["objects[0].shape.size", "too large"],
     );
+}
+
+#[test]
+fn jobs_file_vectors_and_ranges_are_strict() {
+    let dir = temp_dir("jobs");
+    std::fs::write(
+        dir.join("s.toml"),
+        light("kind = \"point\"\nposition = [0, 1, 0]"),
+    )
+    .unwrap();
+    let file = dir.join("jobs.toml");
+    for (job, needles) in [
+        (
+            "camera = { eye = [0, 0, 5, 1] }",
+            &["jobs[0].camera.eye", "has 4 number(s)", "give exactly 3"][..],
+        ),
+        (
+            "lights = [{ index = 0, position = [0, 1e20, 0] }]",
+            &["jobs[0].lights[0].position", "beyond ±1e18"],
+        ),
+        (
+            "camera = { fov_y_deg = 1e-30 }",
+            &["jobs[0].camera.fov_y_deg", "0.01 to 179.99"],
+        ),
+        (
+            "frames = 4\norbit = { degrees = 1e300 }",
+            &["jobs[0].orbit.degrees", "modulo 360"],
+        ),
+        (
+            "frames = 4\norbit = { target = [0, 0] }",
+            &["jobs[0].orbit.target", "has 2 number(s)"],
+        ),
+    ] {
+        let text = format!("scene = \"s.toml\"\n[[jobs]]\noutput = \"a.png\"\n{job}\n");
+        let message = vkshade::batch::parse(&text, &file).unwrap_err().to_string();
+        assert!(
+            message.starts_with(&format!("{}: ", file.display())),
+            "{message}"
+        );
+        for needle in needles {
+            assert!(message.contains(needle), "lacks {needle:?}: {message}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -12,7 +12,11 @@ use serde::Deserialize;
 
 use super::camera_path::{CameraPath, Orbit};
 use crate::error::{Error, Result};
-use crate::scene::{self, toml_error, unit_vector, Camera, Light, LightKind, Scene};
+use crate::input;
+use crate::scene::{
+    self, exact, point_problem, toml_error, unit_vector, Camera, Light, LightKind, Scene,
+    MAX_ANGLE_DEG,
+};
 use crate::shading::ShadingMode;
 
 /// Most frames one animation job may ask for.
@@ -49,13 +53,14 @@ struct JobFile {
     keyframes: Option<Vec<CameraFields>>,
 }
 
-/// Camera fields to override; the rest come from the scene.
+/// Camera fields to override; the rest come from the scene. Vectors are checked for length
+/// here: serde would take the first three numbers of a longer array.
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct CameraFields {
-    eye: Option<[f64; 3]>,
-    target: Option<[f64; 3]>,
-    up: Option<[f64; 3]>,
+    eye: Option<Vec<f64>>,
+    target: Option<Vec<f64>>,
+    up: Option<Vec<f64>>,
     fov_y_deg: Option<f64>,
     near: Option<f64>,
     far: Option<f64>,
@@ -66,15 +71,15 @@ struct CameraFields {
 #[serde(deny_unknown_fields)]
 struct LightFields {
     index: i64,
-    position: Option<[f64; 3]>,
-    direction: Option<[f64; 3]>,
+    position: Option<Vec<f64>>,
+    direction: Option<Vec<f64>>,
 }
 
 /// A turntable; each field defaults to the orbit through the job's camera.
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct OrbitFields {
-    target: Option<[f64; 3]>,
+    target: Option<Vec<f64>>,
     radius: Option<f64>,
     height: Option<f64>,
     start_deg: Option<f64>,
@@ -117,10 +122,12 @@ pub struct Image {
 /// Read and validate a jobs file, loading every scene it names. Paths in it are relative to
 /// its own folder.
 pub fn load(path: &Path) -> Result<Batch> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = input::read_text(
+        path,
+        "a jobs file",
+        input::MAX_JOBS_BYTES,
+        "split the jobs over several files, or use orbit or keyframes for long animations",
+    )?;
     parse(&text, path)
 }
 
@@ -202,7 +209,8 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
             move_light(&mut lights, l)
                 .map_err(|(field, m)| err(at(&format!("lights[{j}].{field}")), m))?;
         }
-        let camera = checked(&with_fields(&s.camera, &job.camera))
+        let camera = with_fields(&s.camera, &job.camera)
+            .and_then(|c| checked(&c))
             .map_err(|(f, m)| err(at(&format!("camera.{f}")), m))?;
         let path = path_of(&job).map_err(|(f, m)| err(at(f), m))?;
         let cameras: Vec<(Option<u32>, Camera)> = match (&path, job.frames) {
@@ -249,7 +257,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
                     at("output"),
                     format!(
                         "{} is also written by jobs[{other}]: give each image its own output",
-                        output.display()
+                        input::shown(&output)
                     ),
                 ));
             }
@@ -289,16 +297,27 @@ fn numbered(output: &Path, frame: u32, frames: usize) -> PathBuf {
 /// A field and a message naming the fix.
 type Problem = (String, String);
 
-fn with_fields(base: &Camera, f: &CameraFields) -> Camera {
-    let v = |o: Option<[f64; 3]>, d: DVec3| o.map_or(d, DVec3::from_array);
-    Camera {
-        eye: v(f.eye, base.eye),
-        target: v(f.target, base.target),
-        up: v(f.up, base.up),
+/// `base` with the fields `f` gives, or the field whose array is not three numbers.
+fn with_fields(base: &Camera, f: &CameraFields) -> std::result::Result<Camera, Problem> {
+    let v = |field: &str, o: &Option<Vec<f64>>, d: DVec3| match o {
+        None => Ok(d),
+        Some(o) => three(field, o),
+    };
+    Ok(Camera {
+        eye: v("eye", &f.eye, base.eye)?,
+        target: v("target", &f.target, base.target)?,
+        up: v("up", &f.up, base.up)?,
         fov_y_deg: f.fov_y_deg.unwrap_or(base.fov_y_deg),
         near: f.near.unwrap_or(base.near),
         far: f.far.unwrap_or(base.far),
-    }
+    })
+}
+
+/// Exactly three numbers, or the field and how many it has.
+fn three(field: &str, v: &[f64]) -> std::result::Result<DVec3, Problem> {
+    exact(v, "[x, y, z]")
+        .map(DVec3::from_array)
+        .map_err(|m| (field.to_string(), m))
 }
 
 /// The camera with `up` made unit length, or what is wrong with it.
@@ -336,12 +355,12 @@ impl PathFields<'_> {
         match self {
             PathFields::Orbit(o) => {
                 let d = Orbit::through(camera);
-                let target = o.target.map_or(d.target, DVec3::from_array);
-                if !target.is_finite() {
-                    return Err((
-                        "orbit.target".into(),
-                        "is not finite: give three ordinary numbers".into(),
-                    ));
+                let target = match &o.target {
+                    None => d.target,
+                    Some(t) => three("orbit.target", t)?,
+                };
+                if let Some(message) = point_problem(target) {
+                    return Err(("orbit.target".into(), message));
                 }
                 let radius = o.radius.unwrap_or(d.radius);
                 if !(radius.is_finite() && radius > 0.0) {
@@ -358,12 +377,25 @@ impl PathFields<'_> {
                         format!("{x} is not finite: give an ordinary number"),
                     )),
                 };
+                // Past ±MAX_ANGLE_DEG an f64 angle no longer turns precisely.
+                let angle = |field: &str, v: Option<f64>, default: f64| {
+                    let x = number(field, v, default)?;
+                    if x.abs() > MAX_ANGLE_DEG {
+                        return Err((
+                            format!("orbit.{field}"),
+                            format!(
+                                "{x} is beyond ±{MAX_ANGLE_DEG:e} degrees: reduce it modulo 360"
+                            ),
+                        ));
+                    }
+                    Ok(x)
+                };
                 Ok(CameraPath::Orbit(Orbit {
                     target,
                     radius,
                     height: number("height", o.height, d.height)?,
-                    start_deg: number("start_deg", o.start_deg, d.start_deg)?,
-                    degrees: number("degrees", o.degrees, d.degrees)?,
+                    start_deg: angle("start_deg", o.start_deg, d.start_deg)?,
+                    degrees: angle("degrees", o.degrees, d.degrees)?,
                 }))
             }
             PathFields::Keyframes(keys) => {
@@ -379,7 +411,8 @@ impl PathFields<'_> {
                 keys.iter()
                     .enumerate()
                     .map(|(k, f)| {
-                        checked(&with_fields(camera, f))
+                        with_fields(camera, f)
+                            .and_then(|c| checked(&c))
                             .map_err(|(field, m)| (format!("keyframes[{k}].{field}"), m))
                     })
                     .collect::<std::result::Result<_, _>>()
@@ -408,14 +441,17 @@ fn move_light(lights: &mut [Light], l: &LightFields) -> std::result::Result<(), 
             },
         ));
     };
-    let finite = |field: &str, v: [f64; 3]| {
-        let d = DVec3::from_array(v);
+    let finite = |field: &str, v: &[f64]| {
+        let d = three(field, v)?;
         if d.is_finite() {
             Ok(d)
         } else {
             Err((
                 field.to_string(),
-                format!("{v:?} is not finite: give three ordinary numbers"),
+                format!(
+                    "{:?} is not finite: give three ordinary numbers",
+                    d.to_array()
+                ),
             ))
         }
     };
@@ -433,7 +469,7 @@ fn move_light(lights: &mut [Light], l: &LightFields) -> std::result::Result<(), 
             ..
         } => (Some(position), Some(direction)),
     };
-    if let Some(p) = l.position {
+    if let Some(p) = &l.position {
         let Some(position) = position else {
             return Err((
                 "position".into(),
@@ -443,9 +479,13 @@ fn move_light(lights: &mut [Light], l: &LightFields) -> std::result::Result<(), 
                 ),
             ));
         };
-        *position = finite("position", p)?;
+        let p = finite("position", p)?;
+        if let Some(message) = point_problem(p) {
+            return Err(("position".into(), message));
+        }
+        *position = p;
     }
-    if let Some(d) = l.direction {
+    if let Some(d) = &l.direction {
         let Some(direction) = direction else {
             return Err((
                 "direction".into(),

@@ -3,6 +3,7 @@
 use glam::{DMat4, DVec3};
 
 use super::file::unit_vector;
+use super::values::{num, point_problem, MAX_COORDINATE, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
@@ -34,16 +35,19 @@ impl Camera {
     /// Why this camera cannot be used, as the field (named as in a scene file's `[camera]`) and
     /// a message that says the fix; None when it can. `up` need not be unit length.
     pub fn problem(&self) -> Option<(&'static str, String)> {
-        let not_finite = |v: DVec3| {
-            format!(
-                "{:?} is not finite: give three ordinary numbers",
-                v.to_array()
-            )
-        };
-        for (field, v) in [("eye", self.eye), ("target", self.target), ("up", self.up)] {
-            if !v.is_finite() {
-                return Some((field, not_finite(v)));
+        for (field, v) in [("eye", self.eye), ("target", self.target)] {
+            if let Some(message) = point_problem(v) {
+                return Some((field, message));
             }
+        }
+        if !self.up.is_finite() {
+            return Some((
+                "up",
+                format!(
+                    "{:?} is not finite: give three ordinary numbers",
+                    self.up.to_array()
+                ),
+            ));
         }
         let Some(up) = unit_vector(self.up) else {
             return Some((
@@ -51,14 +55,7 @@ impl Camera {
                 "is zero-length: give the direction as a non-zero vector".into(),
             ));
         };
-        let offset = self.target - self.eye;
-        if !offset.is_finite() {
-            return Some((
-                "target",
-                "is too far from camera.eye to subtract in f64: bring them closer".into(),
-            ));
-        }
-        let Some(forward) = unit_vector(offset) else {
+        let Some(forward) = unit_vector(self.target - self.eye) else {
             return Some((
                 "target",
                 "equals camera.eye: move the target away from the eye".into(),
@@ -70,16 +67,29 @@ impl Camera {
                 "is parallel to the view direction: pick another up".into(),
             ));
         }
-        if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
+        if !(MIN_FOV_DEG..=MAX_FOV_DEG).contains(&self.fov_y_deg) {
             return Some((
                 "fov_y_deg",
-                format!("{} is outside (0, 180): use e.g. 45", self.fov_y_deg),
+                format!(
+                    "{} is outside {MIN_FOV_DEG} to {MAX_FOV_DEG} degrees: use e.g. 45",
+                    num(self.fov_y_deg)
+                ),
             ));
         }
         for (field, x) in [("near", self.near), ("far", self.far)] {
             if !(x.is_finite() && x > 0.0) {
-                return Some((field, format!("{x} must be a finite number > 0")));
+                return Some((field, format!("{} must be a finite number > 0", num(x))));
             }
+        }
+        if !(MIN_NEAR..=MAX_COORDINATE).contains(&self.near) {
+            return Some((
+                "near",
+                format!(
+                    "{} is outside {MIN_NEAR:e} to {MAX_COORDINATE:e}: f32 depth cannot resolve \
+                     a nearer plane, and a farther one clips everything away",
+                    num(self.near)
+                ),
+            ));
         }
         if self.far <= self.near {
             return Some((

@@ -7,19 +7,23 @@ use std::path::Path;
 
 use glam::{DMat4, DQuat, DVec3, EulerRot};
 
-use super::{
-    Attenuation, Camera, DepthCue, Flaps, Light, LightKind, Material, Object, Part, Scene,
+use super::values::{
+    exact, exponent_problem, num, point_problem, MAX_ANGLE_DEG, MAX_COORDINATE, MAX_DEPTH, MIN_SIZE,
 };
+use super::{Camera, DepthCue, Material, Object, Part, Scene};
 use crate::antialias::{self, Antialias, Filter};
 use crate::error::{Error, Result};
+use crate::input::{self, shown};
+use crate::material::MAX_COEFFICIENT;
 use crate::mesh::{self, NormalOptions, NormalSource, Shape};
 use crate::shading::ModelChoices;
 
+mod lights;
 mod schema;
 
 use schema::{
-    CameraFile, DepthCueFile, Factor, FlapsFile, ImageFile, LightFile, LightKindFile, MaterialFile,
-    NormalsFile, ObjectFile, Scale, SceneFile, ShapeFile,
+    CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, NormalsFile, ObjectFile, Scale,
+    SceneFile, ShapeFile,
 };
 
 /// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
@@ -29,27 +33,17 @@ pub(crate) fn unit_vector(d: DVec3) -> Option<DVec3> {
     (largest > 0.0).then(|| (d / largest).normalize())
 }
 
-/// Largest procedural shape dimension: f32 vertices (max ~3.4e38) stay finite with room for
-/// the transform.
-const MAX_SHAPE_EXTENT: f64 = 1e30;
-
-/// Largest color, intensity or reflectance channel, and material factor: with the attenuation
-/// guard (f_att ≤ 1e20) and the few hundred lights a uniform block holds (512 on lavapipe), every sum in the shaders stays below f32's
-/// 3.4e38.
-const MAX_COLOR: f64 = 1e6;
-
-/// Largest attenuation coefficient: finite in f32.
-const MAX_ATTENUATION: f64 = 1e30;
-
 /// Largest image side accepted at load; the device may allow less (checked when rendering).
 const MAX_IMAGE_SIDE: i64 = 16384;
 
 /// Read, parse and validate a scene file, loading its meshes.
 pub fn load(path: &Path) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = input::read_text(
+        path,
+        "a scene file",
+        input::MAX_SCENE_BYTES,
+        "keep meshes in OBJ files named by `mesh`, or check the path names a scene",
+    )?;
     let base = path.parent().unwrap_or(Path::new("."));
     parse(&text, path, base)
 }
@@ -130,7 +124,9 @@ impl Validator<'_> {
         }
     }
 
-    fn finite3(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+    /// Exactly three numbers (serde would drop a fourth), all finite.
+    fn finite3(&self, field: &str, v: &[f64]) -> Result<DVec3> {
+        let v: [f64; 3] = exact(v, "[x, y, z]").map_err(|m| self.err(field, m))?;
         if v.iter().all(|x| x.is_finite()) {
             Ok(DVec3::from_array(v))
         } else {
@@ -141,9 +137,9 @@ impl Validator<'_> {
         }
     }
 
-    /// A color or reflectance: finite, not negative, at most MAX_COLOR (it may exceed 1: see
+    /// A color or reflectance: finite, not negative, at most MAX_COEFFICIENT (it may exceed 1: see
     /// `shading.overflow`).
-    fn color(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+    fn color(&self, field: &str, v: &[f64]) -> Result<DVec3> {
         let c = self.finite3(field, v)?;
         if c.min_element() < 0.0 {
             return Err(self.err(
@@ -151,13 +147,13 @@ impl Validator<'_> {
                 format!("{v:?} has a negative channel: use values ≥ 0"),
             ));
         }
-        if c.max_element() > MAX_COLOR {
-            return Err(self.err(field, format!("{v:?} has a channel above {MAX_COLOR:e}: use at most {MAX_COLOR:e} (sums of such terms must stay finite in f32)")));
+        if c.max_element() > MAX_COEFFICIENT {
+            return Err(self.err(field, format!("{v:?} has a channel above {MAX_COEFFICIENT:e}: use at most {MAX_COEFFICIENT:e} (sums of such terms must stay finite in f32)")));
         }
         Ok(c)
     }
 
-    fn unit(&self, field: &str, v: [f64; 3]) -> Result<DVec3> {
+    fn unit(&self, field: &str, v: &[f64]) -> Result<DVec3> {
         let d = self.finite3(field, v)?;
         unit_vector(d).ok_or_else(|| {
             self.err(
@@ -167,21 +163,37 @@ impl Validator<'_> {
         })
     }
 
+    /// A point: three finite numbers within ±MAX_COORDINATE.
+    fn point(&self, field: &str, v: &[f64]) -> Result<DVec3> {
+        let p = self.finite3(field, v)?;
+        match point_problem(p) {
+            Some(message) => Err(self.err(field, message)),
+            None => Ok(p),
+        }
+    }
+
     fn positive(&self, field: &str, x: f64) -> Result<f64> {
         if x.is_finite() && x > 0.0 {
             Ok(x)
         } else {
-            Err(self.err(field, format!("{x} must be a finite number > 0")))
+            Err(self.err(field, format!("{} must be a finite number > 0", num(x))))
         }
     }
 
-    /// A shape dimension: positive, and small enough that its vertices stay finite in f32.
+    /// A shape dimension or scale factor: from MIN_SIZE (its products stay normal in f32) to
+    /// MAX_COORDINATE (it must fit where points may lie).
     fn extent(&self, field: &str, x: f64) -> Result<f64> {
         let x = self.positive(field, x)?;
-        if x > MAX_SHAPE_EXTENT {
+        if x > MAX_COORDINATE {
             return Err(self.err(
                 field,
-                format!("{x} is too large: use at most {MAX_SHAPE_EXTENT:e} (vertices are f32), or scale the object"),
+                format!("{} is too large: use at most {MAX_COORDINATE:e} (vertices are f32), or scale the object", num(x)),
+            ));
+        }
+        if x < MIN_SIZE {
+            return Err(self.err(
+                field,
+                format!("{} is too small: use at least {MIN_SIZE:e} (f32 would round the shape to a point), or use smaller units", num(x)),
             ));
         }
         Ok(x)
@@ -198,10 +210,10 @@ impl Validator<'_> {
     fn scene(&self, raw: SceneFile, base: &Path) -> Result<Scene> {
         let width = self.count("image.width", raw.image.width, 1, MAX_IMAGE_SIDE)?;
         let height = self.count("image.height", raw.image.height, 1, MAX_IMAGE_SIDE)?;
-        let background = self.color("image.background", raw.image.background)?;
+        let background = self.color("image.background", &raw.image.background)?;
         let antialias = self.antialias(&raw.image)?;
         let camera = self.camera(&raw.camera)?;
-        let global_ambient = self.color("shading.global_ambient", raw.shading.global_ambient)?;
+        let global_ambient = self.color("shading.global_ambient", &raw.shading.global_ambient)?;
         let depth_cue = raw
             .depth_cue
             .as_ref()
@@ -248,7 +260,7 @@ impl Validator<'_> {
         if supersample == 1 && image.filter != Filter::Box {
             log::warn!(
                 "{}: image.filter: applies only to supersampling: set image.supersample = 2 or more",
-                self.file.display()
+                shown(self.file)
             );
         }
         Ok(Antialias {
@@ -259,13 +271,23 @@ impl Validator<'_> {
     }
 
     fn depth_cue(&self, d: &DepthCueFile) -> Result<DepthCue> {
-        let color = self.color("depth_cue.color", d.color)?;
+        let color = self.color("depth_cue.color", &d.color)?;
         let front = self.finite_nonnegative("depth_cue.front", d.front)?;
         let back = self.finite_nonnegative("depth_cue.back", d.back)?;
-        if back <= front {
+        if back > MAX_DEPTH {
             return Err(self.err(
                 "depth_cue.back",
-                format!("{back} must be greater than depth_cue.front ({front}): both are eye-space depths, front the nearer"),
+                format!(
+                    "{} is beyond any eye-space depth: use at most {MAX_DEPTH:e}",
+                    num(back)
+                ),
+            ));
+        }
+        // The shaders divide by back − front in f32: it must not round to zero there.
+        if back <= front || (back as f32 - front as f32) <= 1e-6 * back as f32 {
+            return Err(self.err(
+                "depth_cue.back",
+                format!("{} must be greater than depth_cue.front ({}), by more than a millionth of it: both are eye-space depths, front the nearer", num(back), num(front)),
             ));
         }
         let unit = |field: &str, x: f64| {
@@ -288,7 +310,7 @@ impl Validator<'_> {
         if x.is_finite() && x >= 0.0 {
             Ok(x)
         } else {
-            Err(self.err(field, format!("{x} must be a finite number ≥ 0")))
+            Err(self.err(field, format!("{} must be a finite number ≥ 0", num(x))))
         }
     }
 
@@ -296,19 +318,27 @@ impl Validator<'_> {
     fn factor(&self, field: &str, x: Option<Factor>, default: f64) -> Result<f64> {
         match x {
             None => Ok(default),
-            Some(Factor::Value(x)) if x > MAX_COLOR => Err(self.err(
+            Some(Factor::Value(x)) if x > MAX_COEFFICIENT => Err(self.err(
                 field,
-                format!("{x} is above {MAX_COLOR:e}: use at most {MAX_COLOR:e}"),
+                format!(
+                    "{} is above {MAX_COEFFICIENT:e}: use at most {MAX_COEFFICIENT:e}",
+                    num(x)
+                ),
             )),
             Some(Factor::Value(x)) => self.finite_nonnegative(field, x),
         }
     }
 
     fn camera(&self, c: &CameraFile) -> Result<Camera> {
+        let three = |field: &str, v: &[f64]| {
+            exact(v, "[x, y, z]")
+                .map(DVec3::from_array)
+                .map_err(|m| self.err(format!("camera.{field}"), m))
+        };
         let camera = Camera {
-            eye: DVec3::from_array(c.eye),
-            target: DVec3::from_array(c.target),
-            up: DVec3::from_array(c.up),
+            eye: three("eye", &c.eye)?,
+            target: three("target", &c.target)?,
+            up: three("up", &c.up)?,
             fov_y_deg: c.fov_y_deg,
             near: c.near,
             far: c.far,
@@ -329,15 +359,17 @@ impl Validator<'_> {
             (Some(p), None) => {
                 let path = base.join(p);
                 // The path comes from the scene: escaped and cut, so the message stays one line.
-                let shown = one_line(&path.display().to_string(), 1000);
-                let loaded = mesh::load_obj_with(&path, &normals).map_err(|e| match e {
+                let name = one_line(&shown(&path), 1000);
+                let loaded = mesh::load_obj_in(&path, &normals, base).map_err(|e| match e {
                     Error::Read { source, .. } => self.err(
                         f("mesh"),
                         format!(
-                            "cannot read {shown}: {source}: the path is relative to the scene file's folder"
+                            "cannot read {name}: {source}: the path is relative to the scene file's folder"
                         ),
                     ),
-                    Error::Mesh { message, .. } => self.err(f("mesh"), format!("{shown}: {message}")),
+                    Error::Mesh { message, .. } | Error::Input { message, .. } => {
+                        self.err(f("mesh"), format!("{name}: {message}"))
+                    }
                     other => self.err(f("mesh"), other.to_string()),
                 })?;
                 for w in &loaded.warnings {
@@ -360,7 +392,7 @@ impl Validator<'_> {
                     log::warn!(
                         "{}: {}: a shape's normals are exact, so weighting and crease_deg do not \
                          apply: add source = \"generate\" to generate them from its triangles",
-                        self.file.display(),
+                        shown(self.file),
                         f("normals")
                     );
                 }
@@ -404,16 +436,38 @@ impl Validator<'_> {
                 ));
             }
         }
-        let translate = self.finite3(&f("translate"), o.translate)?;
-        let rotate = self.finite3(&f("rotate_deg"), o.rotate_deg)?;
-        let scale = match o.scale {
-            Scale::Uniform(s) => DVec3::splat(s),
+        let translate = self.point(&f("translate"), &o.translate)?;
+        let rotate = self.finite3(&f("rotate_deg"), &o.rotate_deg)?;
+        if rotate.abs().max_element() > MAX_ANGLE_DEG {
+            return Err(self.err(
+                f("rotate_deg"),
+                format!("{:?} has an angle beyond ±{MAX_ANGLE_DEG:e}°, too large to turn precisely: reduce it modulo 360", rotate.to_array()),
+            ));
+        }
+        let scale = match &o.scale {
+            Scale::Uniform(s) => DVec3::splat(*s),
             Scale::PerAxis(s) => self.finite3(&f("scale"), s)?,
         };
         if !(scale.is_finite() && scale.abs().min_element() > 0.0) {
             return Err(self.err(
                 f("scale"),
                 format!("{scale} must be finite and non-zero on every axis"),
+            ));
+        }
+        for s in scale.to_array() {
+            self.extent(&f("scale"), s.abs())?;
+        }
+        // Every placed vertex must lie where points may: |translate| + |scale|·|v|.
+        let radius = parts
+            .iter()
+            .flat_map(|p| &p.mesh.positions)
+            .map(|v| DVec3::from_array(v.map(f64::from)).length())
+            .fold(0.0, f64::max);
+        let reach = translate.abs().max_element() + scale.abs().max_element() * radius;
+        if reach > MAX_COORDINATE {
+            return Err(self.err(
+                format!("objects[{i}]"),
+                format!("reaches {reach:.3e} from the origin (translate, scale and the mesh's extent {radius:.3e}): keep every vertex within ±{MAX_COORDINATE:e}: lower scale or move it nearer the origin"),
             ));
         }
         let rotation = DQuat::from_euler(
@@ -518,22 +572,22 @@ impl Validator<'_> {
     fn material(&self, field: &str, m: &MaterialFile, base: Material) -> Result<Material> {
         let name = |n: &str| format!("{field}.{n}");
         let base = self.base_color_material(field, m, base)?;
-        let pick = |n: &str, v: Option<[f64; 3]>, old: DVec3| match v {
+        let pick = |n: &str, v: &Option<Vec<f64>>, old: DVec3| match v {
             Some(v) => self.color(&name(n), v),
             None => Ok(old),
         };
         let shininess = match m.shininess {
-            Some(e) if e.is_finite() && e >= 0.0 => e,
-            Some(e) => {
-                return Err(self.err(name("shininess"), format!("{e} must be finite and ≥ 0")))
-            }
+            Some(e) => match exponent_problem(e) {
+                Some(message) => return Err(self.err(name("shininess"), message)),
+                None => e,
+            },
             None => base.shininess,
         };
         Ok(Material {
-            ka: pick("ka", m.ka, base.ka)?,
-            kd: pick("kd", m.kd, base.kd)?,
-            ks: pick("ks", m.ks, base.ks)?,
-            ke: pick("ke", m.ke, base.ke)?,
+            ka: pick("ka", &m.ka, base.ka)?,
+            kd: pick("kd", &m.kd, base.kd)?,
+            ks: pick("ks", &m.ks, base.ks)?,
+            ke: pick("ke", &m.ke, base.ke)?,
             shininess,
         })
     }
@@ -588,11 +642,11 @@ impl Validator<'_> {
                 defaults.shininess,
             ),
         };
-        let od = match m.color {
+        let od = match &m.color {
             Some(c) => self.color(&name("color"), c)?,
             None => DVec3::ONE,
         };
-        let os = match m.specular_color {
+        let os = match &m.specular_color {
             Some(c) => self.color(&name("specular_color"), c)?,
             None => DVec3::ONE,
         };
@@ -602,137 +656,6 @@ impl Validator<'_> {
             ks: self.factor(&name("specular"), m.specular, fs)? * os,
             ke: base.ke,
             shininess: e,
-        })
-    }
-
-    fn flaps(&self, field: &str, flaps: &FlapsFile) -> Result<Flaps> {
-        let mut out = Flaps::NONE;
-        for (axis, range) in [(0, flaps.x), (1, flaps.y), (2, flaps.z)] {
-            let Some([lo, hi]) = range else { continue };
-            let name = format!("{field}.{}", ["x", "y", "z"][axis]);
-            if lo.is_nan() || hi.is_nan() || lo >= hi {
-                return Err(self.err(
-                    name,
-                    format!("[{lo}, {hi}] must be [min, max] with min < max (world units)"),
-                ));
-            }
-            out.lo[axis] = lo;
-            out.hi[axis] = hi;
-        }
-        Ok(out)
-    }
-
-    fn light(&self, i: usize, l: &LightFile) -> Result<Light> {
-        let f = |name: &str| format!("lights[{i}].{name}");
-        let need = |name: &str, v: Option<[f64; 3]>| {
-            v.ok_or_else(|| {
-                self.err(
-                    f(name),
-                    format!("is required for a {:?} light", l.kind).to_lowercase()
-                        + &format!(": add {name} = [x, y, z]"),
-                )
-            })
-        };
-        let forbid = |name: &str, given: bool| {
-            if given {
-                Err(self.err(
-                    f(name),
-                    format!("does not apply to a {:?} light: remove it", l.kind).to_lowercase(),
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        let kind = match l.kind {
-            LightKindFile::Point => {
-                forbid("direction", l.direction.is_some())?;
-                forbid("cutoff_deg", l.cutoff_deg.is_some())?;
-                forbid("exponent", l.exponent.is_some())?;
-                forbid("flaps", l.flaps.is_some())?;
-                LightKind::Point {
-                    position: self.finite3(&f("position"), need("position", l.position)?)?,
-                }
-            }
-            LightKindFile::Directional => {
-                forbid("position", l.position.is_some())?;
-                forbid("cutoff_deg", l.cutoff_deg.is_some())?;
-                forbid("exponent", l.exponent.is_some())?;
-                forbid("flaps", l.flaps.is_some())?;
-                LightKind::Directional {
-                    direction: self.unit(&f("direction"), need("direction", l.direction)?)?,
-                }
-            }
-            LightKindFile::Spot | LightKindFile::Warn => {
-                let warn = matches!(l.kind, LightKindFile::Warn);
-                // A plain spot is a cone by definition; Warn's cone is an option.
-                let cutoff_deg = l.cutoff_deg.unwrap_or(if warn { 180.0 } else { 30.0 });
-                if !(0.0..=180.0).contains(&cutoff_deg) {
-                    return Err(self.err(
-                        f("cutoff_deg"),
-                        format!("{cutoff_deg} is outside [0, 180]: use e.g. 30"),
-                    ));
-                }
-                let exponent = l.exponent.unwrap_or(1.0);
-                if !(exponent.is_finite() && exponent >= 0.0) {
-                    return Err(
-                        self.err(f("exponent"), format!("{exponent} must be finite and ≥ 0"))
-                    );
-                }
-                let position = self.finite3(&f("position"), need("position", l.position)?)?;
-                let direction = self.unit(&f("direction"), need("direction", l.direction)?)?;
-                if warn {
-                    LightKind::Warn {
-                        position,
-                        direction,
-                        cutoff_deg,
-                        exponent,
-                        flaps: match &l.flaps {
-                            Some(flaps) => self.flaps(&f("flaps"), flaps)?,
-                            None => Flaps::NONE,
-                        },
-                    }
-                } else {
-                    if l.flaps.is_some() {
-                        return Err(self.err(
-                            f("flaps"),
-                            "does not apply to a spot light: use kind = \"warn\" for Warn's flaps",
-                        ));
-                    }
-                    LightKind::Spot {
-                        position,
-                        direction,
-                        cutoff_deg,
-                        exponent,
-                    }
-                }
-            }
-        };
-        let [a, b, c] = l.attenuation;
-        if !l
-            .attenuation
-            .iter()
-            .all(|x| x.is_finite() && (0.0..=MAX_ATTENUATION).contains(x))
-        {
-            return Err(self.err(
-                f("attenuation"),
-                format!(
-                    "{:?} must be three numbers from 0 to {MAX_ATTENUATION:e} (a, b, c)",
-                    l.attenuation
-                ),
-            ));
-        }
-        if a == 0.0 && b == 0.0 && c == 0.0 {
-            return Err(self.err(
-                f("attenuation"),
-                "a = b = c = 0 divides by zero: use [1, 0, 0] for none",
-            ));
-        }
-        Ok(Light {
-            kind,
-            ambient: self.color(&f("ambient"), l.ambient)?,
-            diffuse: self.color(&f("diffuse"), l.diffuse)?,
-            specular: self.color(&f("specular"), l.specular)?,
-            attenuation: Attenuation { a, b, c },
         })
     }
 }

@@ -4,6 +4,7 @@ mod camera;
 mod depth_cue;
 mod file;
 mod light;
+mod values;
 
 use glam::{DMat4, DVec3};
 
@@ -13,6 +14,11 @@ pub use depth_cue::DepthCue;
 pub use file::{load, parse};
 pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
+pub(crate) use values::{exact, point_problem};
+pub use values::{
+    MAX_ANGLE_DEG, MAX_ATTENUATION, MAX_COORDINATE, MAX_DEPTH, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR,
+    MIN_SIZE,
+};
 
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;

@@ -1,5 +1,7 @@
 //! The scene file's serde shape: what TOML deserializes into, before validation (file.rs turns
 //! it into a `Scene`). Defaults live here with their fields; unknown fields are rejected.
+//! Vectors are `Vec<f64>`, not `[f64; 3]`: serde would read a longer array's first three
+//! numbers and drop the rest, so the validator checks each length and names the field.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -31,7 +33,7 @@ pub(super) struct SceneFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct DepthCueFile {
-    pub(super) color: [f64; 3],
+    pub(super) color: Vec<f64>,
     pub(super) front: f64,
     pub(super) back: f64,
     #[serde(default = "default_front_scale")]
@@ -49,7 +51,7 @@ pub(super) fn default_front_scale() -> f64 {
 pub(super) struct ImageFile {
     pub(super) width: i64,
     pub(super) height: i64,
-    pub(super) background: [f64; 3],
+    pub(super) background: Vec<f64>,
     pub(super) msaa: i64,
     pub(super) supersample: i64,
     pub(super) filter: Filter,
@@ -61,7 +63,7 @@ impl Default for ImageFile {
         ImageFile {
             width: 640,
             height: 480,
-            background: [0.0; 3],
+            background: zero3(),
             msaa: 1,
             supersample: 1,
             filter: Filter::Box,
@@ -73,10 +75,10 @@ impl Default for ImageFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct CameraFile {
-    pub(super) eye: [f64; 3],
-    pub(super) target: [f64; 3],
+    pub(super) eye: Vec<f64>,
+    pub(super) target: Vec<f64>,
     #[serde(default = "default_up")]
-    pub(super) up: [f64; 3],
+    pub(super) up: Vec<f64>,
     #[serde(default = "default_fov")]
     pub(super) fov_y_deg: f64,
     #[serde(default = "default_near")]
@@ -85,8 +87,11 @@ pub(super) struct CameraFile {
     pub(super) far: f64,
 }
 
-pub(super) fn default_up() -> [f64; 3] {
-    [0.0, 1.0, 0.0]
+pub(super) fn zero3() -> Vec<f64> {
+    vec![0.0; 3]
+}
+pub(super) fn default_up() -> Vec<f64> {
+    vec![0.0, 1.0, 0.0]
 }
 pub(super) fn default_fov() -> f64 {
     45.0
@@ -105,7 +110,7 @@ pub(super) struct ShadingFile {
     pub(super) specular: SpecularModel,
     pub(super) flat_method: FlatMethod,
     pub(super) interpolation: Interpolation,
-    pub(super) global_ambient: [f64; 3],
+    pub(super) global_ambient: Vec<f64>,
     pub(super) overflow: Overflow,
     pub(super) attenuation: AttenuationForm,
 }
@@ -117,7 +122,7 @@ impl Default for ShadingFile {
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,
             interpolation: Interpolation::Perspective,
-            global_ambient: [0.1; 3],
+            global_ambient: vec![0.1; 3],
             overflow: Overflow::Clamp,
             attenuation: AttenuationForm::Plain,
         }
@@ -131,10 +136,10 @@ pub(super) struct ObjectFile {
     /// An OBJ file, relative to the scene file.
     pub(super) mesh: Option<PathBuf>,
     pub(super) shape: Option<ShapeFile>,
-    #[serde(default)]
-    pub(super) translate: [f64; 3],
-    #[serde(default)]
-    pub(super) rotate_deg: [f64; 3],
+    #[serde(default = "zero3")]
+    pub(super) translate: Vec<f64>,
+    #[serde(default = "zero3")]
+    pub(super) rotate_deg: Vec<f64>,
     #[serde(default)]
     pub(super) scale: Scale,
     pub(super) material: Option<MaterialFile>,
@@ -162,7 +167,7 @@ pub(super) struct NormalsFile {
 #[serde(untagged, expecting = "scale must be a number or [x, y, z]")]
 pub(super) enum Scale {
     Uniform(f64),
-    PerAxis([f64; 3]),
+    PerAxis(Vec<f64>),
 }
 
 impl Default for Scale {
@@ -227,17 +232,17 @@ pub(super) fn default_cube_size() -> f64 {
 pub(super) struct MaterialFile {
     pub(super) preset: Option<Preset>,
     /// Od: the base color ka and kd derive from.
-    pub(super) color: Option<[f64; 3]>,
+    pub(super) color: Option<Vec<f64>>,
     /// Factors: ka = ambient·Od, kd = diffuse·Od, ks = specular·Os.
     pub(super) ambient: Option<Factor>,
     pub(super) diffuse: Option<Factor>,
     pub(super) specular: Option<Factor>,
     /// Os: the specular color (seed 002); white by default, as in Phong's model.
-    pub(super) specular_color: Option<[f64; 3]>,
-    pub(super) ka: Option<[f64; 3]>,
-    pub(super) kd: Option<[f64; 3]>,
-    pub(super) ks: Option<[f64; 3]>,
-    pub(super) ke: Option<[f64; 3]>,
+    pub(super) specular_color: Option<Vec<f64>>,
+    pub(super) ka: Option<Vec<f64>>,
+    pub(super) kd: Option<Vec<f64>>,
+    pub(super) ks: Option<Vec<f64>>,
+    pub(super) ke: Option<Vec<f64>>,
     pub(super) shininess: Option<f64>,
 }
 
@@ -278,16 +283,16 @@ impl Preset {
 #[serde(deny_unknown_fields)]
 pub(super) struct LightFile {
     pub(super) kind: LightKindFile,
-    pub(super) position: Option<[f64; 3]>,
-    pub(super) direction: Option<[f64; 3]>,
-    #[serde(default)]
-    pub(super) ambient: [f64; 3],
+    pub(super) position: Option<Vec<f64>>,
+    pub(super) direction: Option<Vec<f64>>,
+    #[serde(default = "zero3")]
+    pub(super) ambient: Vec<f64>,
     #[serde(default = "default_white")]
-    pub(super) diffuse: [f64; 3],
+    pub(super) diffuse: Vec<f64>,
     #[serde(default = "default_white")]
-    pub(super) specular: [f64; 3],
+    pub(super) specular: Vec<f64>,
     #[serde(default = "default_attenuation")]
-    pub(super) attenuation: [f64; 3],
+    pub(super) attenuation: Vec<f64>,
     pub(super) cutoff_deg: Option<f64>,
     pub(super) exponent: Option<f64>,
     pub(super) flaps: Option<FlapsFile>,
@@ -297,9 +302,9 @@ pub(super) struct LightFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct FlapsFile {
-    pub(super) x: Option<[f64; 2]>,
-    pub(super) y: Option<[f64; 2]>,
-    pub(super) z: Option<[f64; 2]>,
+    pub(super) x: Option<Vec<f64>>,
+    pub(super) y: Option<Vec<f64>>,
+    pub(super) z: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
@@ -311,9 +316,9 @@ pub(super) enum LightKindFile {
     Warn,
 }
 
-pub(super) fn default_white() -> [f64; 3] {
-    [1.0; 3]
+pub(super) fn default_white() -> Vec<f64> {
+    vec![1.0; 3]
 }
-pub(super) fn default_attenuation() -> [f64; 3] {
-    [1.0, 0.0, 0.0]
+pub(super) fn default_attenuation() -> Vec<f64> {
+    vec![1.0, 0.0, 0.0]
 }
