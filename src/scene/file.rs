@@ -478,7 +478,7 @@ impl Validator<'_> {
         );
         let transform = DMat4::from_scale_rotation_translation(scale, rotation, translate);
         let name = o.name.unwrap_or_else(|| match &o.mesh {
-            Some(p) => p.display().to_string(),
+            Some(p) => shown(p),
             None => format!("object {i}"),
         });
         Ok(Object {
