@@ -1,8 +1,9 @@
 //! Bad lights and materials get a clear error naming the file, the field and the fix; never a
 //! panic: point, directional, spot and Warn lights, materials (coefficients, base color and
-//! factors, presets), depth cueing, the overflow and attenuation forms, and the caps on colors
-//! and attenuation; and the defaults a valid light gets. No GPU needed: these only parse and
-//! validate.
+//! factors, presets), depth cueing, the overflow and attenuation forms, the caps on colors,
+//! attenuation and exponents, vector lengths and light positions f32 can shade; and the
+//! defaults a valid light gets. These only parse and validate, except the light-count refusal,
+//! which builds a renderer on lavapipe.
 
 mod common;
 

@@ -1,6 +1,7 @@
 //! Bad scene files get a clear error naming the file, the field and the fix; never a panic:
 //! the camera, the image, objects and their shapes and normals, TOML syntax, unknown fields
-//! and wrong types, and loading from disk. Lights and materials are in `lighting_errors.rs`.
+//! and wrong types, vector lengths and the usable ranges (in jobs files too), and loading from
+//! disk. Lights and materials are in `lighting_errors.rs`.
 //! No GPU needed: these only parse and validate.
 
 mod common;
