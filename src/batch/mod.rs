@@ -96,7 +96,7 @@ pub fn run(
         .collect();
     let mut todo = Vec::new();
     for (k, found) in found {
-        let path = batch.images[k].output.display();
+        let path = crate::input::shown(&batch.images[k].output);
         match found {
             Existing::Complete => {
                 log(&format!("exists              {path}"))?;
@@ -182,7 +182,7 @@ pub fn run(
         log(&format!(
             "image     {:>9.1} ms  -> {}",
             t.elapsed().as_secs_f64() * 1e3,
-            image.output.display()
+            crate::input::shown(&image.output)
         ))?;
     }
     Ok(summary)

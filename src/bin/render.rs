@@ -13,6 +13,7 @@ use vkshade::budget::{self, Budget};
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::input;
 use vkshade::output;
 use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use vkshade::scene::{self, Scene};
@@ -251,8 +252,8 @@ fn run(args: &Args) -> Result<()> {
     if !folder.is_dir() {
         bail!(
             "{}: output folder {} does not exist: create it first",
-            base.display(),
-            folder.display()
+            input::shown(&base),
+            input::shown(folder)
         );
     }
     let format = output::ImageFormat::for_path(&base, args.png16)?;
@@ -304,7 +305,7 @@ fn run(args: &Args) -> Result<()> {
     // The whole job against the budget, before the device is opened.
     let need = job_need(&scene, modes.len(), plan.target, format);
     let what = match &args.scene {
-        Some(path) => format!("{} in {} mode(s)", path.display(), modes.len()),
+        Some(path) => format!("{} in {} mode(s)", input::shown(path), modes.len()),
         None => format!("the default scene in {} mode(s)", modes.len()),
     };
     budget.check(
@@ -404,7 +405,7 @@ fn run(args: &Args) -> Result<()> {
     output::write_set(&set)?;
     let write_ms = ms(t);
     for (what, path, _, encode_ms) in &files {
-        say!("{what:<9} {encode_ms:>9.1} ms  -> {}", path.display());
+        say!("{what:<9} {encode_ms:>9.1} ms  -> {}", input::shown(path));
     }
     say!(
         "written   {write_ms:>9.1} ms  {} file(s), renamed into place together",

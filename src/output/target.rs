@@ -43,7 +43,7 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
             Ok(m) if m.file_type().is_file() => Ok(real),
             Ok(m) => Err(refuse(format!(
                 "is a symbolic link to {}, which is {}",
-                real.display(),
+                crate::input::shown(&real),
                 kind(m.file_type())
             ))),
             Err(source) => Err(Error::Write { path: real, source }),
@@ -51,7 +51,7 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
         // Dangling: where the file would go is not what the name says; refuse rather than guess.
         Err(_) => Err(refuse(format!(
             "is a symbolic link to {}, which does not exist",
-            link.display()
+            crate::input::shown(&link)
         ))),
     }
 }

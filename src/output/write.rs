@@ -55,7 +55,7 @@ fn stage(set: &[(&Path, &[u8])]) -> Result<Vec<Staged>> {
                 std::io::ErrorKind::NotFound,
                 format!(
                     "folder {} does not exist: create it first",
-                    folder.display()
+                    crate::input::shown(folder)
                 ),
             )));
         }
@@ -110,8 +110,8 @@ fn commit(mut staged: Vec<Staged>) -> Result<()> {
                 let kept = old.keep(&mut list);
                 message += &format!(
                     "; {} could not be put back ({e}): its old contents are in {}",
-                    d.target.display(),
-                    kept.display()
+                    crate::input::shown(&d.target),
+                    crate::input::shown(&kept)
                 );
             }
         }
