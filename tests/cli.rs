@@ -34,20 +34,7 @@ fn assert_ok(o: &Output) {
     common::assert_ok(o);
 }
 
-/// Asserts exit code 1 and an error message with no panic; returns stderr.
-#[track_caller]
-fn assert_fails(o: &Output) -> String {
-    let err = stderr(o);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "expected exit 1\nstdout:\n{}\nstderr:\n{err}",
-        stdout(o)
-    );
-    assert!(!err.contains("panicked"), "render panicked:\n{err}");
-    assert!(err.contains("error: "), "no error line:\n{err}");
-    err
-}
+use common::assert_fails;
 
 fn path_str(p: &Path) -> &str {
     p.to_str().expect("temp paths are UTF-8")

@@ -10,7 +10,7 @@ mod common;
 
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use vkshade::output::TEST_PAUSE_VARIABLE;
@@ -29,17 +29,7 @@ fn with_small<'a>(args: &[&'a str]) -> Vec<&'a str> {
     args.iter().copied().chain(SMALL).collect()
 }
 
-/// Exit 1 with an error line and no panic; returns stderr.
-#[track_caller]
-fn assert_fails(o: &Output) -> String {
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(1), "expected exit 1:\n{err}");
-    assert!(
-        err.contains("error: ") && !err.contains("panicked"),
-        "{err}"
-    );
-    err
-}
+use common::assert_fails;
 
 /// The temporary files (`.NAME.XXXXXX.tmp`) in `dir`.
 fn temporaries(dir: &Path) -> Vec<String> {

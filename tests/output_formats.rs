@@ -240,17 +240,7 @@ fn assert_ok(o: &Output) {
     common::assert_ok(o);
 }
 
-/// Exit 1 with an error line and no panic; returns stderr.
-#[track_caller]
-fn assert_fails(o: &Output) -> String {
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(1), "expected exit 1:\n{err}");
-    assert!(
-        err.contains("error: ") && !err.contains("panicked"),
-        "{err}"
-    );
-    err
-}
+use common::assert_fails;
 
 const SMALL: [&str; 5] = ["--width", "40", "--height", "30", "--validate"];
 

@@ -211,6 +211,22 @@ pub fn assert_ok(o: &std::process::Output) -> String {
     text(&o.stdout)
 }
 
+/// Asserts exit code 1 and an error line with no panic, printing both streams otherwise;
+/// returns stderr.
+#[track_caller]
+pub fn assert_fails(o: &std::process::Output) -> String {
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "expected exit 1\nstdout:\n{}\nstderr:\n{err}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(!err.contains("panicked"), "render panicked:\n{err}");
+    assert!(err.contains("error: "), "no error line:\n{err}");
+    err
+}
+
 /// A fresh copy of the tree as a clone has it: the files git tracks, plus new files not
 /// ignored, copied into an empty temporary folder (`<tmp>/vkshade`) with nothing beside it, so
 /// a path that reaches outside the repository finds nothing. Build outputs
