@@ -143,9 +143,13 @@ fn a_failure_at_any_step_of_construction_leaves_nothing_behind() {
             Ok(mut r) => {
                 // Past the last step: built whole, it renders.
                 assert!(!reached, "step {n} failed but the renderer was built");
-                let (coverage, _) =
-                    common::coverage_and_mean(&r.render(ShadingMode::Phong).unwrap());
-                assert!(coverage > 0.1, "coverage {coverage}");
+                let frame = r.render(ShadingMode::Phong).unwrap();
+                let (coverage, mean) = common::coverage_and_mean(&frame);
+                assert!(
+                    coverage > 0.1 && mean > 0.05,
+                    "coverage {coverage}, mean {mean}"
+                );
+                eprintln!("{} steps, each made to fail in turn", failed.len());
                 break;
             }
         }
