@@ -10,6 +10,8 @@
 //! encoded outputs.
 
 use crate::error::{Error, Result};
+use crate::output::ImageFormat;
+use crate::scene::Scene;
 
 /// The process, the Vulkan driver and shader compilation (about 90 MiB measured).
 pub const FIXED_BYTES: u64 = 128 << 20;
@@ -18,6 +20,9 @@ pub const FIXED_BYTES: u64 = 128 << 20;
 /// measured from 1 M to 17 M triangles).
 pub const TRIANGLE_BYTES: u64 = 64;
 pub const VERTEX_BYTES: u64 = 112;
+/// What parsing an OBJ file holds at once, per byte of the file (2.7 measured on a 127 MB
+/// file with normals and texture coordinates).
+pub const OBJ_PARSE_BYTES_PER_BYTE: u64 = 3;
 /// A float RGBA frame as read back, per pixel.
 const FRAME_TEXEL: u64 = 16;
 
@@ -32,7 +37,7 @@ pub struct Budget {
 pub enum Origin {
     /// Given on the command line (`--max-memory`).
     Flag,
-    /// 90% of the memory the machine had available (MemAvailable) at start.
+    /// 90% of the memory available to the process at start (machine, cgroup, `ulimit -v`).
     Available,
     /// The machine does not say: no limit.
     Unknown,
@@ -46,9 +51,12 @@ impl Budget {
         }
     }
 
-    /// 90% of the memory available now (Linux's MemAvailable), or no limit where unknown.
+    /// 90% of the memory this process can have now: the least of the machine's available
+    /// memory (MemAvailable), its cgroup's room (a Slurm or container memory limit) and its
+    /// address-space limit (`ulimit -v`); no limit where none is known.
     pub fn from_machine() -> Self {
-        match available_memory() {
+        let known = [available_memory(), cgroup_room(), address_space_room()];
+        match known.into_iter().flatten().min() {
             Some(bytes) => Budget {
                 bytes: bytes / 10 * 9,
                 origin: Origin::Available,
@@ -82,7 +90,7 @@ impl Budget {
     pub fn describe(&self) -> String {
         let origin = match self.origin {
             Origin::Flag => "--max-memory",
-            Origin::Available => "90% of the memory available",
+            Origin::Available => "90% of the memory available to this process",
             Origin::Unknown => "no limit",
         };
         format!("the memory budget of {} ({origin})", size(self.bytes))
@@ -166,6 +174,47 @@ impl Pixels {
     }
 }
 
+/// What rendering `scene` in `modes` modes into a color target of `texel` bytes and writing
+/// them as `format` needs.
+pub fn render_need(scene: &Scene, modes: usize, texel: u64, format: ImageFormat) -> Need {
+    Pixels {
+        width: scene.width,
+        height: scene.height,
+        supersample: scene.antialias.supersample,
+        msaa: scene.antialias.msaa,
+        texel,
+        images: modes as u64,
+        output_texel: output_texel(format, modes as u64),
+    }
+    .need(scene_geometry(scene))
+}
+
+/// The geometry of a loaded scene: its meshes as built, or what loading them held, if more.
+pub fn scene_geometry(scene: &Scene) -> u64 {
+    let parts = scene.objects.iter().flat_map(|o| &o.parts);
+    let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
+        (
+            v + p.mesh.positions.len() as u64,
+            t + p.mesh.triangle_count() as u64,
+        )
+    });
+    geometry_bytes(vertices, triangles).max(scene.loading_bytes)
+}
+
+/// Bytes per pixel of writing `images` outputs as `format`: every file's encoded bytes are
+/// kept until the set is renamed into place (at most the converted image's size), plus one
+/// converted image at a time; with several images, their side-by-side sheet (8-bit) too.
+pub fn output_texel(format: ImageFormat, images: u64) -> u64 {
+    let converted = match format {
+        ImageFormat::Png8 => 3,
+        ImageFormat::Png16 => 6,
+        ImageFormat::Pfm => 12,
+        ImageFormat::Exr => 16,
+    };
+    let sheet = if images > 1 { 6 * images } else { 0 };
+    converted * (images + 1) + sheet
+}
+
 /// `bytes` written short: "512 B", "3.2 MiB", "1.5 GiB".
 pub fn size(bytes: u64) -> String {
     const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
@@ -193,14 +242,12 @@ pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
     let value: f64 = number
         .parse()
         .map_err(|_| format!("{text:?} is not a size: write e.g. 8G, 512M or 2000000000"))?;
-    let unit = unit.trim().to_ascii_lowercase();
-    let unit = unit.trim_end_matches('b').trim_end_matches('i');
-    let scale: u64 = match unit {
-        "" => 1,
-        "k" => 1 << 10,
-        "m" => 1 << 20,
-        "g" => 1 << 30,
-        "t" => 1 << 40,
+    let scale: u64 = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1,
+        "k" | "kb" | "kib" => 1 << 10,
+        "m" | "mb" | "mib" => 1 << 20,
+        "g" | "gb" | "gib" => 1 << 30,
+        "t" | "tb" | "tib" => 1 << 40,
         _ => return Err(format!("{text:?}: unknown unit: use K, M, G or T")),
     };
     let bytes = value * scale as f64;
@@ -216,6 +263,45 @@ pub fn available_memory() -> Option<u64> {
         &std::fs::read_to_string("/proc/meminfo").ok()?,
         "MemAvailable:",
     )
+}
+
+/// Room left under this process's cgroup memory limit (v2 `memory.max`, or v1
+/// `memory.limit_in_bytes`), if it has one.
+fn cgroup_room() -> Option<u64> {
+    let read = |p: &str| std::fs::read_to_string(p).ok();
+    let number = |t: Option<String>| t?.trim().parse::<u64>().ok();
+    // v2: the process's own group, named in /proc/self/cgroup as "0::/path".
+    let v2 = read("/proc/self/cgroup").and_then(|t| {
+        let path = t.lines().find_map(|l| l.strip_prefix("0::"))?.to_owned();
+        let dir = format!("/sys/fs/cgroup{}", path.trim_end_matches('/'));
+        let max = number(read(&format!("{dir}/memory.max")))?; // "max" parses as None
+        let used = number(read(&format!("{dir}/memory.current"))).unwrap_or(0);
+        Some(max.saturating_sub(used))
+    });
+    let v1 = || {
+        let max = number(read("/sys/fs/cgroup/memory/memory.limit_in_bytes"))?;
+        let used = number(read("/sys/fs/cgroup/memory/memory.usage_in_bytes")).unwrap_or(0);
+        // "Unlimited" is written as a number near 2^63.
+        (max < 1 << 60).then(|| max.saturating_sub(used))
+    };
+    v2.or_else(v1)
+}
+
+/// Room under the address-space limit (`ulimit -v`), less what the process and the Vulkan
+/// driver map besides the job (a small render needs 400 to 800 MiB of address space on
+/// lavapipe, measured).
+fn address_space_room() -> Option<u64> {
+    const DRIVER_ADDRESS_SPACE: u64 = 768 << 20;
+    let limits = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = limits
+        .lines()
+        .find(|l| l.starts_with("Max address space"))?;
+    let soft: u64 = line["Max address space".len()..]
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()?; // "unlimited" parses as None
+    Some(soft.saturating_sub(DRIVER_ADDRESS_SPACE))
 }
 
 /// This process's peak resident size so far (Linux: VmHWM in /proc/self/status).
@@ -252,6 +338,8 @@ mod tests {
         assert!(parse_size("lots").is_err());
         assert!(parse_size("0").is_err());
         assert!(parse_size("3X").unwrap_err().contains("unit"));
+        assert!(parse_size("1KiBB").is_err() && parse_size("1Kiiib").is_err());
+        assert_eq!(parse_size("1gb"), Ok(1 << 30));
         assert!(parse_size("1e30T").is_err());
     }
 

@@ -359,9 +359,12 @@ fn default_output_is_named_after_the_scene() {
 #[test]
 fn image_larger_than_the_device_allows_is_refused() {
     let dir = temp_dir("too-large");
+    // Past the scene format's 16384 a side, the flag itself is refused (exit 2); the device's
+    // own, smaller limit is refused with its figure (tests/vulkan_limits.rs lowers it).
     let o = render(&dir, &["--width", "20000", "--height", "8", "-o", "x.png"]);
-    let err = assert_fails(&o);
-    assert!(err.contains("larger than this device allows"), "{err}");
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("1..=16384"), "{err}");
     assert!(listing(&dir).is_empty(), "something was written");
     let _ = std::fs::remove_dir_all(&dir);
 }

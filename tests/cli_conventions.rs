@@ -135,3 +135,72 @@ fn bad_flag_values_are_usage_errors() {
     assert!(!dir.join("out").exists() && !dir.join("a.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn help_into_a_full_output_fails_and_out_of_range_values_are_usage_errors() {
+    let dir = folder("help-full");
+    for args in [&["--help"][..], &["--version"]] {
+        let full = File::options().write(true).open("/dev/full").unwrap();
+        let o = render_into(&dir, args, full.into());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("No space left on device"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    for args in [
+        &["scene.toml", "--width", "16385"][..],
+        &["scene.toml", "--height", "4294967295"],
+        &["scene.toml", "--png16", "-o", "x.EXR"],
+        &["scene.toml", "--max-memory", "1KiBB"],
+    ] {
+        let o = common::run_render(&dir, args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn output_names_keep_their_bytes_and_impossible_names_are_refused_first() {
+    use std::os::unix::ffi::OsStrExt as _;
+    let dir = folder("names");
+    // A name that is not UTF-8, with an escape character: the files carry its bytes.
+    let name = std::ffi::OsStr::from_bytes(b"\xff\x1b[31m.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_render"))
+        .arg("scene.toml")
+        .arg("--mode")
+        .arg("flat,phong")
+        .arg("-o")
+        .arg(name)
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    common::assert_ok(&o);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        !stdout.contains('\u{1b}'),
+        "a raw escape reached stdout:\n{stdout}"
+    );
+    for suffix in ["-flat.png", "-phong.png", "-sheet.png"] {
+        let mut file = b"\xff\x1b[31m".to_vec();
+        file.extend_from_slice(suffix.as_bytes());
+        let path = dir.join(std::ffi::OsStr::from_bytes(&file));
+        assert!(path.is_file(), "{} is missing", path.display());
+    }
+    // A name ending in a slash, and one a mode suffix makes too long: refused before rendering.
+    let long = format!("{}.png", "a".repeat(250));
+    for args in [
+        &["scene.toml", "-o", "new.png/"][..],
+        &["scene.toml", "--mode", "flat,phong", "-o", &long],
+    ] {
+        let o = common::run_render(&dir, args);
+        let err = common::assert_fails(&o);
+        assert!(err.contains("slash") || err.contains("255"), "{err}");
+        assert!(
+            !String::from_utf8_lossy(&o.stdout).contains("flat "),
+            "it rendered first"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,6 +5,7 @@
 mod common;
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::time::Instant;
 
 fn folder(name: &str) -> PathBuf {
@@ -158,5 +159,62 @@ fn a_job_over_budget_is_refused_with_the_figure_the_limit_and_the_fix() {
     // A bad size is a usage error.
     let o = common::run_render(&dir, &[path.to_str().unwrap(), "--max-memory", "lots"]);
     assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn batches_generated_normals_and_process_limits_count_too() {
+    let dir = folder("more");
+    // A batch image over budget is refused before the device is opened.
+    let scene_path = scene(&dir, 1, 8, 64, 48);
+    let jobs = format!(
+        "scene = {:?}\n[[jobs]]\noutput = \"big.png\"\nwidth = 12000\nheight = 12000\n",
+        scene_path.file_name().unwrap().to_str().unwrap()
+    );
+    std::fs::write(dir.join("jobs.toml"), jobs).unwrap();
+    let o = common::run_render(&dir, &["--batch", "jobs.toml", "--max-memory", "1G"]);
+    let err = common::assert_fails(&o);
+    assert!(
+        err.contains("jobs[0]: big.png needs about") && err.contains("1.0 GiB (--max-memory)"),
+        "{err}"
+    );
+    assert!(!dir.join("big.png").exists());
+    // Generated normals may split vertices: counted before the sphere is built.
+    let gen = dir.join("gen.toml");
+    let text = std::fs::read_to_string(scene(&dir, 1, 4096, 64, 48)).unwrap().replace(
+        "segments = 4096 }",
+        "segments = 4096, rings = 2048 }\nnormals = { source = \"generate\", crease_deg = 1.0 }",
+    );
+    std::fs::write(&gen, text).unwrap();
+    let t = Instant::now();
+    let o = common::run_render(
+        &dir,
+        &[
+            gen.to_str().unwrap(),
+            "--max-memory",
+            "2100M",
+            "-o",
+            "g.png",
+        ],
+    );
+    let err = common::assert_fails(&o);
+    assert!(err.contains("objects[0].shape"), "{err}");
+    assert!(t.elapsed().as_secs() < 30);
+    // Under `ulimit -v` the default budget is what the process may map, not the machine.
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 3000000 && exec {} {} --mode all --width 6000 --height 6000 -o x.png",
+            env!("CARGO_BIN_EXE_render"),
+            scene_path.display()
+        ))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let err = common::assert_fails(&o);
+    assert!(
+        err.contains("available to this process") && err.contains("needs about"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -336,7 +336,10 @@ fn render_anti_aliasing_options() {
         // A device without 4× multisampling says what it offers.
         assert!(assert_fails(&o).contains("offers"));
     }
-    let err = assert_fails(&render(&dir, &with_small(&["--png16", "-o", "x.pfm"])));
+    // --png16 with a float name is a usage error (exit 2).
+    let o = render(&dir, &with_small(&["--png16", "-o", "x.pfm"]));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("drop --png16"), "{err}");
     // Bad flag values are usage errors (exit 2) that name the flag and the range.
     for (args, says) in [

@@ -22,6 +22,9 @@ use crate::shading::ShadingMode;
 
 /// Most frames one animation job may ask for.
 const MAX_FRAMES: i64 = 100_000;
+/// Most images one jobs file may expand to (its animations' frames included): a few bytes per
+/// job must not ask for more images than a process can list.
+pub const MAX_IMAGES: usize = 1_000_000;
 /// Largest image side, as in a scene file.
 const MAX_IMAGE_SIDE: i64 = 16384;
 
@@ -238,6 +241,16 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
                         format!("{n} is out of range: use 1 to {MAX_FRAMES}"),
                     ));
                 }
+                let total = batch.images.len() + n as usize;
+                if total > MAX_IMAGES {
+                    return Err(err(
+                        at("frames"),
+                        format!(
+                            "{n} frames bring the jobs file to {total} images, more than \
+                             {MAX_IMAGES}: split it into several jobs files"
+                        ),
+                    ));
+                }
                 let path = p.build(&camera).map_err(|(f, m)| err(at(&f), m))?;
                 let n = n as u32;
                 (0..n)
@@ -296,15 +309,11 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
 /// frame count needs them), so a listing sorts in frame order.
 fn numbered(output: &Path, frame: u32, frames: usize) -> PathBuf {
     let digits = (frames.saturating_sub(1)).to_string().len().max(4);
-    let stem = output
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = output
-        .extension()
-        .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "png".into());
-    output.with_file_name(format!("{stem}-{frame:0digits$}.{ext}"))
+    // Built from the name's own bytes, so a name that is not UTF-8 keeps them.
+    let mut name = output.file_stem().unwrap_or_default().to_os_string();
+    name.push(format!("-{frame:0digits$}."));
+    name.push(output.extension().unwrap_or("png".as_ref()));
+    output.with_file_name(name)
 }
 
 /// A field and a message naming the fix.

@@ -20,6 +20,7 @@ pub use camera_path::{CameraPath, Orbit};
 pub use jobs::{load, parse, Batch, Image, Job};
 pub use shard::Shard;
 
+use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::{Context, ContextOptions, Renderer};
@@ -36,6 +37,8 @@ pub struct Options {
     pub context: ContextOptions,
     pub render: RenderOptions,
     pub shard: Option<Shard>,
+    /// The memory each image may need (None: `Budget::from_machine`).
+    pub budget: Option<Budget>,
 }
 
 /// What a run did.
@@ -115,6 +118,36 @@ pub fn run(
     }
     if todo.is_empty() {
         return Ok(summary);
+    }
+    // Every image against the budget before the device is opened: its scene's geometry, its
+    // targets (as float, the widest), its frame and its output.
+    let budget = options.budget.unwrap_or_else(Budget::from_machine);
+    for &k in &todo {
+        let image = &batch.images[k];
+        let job = &batch.jobs[image.job];
+        let scene = &batch.scenes[job.scene];
+        let need = budget::Pixels {
+            width: job.width,
+            height: job.height,
+            supersample: scene.antialias.supersample,
+            msaa: scene.antialias.msaa,
+            texel: 16,
+            images: 1,
+            output_texel: budget::output_texel(image.format, 1),
+        }
+        .need(budget::scene_geometry(scene));
+        let what = crate::input::shown(&image.output);
+        budget
+            .check(
+                &what,
+                &need,
+                "lower the job's width/height or the scene's tessellation",
+            )
+            .map_err(|e| Error::Job {
+                file: batch.file.clone(),
+                job: image.job,
+                source: Box::new(e),
+            })?;
     }
     let ctx = Context::new(&options.context)?;
     summary.contexts = 1;

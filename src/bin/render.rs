@@ -57,11 +57,11 @@ struct Args {
     /// comma-separated list (e.g. phong,quadratic) or all renders each and a side-by-side sheet.
     #[arg(long, value_parser = parse_modes)]
     mode: Option<Modes>,
-    /// Override the image width in pixels (at least 1).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Override the image width in pixels (1 to 16384; the device may allow less).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     width: Option<u32>,
-    /// Override the image height in pixels (at least 1).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Override the image height in pixels (1 to 16384; the device may allow less).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: Option<u32>,
     /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
     #[arg(long)]
@@ -138,7 +138,42 @@ const STDOUT_CLOSED: ExitCode = ExitCode::SUCCESS;
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let args = Args::parse();
+    let args = match Args::try_parse() {
+        Ok(args) => args,
+        // --help and --version go to standard output, which may be closed or full.
+        Err(e) if !e.use_stderr() => {
+            return match write!(std::io::stdout(), "{}", e.render().ansi()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => STDOUT_CLOSED,
+                Err(w) => {
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "error: cannot write to standard output: {w}"
+                    );
+                    ExitCode::FAILURE
+                }
+            };
+        }
+        Err(e) => e.exit(),
+    };
+    // A float name with --png16 is a contradiction on the command line itself.
+    if let (true, Some(o)) = (args.png16, &args.output) {
+        let ext = o
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if matches!(ext.as_deref(), Some("exr" | "pfm")) {
+            Args::command()
+                .error(
+                    clap::error::ErrorKind::ArgumentConflict,
+                    format!(
+                        "--png16 writes 16-bit PNGs, and {} names a float file: drop --png16, \
+                         or name a .png",
+                        input::shown(o)
+                    ),
+                )
+                .exit();
+        }
+    }
     // clap's `requires` does not fire when a scene is given too, so check it here.
     if args.shard.is_some() && args.batch.is_none() {
         Args::command()
@@ -164,6 +199,16 @@ fn main() -> ExitCode {
                     message = format!("{message}: {cause}");
                 }
             }
+            // Whatever the message quotes, no control character reaches the terminal (line
+            // breaks between the validation layer's messages stay).
+            let message: String = message
+                .chars()
+                .map(|c| match c {
+                    '\n' => c.to_string(),
+                    c if c.is_control() => c.escape_default().to_string(),
+                    c => c.to_string(),
+                })
+                .collect();
             // Nothing more can be done if standard error is closed too.
             let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::FAILURE
@@ -219,10 +264,7 @@ fn run(args: &Args) -> Result<()> {
         .map_or_else(Budget::from_machine, Budget::new);
     let (mut scene, name) = match &args.scene {
         Some(path) => {
-            let name = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or("render".into());
+            let name = path.file_stem().unwrap_or("render".as_ref()).to_os_string();
             (scene::load_within(path, budget)?, name)
         }
         None => {
@@ -268,6 +310,7 @@ fn run(args: &Args) -> Result<()> {
     let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
     // Refuse a name that is not a file (a FIFO, /dev/null) before any work.
     for path in outputs.iter().chain(&sheet) {
+        check_name(path)?;
         output::resolve(path)?;
     }
     say!(
@@ -303,7 +346,7 @@ fn run(args: &Args) -> Result<()> {
         },
     );
     // The whole job against the budget, before the device is opened.
-    let need = job_need(&scene, modes.len(), plan.target, format);
+    let need = budget::render_need(&scene, modes.len(), plan.target.bytes_per_pixel(), format);
     let what = match &args.scene {
         Some(path) => format!("{} in {} mode(s)", input::shown(path), modes.len()),
         None => format!("the default scene in {} mode(s)", modes.len()),
@@ -343,7 +386,12 @@ fn run(args: &Args) -> Result<()> {
     );
 
     let t = Instant::now();
-    let mut renderer = Renderer::with_plan(&ctx, &eye, plan)?;
+    // A device refusal names the scene it refuses.
+    let scene_name = match &args.scene {
+        Some(path) => input::shown(path),
+        None => "the default scene".into(),
+    };
+    let mut renderer = Renderer::with_plan(&ctx, &eye, plan).with_context(|| scene_name.clone())?;
     say!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),
@@ -422,44 +470,6 @@ fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// What rendering `scene` in `modes` modes into `target` and writing them as `format` needs.
-fn job_need(
-    scene: &Scene,
-    modes: usize,
-    target: ColorTarget,
-    format: output::ImageFormat,
-) -> budget::Need {
-    let parts = scene.objects.iter().flat_map(|o| &o.parts);
-    let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
-        (
-            v + p.mesh.positions.len() as u64,
-            t + p.mesh.triangle_count() as u64,
-        )
-    });
-    // Bytes per pixel of the outputs: every file's encoded bytes are kept until the set is
-    // renamed into place (at most the converted image's size), plus one converted image at a
-    // time; with several modes, the side-by-side sheet (8-bit) of all of them too.
-    let converted = match format {
-        output::ImageFormat::Png8 => 3,
-        output::ImageFormat::Png16 => 6,
-        output::ImageFormat::Pfm => 12,
-        output::ImageFormat::Exr => 16,
-    };
-    let modes = modes as u64;
-    let sheet = if modes > 1 { 6 * modes } else { 0 };
-    let output_texel = converted * (modes + 1) + sheet;
-    budget::Pixels {
-        width: scene.width,
-        height: scene.height,
-        supersample: scene.antialias.supersample,
-        msaa: scene.antialias.msaa,
-        texel: target.bytes_per_pixel(),
-        images: modes,
-        output_texel,
-    }
-    .need(budget::geometry_bytes(vertices, triangles))
-}
-
 fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
     let t = Instant::now();
     let mut batch = vkshade::batch::load(jobs)?;
@@ -476,6 +486,7 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
             ..RenderOptions::default()
         },
         shard: args.shard,
+        budget: args.max_memory.map(Budget::new),
     };
     let s = vkshade::batch::run(&mut batch, &options, &mut |line| {
         writeln!(std::io::stdout(), "{line}")
@@ -565,21 +576,44 @@ fn apply_overrides(scene: &mut Scene, args: &Args) {
 }
 
 /// Where the image goes; with several modes each name gets "-<mode>" before the extension.
-fn output_base(args: &Args, name: &str) -> Result<PathBuf> {
+fn output_base(args: &Args, name: &std::ffi::OsStr) -> Result<PathBuf> {
     match &args.output {
         Some(p) => Ok(p.clone()),
         None => {
             std::fs::create_dir_all("out")
                 .context("cannot create the default output folder out/")?;
-            Ok(PathBuf::from("out").join(format!("{name}.png")))
+            // The scene's own name bytes, so a name that is not UTF-8 keeps them.
+            let mut file = name.to_os_string();
+            file.push(".png");
+            Ok(PathBuf::from("out").join(file))
         }
     }
 }
 
+/// Refuse before any work an output name no file can have: one ending in a slash (a folder's),
+/// or a last part longer than file systems allow (a mode suffix can make it so).
+fn check_name(path: &Path) -> Result<()> {
+    use std::os::unix::ffi::OsStrExt as _;
+    if path.as_os_str().as_bytes().ends_with(b"/") {
+        bail!(
+            "{}: ends in a slash, so it names a folder: give a file name, e.g. {}image.png",
+            input::shown(path),
+            input::shown(path)
+        );
+    }
+    let bytes = path.file_name().map_or(0, |n| n.len());
+    if bytes > 255 {
+        bail!(
+            "{}: the file name is {bytes} bytes, more than file systems allow (255): shorten it",
+            input::shown(path)
+        );
+    }
+    Ok(())
+}
+
 fn with_suffix(path: &Path, suffix: &str, extension: &str) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}-{suffix}.{extension}"))
+    // Built from the name's own bytes, so a name that is not UTF-8 keeps them.
+    let mut name = path.file_stem().unwrap_or_default().to_os_string();
+    name.push(format!("-{suffix}.{extension}"));
+    path.with_file_name(name)
 }

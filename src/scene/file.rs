@@ -139,10 +139,20 @@ impl Validator<'_> {
     /// Count `vertices` and `triangles` of `field` against the budget, refusing before the
     /// total would not fit.
     fn reserve(&self, field: &str, vertices: u64, triangles: u64) -> Result<()> {
-        let total = self
-            .geometry
-            .get()
-            .saturating_add(budget::geometry_bytes(vertices, triangles));
+        self.reserve_bytes(field, budget::geometry_bytes(vertices, triangles))
+    }
+
+    /// Count `bytes` of `field`'s geometry against the budget, refusing before the total
+    /// would not fit.
+    fn reserve_bytes(&self, field: &str, bytes: u64) -> Result<()> {
+        let total = self.fits(field, bytes)?;
+        self.geometry.set(total);
+        Ok(())
+    }
+
+    /// The geometry total with `bytes` more, if it fits the budget.
+    fn fits(&self, field: &str, bytes: u64) -> Result<u64> {
+        let total = self.geometry.get().saturating_add(bytes);
         let need = budget::Need {
             geometry: total,
             ..Default::default()
@@ -153,8 +163,7 @@ impl Validator<'_> {
             &need,
             "lower the tessellation or the number of objects",
         )?;
-        self.geometry.set(total);
-        Ok(())
+        Ok(total)
     }
 
     fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
@@ -291,6 +300,7 @@ impl Validator<'_> {
             depth_cue,
             objects,
             lights,
+            loading_bytes: self.geometry.get(),
         })
     }
 
@@ -401,6 +411,11 @@ impl Validator<'_> {
                 let path = base.join(p);
                 // The path comes from the scene: escaped and cut, so the message stays one line.
                 let name = one_line(&shown(&path), 1000);
+                // Parsing holds a few times the file's size: refuse before it, not after.
+                let parsing = std::fs::metadata(&path)
+                    .map_or(0, |m| m.len())
+                    .saturating_mul(budget::OBJ_PARSE_BYTES_PER_BYTE);
+                self.fits(&f("mesh"), parsing)?;
                 let loaded = mesh::load_obj_in(&path, &normals, base).map_err(|e| match e {
                     Error::Read { source, .. } => self.err(
                         f("mesh"),
@@ -422,7 +437,8 @@ impl Validator<'_> {
                         t + p.mesh.triangle_count() as u64,
                     )
                 });
-                self.reserve(&f("mesh"), vertices, triangles)?;
+                let geometry = budget::geometry_bytes(vertices, triangles).max(parsing);
+                self.reserve_bytes(&f("mesh"), geometry)?;
                 loaded
                     .parts
                     .into_iter()
@@ -445,6 +461,12 @@ impl Validator<'_> {
                     );
                 }
                 let (vertices, triangles) = shape.counts();
+                // Generated normals may split every vertex at a crease: up to three per triangle.
+                let vertices = if normals.source == NormalSource::Generate {
+                    vertices.max(3 * triangles)
+                } else {
+                    vertices
+                };
                 self.reserve(&f("shape"), vertices, triangles)?;
                 vec![Part {
                     name: "shape".into(),
@@ -466,7 +488,7 @@ impl Validator<'_> {
             }
         }
         for (name, m) in &o.part_materials {
-            let field = f(&format!("part_materials.{name}"));
+            let field = f(&format!("part_materials.{}", input::escaped(name)));
             let mut found = false;
             for part in parts.iter_mut().filter(|p| &p.name == name) {
                 part.material = self.material(&field, m, part.material)?;

@@ -45,6 +45,9 @@ pub struct Scene {
     pub depth_cue: Option<DepthCue>,
     pub objects: Vec<Object>,
     pub lights: Vec<Light>,
+    /// The memory budget's estimate of what loading the geometry held (OBJ parsing and
+    /// generated normals counted); 0 for a scene built in code.
+    pub loading_bytes: u64,
 }
 
 impl Scene {

@@ -213,6 +213,7 @@ pub fn scene(case: &Case) -> Scene {
             transform,
         }],
         lights: light_rig(case.lights),
+        loading_bytes: 0,
     }
 }
 
