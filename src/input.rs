@@ -126,15 +126,20 @@ pub fn read_text(path: &Path, what: &str, limit: u64, fix: &str) -> Result<Strin
     if bytes.len() as u64 > limit {
         return Err(too_large(bytes.len() as u64));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        read_error(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!(
-                "stream did not contain valid UTF-8 (byte {})",
-                e.utf8_error().valid_up_to()
-            ),
-        ))
-    })
+    match String::from_utf8(bytes) {
+        // A byte-order mark is not part of the text (editors on Windows write one).
+        Ok(text) => Ok(match text.strip_prefix('\u{feff}') {
+            Some(rest) => rest.to_owned(),
+            None => text,
+        }),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+            Err(refuse(format!(
+                "line {line}: is not UTF-8 text (byte {at}): save {what} as UTF-8 (or ASCII)"
+            )))
+        }
+    }
 }
 
 #[cfg(test)]

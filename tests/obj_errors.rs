@@ -170,3 +170,21 @@ fn mtl_shininess_beyond_the_cap_falls_back_with_a_warning() {
         loaded.warnings
     );
 }
+
+#[test]
+fn text_that_is_not_utf8_names_its_line_and_a_byte_order_mark_is_skipped() {
+    let dir = temp_dir("utf8");
+    let path = dir.join("mesh.obj");
+    std::fs::write(&path, b"v 0 0 0\nv 1 0 0\nv 0 1 0\n# \xff\xfe\nf 1 2 3\n").unwrap();
+    let message = mesh::load_obj(&path).unwrap_err().to_string();
+    assert!(
+        message.contains("line 4: is not UTF-8 text")
+            && message.contains("save an OBJ file as UTF-8"),
+        "{message}"
+    );
+    let bom = dir.join("bom.obj");
+    std::fs::write(&bom, format!("\u{feff}{TRIANGLE}f 1 2 3\n")).unwrap();
+    let loaded = mesh::load_obj(&bom).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.parts[0].mesh.positions.len(), 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -107,7 +107,15 @@ impl Identity {
 
 /// `path` absolute, its longest existing folder canonical (links resolved), the rest with `.`
 /// and `..` taken lexically (the batch creates those folders, so `new/..` is the folder itself).
+/// A link whose target does not exist yet is followed by name: the batch will create its
+/// target, so `lnk/a.png` with `lnk -> new` is `new/a.png`.
 fn normalised(path: &Path) -> PathBuf {
+    normalised_within(path, 0)
+}
+
+fn normalised_within(path: &Path, links: u32) -> PathBuf {
+    // As many links as the kernel follows (ELOOP past 40).
+    const MAX_LINKS: u32 = 40;
     let absolute = std::env::current_dir()
         .map(|cwd| cwd.join(path))
         .unwrap_or_else(|_| path.to_path_buf());
@@ -121,11 +129,19 @@ fn normalised(path: &Path) -> PathBuf {
             }
             _ => {
                 out.push(part);
-                if existing {
-                    match std::fs::canonicalize(&out) {
-                        Ok(real) => out = real,
-                        Err(_) => existing = false,
-                    }
+                if !existing {
+                    continue;
+                }
+                match std::fs::canonicalize(&out) {
+                    Ok(real) => out = real,
+                    Err(_) => match std::fs::read_link(&out) {
+                        Ok(target) if links < MAX_LINKS => {
+                            let folder = out.parent().map(Path::to_path_buf).unwrap_or_default();
+                            out = normalised_within(&folder.join(target), links + 1);
+                            existing = out.exists();
+                        }
+                        _ => existing = false,
+                    },
                 }
             }
         }
@@ -179,6 +195,15 @@ mod tests {
         let a = Identity::of(&dir.join("a.png"));
         assert_eq!(Identity::of(&dir.join("sub/../a.png")), a);
         assert_eq!(Identity::of(&dir.join("./new/../a.png")), a);
+        // A link to a folder not made yet is followed by name.
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink("later", dir.join("lnk")).unwrap();
+            assert_eq!(
+                Identity::of(&dir.join("lnk/b.png")),
+                Identity::of(&dir.join("later/b.png"))
+            );
+        }
         assert_ne!(Identity::of(&dir.join("sub/a.png")), a);
         std::fs::write(dir.join("a.png"), b"x").unwrap();
         let a = Identity::of(&dir.join("a.png"));
