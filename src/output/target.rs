@@ -48,6 +48,16 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
             ))),
             Err(source) => Err(Error::Write { path: real, source }),
         },
+        // A link the kernel follows but that names no path (/proc/self/fd/1 to a pipe or a
+        // socket, as /dev/stdout is): what it leads to.
+        Err(_) if std::fs::metadata(path).is_ok() => {
+            let leads_to = std::fs::metadata(path).map(|m| m.file_type());
+            Err(refuse(format!(
+                "is a symbolic link to {}, which is {}",
+                crate::input::shown(&link),
+                leads_to.map_or("not a regular file", kind)
+            )))
+        }
         // Dangling: where the file would go is not what the name says; refuse rather than guess.
         Err(_) => Err(refuse(format!(
             "is a symbolic link to {}, which does not exist",
@@ -185,6 +195,17 @@ mod tests {
         }
         assert_eq!(resolve(&dir.join("new.png")).unwrap(), dir.join("new.png"));
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    #[cfg(target_os = "linux")]
+    fn a_link_to_a_pipe_says_it_leads_to_a_pipe() {
+        use std::os::fd::AsRawFd;
+        // As /dev/stdout is when standard output is a pipe.
+        let (reader, _writer) = std::io::pipe().unwrap();
+        let path = PathBuf::from(format!("/proc/self/fd/{}", reader.as_raw_fd()));
+        let err = resolve(&path).unwrap_err().to_string();
+        assert!(err.contains("which is a FIFO"), "{err}");
     }
 
     #[test]
