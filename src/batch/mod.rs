@@ -122,6 +122,7 @@ pub fn run(
     // Every image against the budget before the device is opened: its scene's geometry, its
     // targets (as float, the widest), its frame and its output.
     let budget = options.budget.unwrap_or_else(Budget::from_machine);
+    let geometry: Vec<u64> = batch.scenes.iter().map(budget::scene_geometry).collect();
     for &k in &todo {
         let image = &batch.images[k];
         let job = &batch.jobs[image.job];
@@ -135,7 +136,7 @@ pub fn run(
             images: 1,
             output_texel: budget::output_texel(image.format, 1),
         }
-        .need(budget::scene_geometry(scene));
+        .need(geometry[job.scene]);
         let what = crate::input::shown(&image.output);
         budget
             .check(

@@ -310,7 +310,6 @@ fn run(args: &Args) -> Result<()> {
     let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
     // Refuse a name that is not a file (a FIFO, /dev/null) before any work.
     for path in outputs.iter().chain(&sheet) {
-        check_name(path)?;
         output::resolve(path)?;
     }
     say!(
@@ -588,27 +587,6 @@ fn output_base(args: &Args, name: &std::ffi::OsStr) -> Result<PathBuf> {
             Ok(PathBuf::from("out").join(file))
         }
     }
-}
-
-/// Refuse before any work an output name no file can have: one ending in a slash (a folder's),
-/// or a last part longer than file systems allow (a mode suffix can make it so).
-fn check_name(path: &Path) -> Result<()> {
-    use std::os::unix::ffi::OsStrExt as _;
-    if path.as_os_str().as_bytes().ends_with(b"/") {
-        bail!(
-            "{}: ends in a slash, so it names a folder: give a file name, e.g. {}image.png",
-            input::shown(path),
-            input::shown(path)
-        );
-    }
-    let bytes = path.file_name().map_or(0, |n| n.len());
-    if bytes > 255 {
-        bail!(
-            "{}: the file name is {bytes} bytes, more than file systems allow (255): shorten it",
-            input::shown(path)
-        );
-    }
-    Ok(())
 }
 
 fn with_suffix(path: &Path, suffix: &str, extension: &str) -> PathBuf {

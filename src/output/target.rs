@@ -18,6 +18,24 @@ pub fn resolve(path: &Path) -> Result<PathBuf> {
              file beside them): give the name of a file, or a new name"
         ),
     };
+    // Names no file can have: a folder's (a trailing slash), or a last part longer than file
+    // systems allow (a mode suffix or frame number can make it so).
+    use std::os::unix::ffi::OsStrExt as _;
+    if path.as_os_str().as_bytes().ends_with(b"/") {
+        return Err(Error::Output {
+            path: path.to_path_buf(),
+            message: "ends in a slash, so it names a folder: give a file name in it".into(),
+        });
+    }
+    let bytes = path.file_name().map_or(0, |n| n.len());
+    if bytes > 255 {
+        return Err(Error::Output {
+            path: path.to_path_buf(),
+            message: format!(
+                "the file name is {bytes} bytes, more than file systems allow (255): shorten it"
+            ),
+        });
+    }
     let meta = match std::fs::symlink_metadata(path) {
         Ok(meta) => meta,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(path.to_path_buf()),
