@@ -3,7 +3,7 @@
 //! Every field is documented in README.md. Unknown fields are rejected, and every bad value is
 //! reported with the file, the field and what to do about it.
 
-use std::cell::Cell;
+use std::cell::{Cell, OnceCell};
 use std::path::Path;
 
 use glam::{DMat4, DQuat, DVec3, EulerRot};
@@ -39,13 +39,17 @@ pub(crate) fn unit_vector(d: DVec3) -> Option<DVec3> {
 const MAX_IMAGE_SIDE: i64 = 16384;
 
 /// Read, parse and validate a scene file, loading its meshes, within the machine's memory
-/// budget (`Budget::from_machine`).
+/// budget (`Budget::from_machine`, asked only if the scene has geometry to count).
 pub fn load(path: &Path) -> Result<Scene> {
-    load_within(path, Budget::from_machine())
+    load_with(path, None)
 }
 
 /// As `load`, refusing before it is built geometry that would not fit `budget`.
 pub fn load_within(path: &Path, budget: Budget) -> Result<Scene> {
+    load_with(path, Some(budget))
+}
+
+fn load_with(path: &Path, budget: Option<Budget>) -> Result<Scene> {
     let text = input::read_text(
         path,
         "a scene file",
@@ -53,20 +57,24 @@ pub fn load_within(path: &Path, budget: Budget) -> Result<Scene> {
         "keep meshes in OBJ files named by `mesh`, or check the path names a scene",
     )?;
     let base = path.parent().unwrap_or(Path::new("."));
-    parse_within(&text, path, base, budget)
+    parse_with(&text, path, base, budget)
 }
 
 /// Parse and validate scene text. `file` names it in errors; mesh paths resolve against `base`.
 pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
-    parse_within(text, file, base, Budget::from_machine())
+    parse_with(text, file, base, None)
 }
 
 /// As `parse`, within `budget` for the geometry.
 pub fn parse_within(text: &str, file: &Path, base: &Path, budget: Budget) -> Result<Scene> {
+    parse_with(text, file, base, Some(budget))
+}
+
+fn parse_with(text: &str, file: &Path, base: &Path, budget: Option<Budget>) -> Result<Scene> {
     let raw: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
     let v = Validator {
         file,
-        budget,
+        budget: budget.map(OnceCell::from).unwrap_or_default(),
         geometry: Cell::new(0),
     };
     v.scene(raw, base)
@@ -130,7 +138,8 @@ fn one_line(s: &str, max: usize) -> String {
 
 struct Validator<'a> {
     file: &'a Path,
-    budget: Budget,
+    /// The budget given, or the machine's, read from the system at the first object.
+    budget: OnceCell<Budget>,
     /// Geometry bytes taken so far by the objects built.
     geometry: Cell<u64>,
 }
@@ -158,7 +167,7 @@ impl Validator<'_> {
             ..Default::default()
         };
         let what = format!("{}: {field}: the geometry so far", input::shown(self.file));
-        self.budget.check(
+        self.budget.get_or_init(Budget::from_machine).check(
             &what,
             &need,
             "lower the tessellation or the number of objects",
