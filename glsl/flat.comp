@@ -21,20 +21,35 @@ void main() {
         p[k] = fetch(v[k], 0u);
     }
     mat3 normal_matrix = mat3(draw.normal_matrix);
+    vec3 e[3];
+    for (uint k = 0u; k < 3u; ++k) {
+        e[k] = (draw.model_view * vec4(p[k], 1.0)).xyz;
+    }
+    // Two-sided lighting reverses the normal of a triangle seen from behind, which the fragment
+    // stages learn from gl_FrontFacing (its winding on screen); here, from the same winding in
+    // eye space, seen from the eye at the origin.
+    bool back = IS_TWO_SIDED && dot(cross(e[1] - e[0], e[2] - e[0]), e[0]) > 0.0;
+    float side = back ? -1.0 : 1.0;
     vec3 color = vec3(0.0);
     if (frame.params.z == FLAT_VERTEX_AVERAGE) {
         for (uint k = 0u; k < 3u; ++k) {
-            vec3 P = (draw.model_view * vec4(p[k], 1.0)).xyz;
-            vec3 N = normalize(normal_matrix * fetch(v[k], 3u));
-            color += illuminate(P, N, normalize(-P), draw.material);
+            vec3 N = side * normalize(normal_matrix * fetch(v[k], 3u));
+            color += illuminate(e[k], N, view_vector(e[k]), draw.material);
         }
         color /= 3.0;
     } else {
         vec3 center = (draw.model_view * vec4((p[0] + p[1] + p[2]) / 3.0, 1.0)).xyz;
-        // Face normal in object space, then through the normal matrix like any normal; a
-        // zero-area triangle (never rasterised) faces the eye rather than store NaN.
-        vec3 V = normalize(-center);
-        vec3 N = unit_or(normal_matrix * cross(p[1] - p[0], p[2] - p[0]), V);
+        // Face normal in object space, turned to agree with the vertex normals (the file's or
+        // generated ones), so a mesh wound clockwise is not lit from inside; then through the
+        // normal matrix like any normal. A zero-area triangle (never rasterised) faces the eye
+        // rather than store NaN.
+        vec3 face = cross(p[1] - p[0], p[2] - p[0]);
+        vec3 vertex_sum = fetch(v[0], 3u) + fetch(v[1], 3u) + fetch(v[2], 3u);
+        if (dot(face, vertex_sum) < 0.0) {
+            face = -face;
+        }
+        vec3 V = view_vector(center);
+        vec3 N = unit_or(side * (normal_matrix * face), V);
         color = illuminate(center, N, V, draw.material);
     }
     triangle_colors[pc.first_triangle + t] = vec4(color, 1.0);

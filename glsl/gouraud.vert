@@ -8,10 +8,15 @@
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 0) INTERPOLATED out vec3 out_color;
+// Two-sided lighting: the vertex lit with its normal reversed, for triangles seen from behind
+// (the fragment stage picks by gl_FrontFacing, as GL's two-sided model does).
+layout(location = 1) INTERPOLATED out vec3 out_back_color;
 
 void main() {
     vec4 P = draw.model_view * vec4(in_position, 1.0);
     vec3 N = normalize(mat3(draw.normal_matrix) * in_normal);
-    out_color = illuminate(P.xyz, N, normalize(-P.xyz), draw.material);
+    vec3 V = view_vector(P.xyz);
+    out_color = illuminate(P.xyz, N, V, draw.material);
+    out_back_color = IS_TWO_SIDED ? illuminate(P.xyz, -N, V, draw.material) : vec3(0.0);
     gl_Position = frame.projection * P;
 }

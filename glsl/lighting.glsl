@@ -2,7 +2,7 @@
 // src/reference/lighting.rs line by line; keep the two in step.
 //
 // I = ke + ka·Ia + Σ_i f_att,i · spot_i · (ka·Ia,i + kd·Id,i·max(N·L,0) + ks·Is,i·S)
-// evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
+// (with light_ambient = "constant", ka·Ia,i stands outside f_att,i · spot_i), evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
 // largest channel) and depth cueing.
 //
 // The USE_* switches and light counts are specialization constants (scene.glsl): a term the
@@ -52,6 +52,22 @@ vec3 unit_or(vec3 v, vec3 fallback) {
     return len >= MIN_DIRECTION_LENGTH ? v / len : fallback;
 }
 
+// The unit view vector at eye-space point P: towards the eye (a local viewer), or along the
+// view axis everywhere (an infinite viewer).
+vec3 view_vector(vec3 P) {
+    return IS_INFINITE_VIEWER ? vec3(0.0, 0.0, 1.0) : normalize(-P);
+}
+
+// A spot's edge factor at cos γ (src/scene/light.rs, spot_edge): 1 inside the inner cone, 0
+// outside the cutoff, smoothstep between; equal cosines give the hard edge.
+float spot_edge(float cos_angle, float cos_outer, float cos_inner) {
+    if (USE_SOFT_SPOT && cos_inner > cos_outer) {
+        float t = clamp((cos_angle - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+        return t * t * (3.0 - 2.0 * t);
+    }
+    return cos_angle >= cos_outer ? 1.0 : 0.0;
+}
+
 // One light's term; `kind` is a literal in the specialised loops, so its branches fold away.
 vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     vec3 L;
@@ -75,8 +91,13 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
             float falloff = USE_SPOT_FALLOFF
                 ? power_near_one(gap(-L, light.direction.xyz), light.ambient.w)
                 : 1.0;
-            bool cone = kind == LIGHT_SPOT || USE_WARN_CONES;
-            spot = !cone || cos_angle >= light.direction.w ? falloff : 0.0;
+            if (kind == LIGHT_SPOT) {
+                spot = falloff * spot_edge(cos_angle, light.direction.w, light.diffuse.w);
+            } else if (USE_WARN_CONES) {
+                spot = cos_angle >= light.direction.w ? falloff : 0.0;
+            } else {
+                spot = falloff;
+            }
         }
         if (kind == LIGHT_WARN && USE_WARN_FLAPS) {
             vec3 q = mat3(frame.eye_to_world) * P;
@@ -87,9 +108,6 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     }
     float n_dot_l = dot(N, L);
     vec3 term = m.kd.rgb * light.diffuse.rgb * max(n_dot_l, 0.0);
-    if (USE_AMBIENT) {
-        term += m.ka.rgb * light.ambient.rgb;
-    }
     if (USE_SPECULAR && n_dot_l > SPECULAR_MIN_N_DOT_L) {
         float shininess = m.ka.w;
         bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
@@ -107,7 +125,11 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
         }
         term += m.ks.rgb * light.specular.rgb * S;
     }
-    return f_att * spot * term;
+    vec3 ambient = USE_AMBIENT ? m.ka.rgb * light.ambient.rgb : vec3(0.0);
+    if (LIGHT_AMBIENT_IS_CONSTANT) {
+        return ambient + f_att * spot * term;
+    }
+    return f_att * spot * (ambient + term);
 }
 
 // P: eye-space point, N: unit normal, V: unit vector from P to the eye.

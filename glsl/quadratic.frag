@@ -15,7 +15,10 @@ void main() {
     vec3 b = in_barycentric;
     vec3 N = in_field[0] * (b.x * b.x) + in_field[1] * (b.y * b.y) + in_field[2] * (b.z * b.z)
         + in_field[3] * (b.x * b.y) + in_field[4] * (b.y * b.z) + in_field[5] * (b.z * b.x);
-    vec3 V = normalize(-in_eye_position);
+    vec3 V = view_vector(in_eye_position);
     N = unit_or(N, V);  // a field that cancels faces the eye, as in Phong mode
+    if (IS_TWO_SIDED && !gl_FrontFacing) {
+        N = -N;
+    }
     out_color = vec4(illuminate(in_eye_position, N, V, draw.material), 1.0);
 }

@@ -5,7 +5,7 @@ struct Light {
     vec4 position;     // xyz: eye-space position (point, spot); w: kind (LIGHT_*)
     vec4 direction;    // xyz: eye-space unit direction the light travels; w: cos(spot cutoff)
     vec4 ambient;      // rgb; w: spot exponent
-    vec4 diffuse;      // rgb
+    vec4 diffuse;      // rgb; w: cos(spot's inner cone): soft edge where above cos(cutoff)
     vec4 specular;     // rgb
     vec4 attenuation;  // a, b, c of 1/(a + b·d + c·d²); w: largest f_att (1 when clamped)
     vec4 flap_lo;      // Warn: xyz: flaps' lower bounds, relative to the camera on world axes
@@ -36,6 +36,7 @@ layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
     vec4 depth_cue_color;  // rgb: I_dc
     vec4 depth_cue;        // front z_f, back z_b (eye-space depths), s_f, s_b
     uvec4 params;          // x: light count, y: specular model, z: flat method, w: overflow
+    uvec4 model;           // x: light ambient constant, y: two-sided, z: infinite viewer
 } frame;
 
 // One slice of an object (src/gpu/slices.rs), in elements from the start of the storage
@@ -55,6 +56,11 @@ const bool USE_AMBIENT = GENERIC || AMBIENT;
 const bool USE_WARN_FLAPS = GENERIC || WARN_FLAPS;
 const bool USE_WARN_CONES = GENERIC || WARN_CONES;
 const bool USE_DEPTH_CUE = GENERIC || DEPTH_CUE;
+const bool USE_SOFT_SPOT = GENERIC || SOFT_SPOT;
+// Model choices: the generic path reads them from the frame, a specialised one has them folded.
+#define LIGHT_AMBIENT_IS_CONSTANT (GENERIC ? frame.model.x != 0u : LIGHT_AMBIENT_CONSTANT)
+#define IS_TWO_SIDED (GENERIC ? frame.model.y != 0u : TWO_SIDED)
+#define IS_INFINITE_VIEWER (GENERIC ? frame.model.z != 0u : INFINITE_VIEWER)
 
 // Uniform buffers, not storage buffers: every fragment reads the same lights and material, and
 // llvmpipe (like GPUs) serves uniform blocks from a fast constant path (measured in

@@ -116,11 +116,13 @@ fn light_to_eye(l: &Light, view: &DMat4, camera: DVec3) -> Light {
             position,
             direction,
             cutoff_deg,
+            inner_cutoff_deg,
             exponent,
         } => LightKind::Spot {
             position: point(position),
             direction: dir(direction),
             cutoff_deg,
+            inner_cutoff_deg,
             exponent,
         },
         LightKind::Warn {

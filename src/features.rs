@@ -9,7 +9,9 @@ use glam::DVec3;
 use crate::eye::EyeScene;
 use crate::gpu::interface::{constant, CONSTANTS, CONSTANT_COUNT};
 use crate::scene::{Attenuation, LightKind};
-use crate::shading::{Fetch, Interpolation, Overflow, ShadingMode, SpecularModel, MODES};
+use crate::shading::{
+    Cull, Fetch, Interpolation, LightAmbient, Overflow, ShadingMode, SpecularModel, Viewer, MODES,
+};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Features {
@@ -33,6 +35,12 @@ pub struct Features {
     pub emission: bool,
     /// Some ka·Ia term is non-zero (global ambient or a light's ambient part).
     pub ambient: bool,
+    /// Some spot light has a soft edge (an inner cone narrower than its cutoff).
+    pub soft_spot: bool,
+    pub light_ambient: LightAmbient,
+    pub two_sided: bool,
+    pub cull: Cull,
+    pub viewer: Viewer,
     pub specular_model: SpecularModel,
     /// Picks the SPIR-V variant of the smooth modes (a qualifier, not a constant).
     pub interpolation: Interpolation,
@@ -93,6 +101,14 @@ impl Features {
             ambient: scene.draws.iter().any(|d| any_positive(d.material.ka))
                 && (any_positive(scene.global_ambient)
                     || scene.lights.iter().any(|l| any_positive(l.ambient))),
+            soft_spot: scene.lights.iter().any(|l| {
+                matches!(l.kind, LightKind::Spot { cutoff_deg, inner_cutoff_deg, .. }
+                    if inner_cutoff_deg < cutoff_deg)
+            }),
+            light_ambient: scene.model.light_ambient,
+            two_sided: scene.model.two_sided,
+            cull: scene.model.cull,
+            viewer: scene.model.viewer,
             specular_model: scene.model.specular,
             interpolation: scene.model.interpolation,
             modes: unique_modes,
@@ -127,6 +143,16 @@ impl Features {
             constant::OVERFLOW_SCALES,
             (self.overflow == Overflow::Scale) as u32,
         );
+        set(
+            constant::LIGHT_AMBIENT_CONSTANT,
+            (self.light_ambient == LightAmbient::Constant) as u32,
+        );
+        set(constant::TWO_SIDED, self.two_sided as u32);
+        set(
+            constant::INFINITE_VIEWER,
+            (self.viewer == Viewer::Infinite) as u32,
+        );
+        set(constant::SOFT_SPOT, self.soft_spot as u32);
         // A constant added to src/gpu/interface.rs but not set above is a programming error,
         // caught by the first render of any test.
         std::array::from_fn(|i| {
@@ -181,6 +207,39 @@ impl Features {
             }
         );
         let _ = writeln!(s, "spot falloff: {}", yes_no(self.spot_falloff));
+        if self.spot_lights > 0 {
+            let _ = writeln!(s, "soft spots:   {}", yes_no(self.soft_spot));
+        }
+        let _ = writeln!(
+            s,
+            "light ambient: {}",
+            match self.light_ambient {
+                LightAmbient::Attenuated => "attenuated with the light (GL, seed 001)",
+                LightAmbient::Constant =>
+                    "constant, outside f_att and the spot factor (seeds 000, 002, 003)",
+            }
+        );
+        let _ = writeln!(
+            s,
+            "faces:        {}, {}",
+            if self.two_sided {
+                "two-sided (back faces lit with N reversed)"
+            } else {
+                "one-sided lighting"
+            },
+            match self.cull {
+                Cull::None => "no culling",
+                Cull::Back => "back faces culled",
+            }
+        );
+        let _ = writeln!(
+            s,
+            "viewer:       {}",
+            match self.viewer {
+                Viewer::Local => "local (V towards the eye at each point)",
+                Viewer::Infinite => "infinite (V = (0, 0, 1) in eye space)",
+            }
+        );
         let _ = writeln!(s, "emission:     {}", yes_no(self.emission));
         let _ = writeln!(s, "ambient:      {}", yes_no(self.ambient));
         let _ = writeln!(s, "depth cueing: {}", yes_no(self.depth_cue));
@@ -233,6 +292,15 @@ impl Features {
         }
         if self.spot_lights + self.warn_lights > 0 && !self.spot_falloff {
             out.push("the spot falloff pow (every spot and Warn exponent is 0)".into());
+        }
+        if self.spot_lights > 0 && !self.soft_spot {
+            out.push("the soft spot edge (every spot has a hard cutoff)".into());
+        }
+        if !self.two_sided {
+            out.push("the back-face normal flip (one-sided lighting)".into());
+        }
+        if self.viewer == Viewer::Infinite {
+            out.push("the per-point view vector (the viewer is infinite)".into());
         }
         if self.warn_lights > 0 && !self.warn_flaps {
             out.push("Warn's flap test (no Warn light has flaps)".into());

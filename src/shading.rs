@@ -155,6 +155,47 @@ pub struct ModelChoices {
     pub interpolation: Interpolation,
     pub overflow: Overflow,
     pub attenuation_form: AttenuationForm,
+    pub light_ambient: LightAmbient,
+    /// Back faces are lit with their normal reversed (GL's two-sided light model).
+    pub two_sided: bool,
+    pub cull: Cull,
+    pub viewer: Viewer,
+}
+
+/// Whether each light's ambient part ka·Ia,i is scaled by that light's attenuation and spot
+/// factor, as its diffuse and specular parts are. The seeds differ: seed 001 scales every term
+/// (so does GL); seeds 000, 002 and 003 keep ambient outside the attenuated sum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LightAmbient {
+    /// f_att · spot · (ka·Ia,i + kd·Id,i·(N·L) + ks·Is,i·S): GL and seed 001.
+    #[default]
+    Attenuated,
+    /// ka·Ia,i + f_att · spot · (kd·Id,i·(N·L) + ks·Is,i·S): seeds 000, 002 and 003.
+    Constant,
+}
+
+/// Which triangles the rasteriser drops, by their winding on screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cull {
+    /// Every triangle is drawn (GL's default): open meshes show their inside.
+    #[default]
+    None,
+    /// Triangles wound clockwise on screen (seen from behind) are not drawn.
+    Back,
+}
+
+/// Where the view vector V points from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Viewer {
+    /// V from the point to the eye, per point (GL's local viewer).
+    #[default]
+    Local,
+    /// V = (0, 0, 1) in eye space everywhere, the viewer at infinity along the view axis: the
+    /// classic cheap variant (GL's default non-local viewer), exact for an orthographic view.
+    Infinite,
 }
 
 /// The form of the distance attenuation factor.

@@ -73,6 +73,7 @@ fn check_scene_ok(s: &Scene) -> Result<(), TestCaseError> {
                 direction,
                 cutoff_deg,
                 exponent,
+                ..
             }
             | LightKind::Warn {
                 position,

@@ -87,6 +87,10 @@ constants! {
     13 WARN_CONES: "bool" = "true", "some Warn light has a cone narrower than 180°";
     14 DEPTH_CUE: "bool" = "true", "the scene has depth cueing";
     15 OVERFLOW_SCALES: "bool" = "false", "overflow = \"scale\" instead of clamping";
+    16 LIGHT_AMBIENT_CONSTANT: "bool" = "false", "light_ambient = \"constant\": a light's ambient part is not attenuated";
+    17 TWO_SIDED: "bool" = "false", "two_sided: back faces are lit with the normal reversed";
+    18 INFINITE_VIEWER: "bool" = "false", "viewer = \"infinite\": V = (0, 0, 1) in eye space";
+    19 SOFT_SPOT: "bool" = "true", "some spot light has a soft edge (inner_cutoff_deg < cutoff_deg)";
 }
 
 /// The GLSL text of `interface.glsl`: the constants above as GLSL.

@@ -40,6 +40,8 @@ pub struct PipelineParams<'a> {
     pub samples: vk::SampleCountFlags,
     /// Specialization constant values, constant_id i at index i (see src/features.rs).
     pub constants: &'a [u32],
+    /// Drop triangles seen from behind (clockwise on screen); the depth pre-pass must match.
+    pub cull_back_faces: bool,
 }
 
 /// A shader module, needed only until the pipeline made from it exists.
@@ -139,10 +141,16 @@ pub fn create_pipeline<'c>(
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
-    // No culling: open meshes show their inner side, lit with the same one-sided model.
+    // Front faces wind counter-clockwise on screen: the projection flips y, and Vulkan's y
+    // points down, so that is counter-clockwise as seen from the eye in eye space too
+    // (Reference::seen_from_behind). Without culling, open meshes show their inner side.
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
-        .cull_mode(vk::CullModeFlags::NONE)
+        .cull_mode(if p.cull_back_faces {
+            vk::CullModeFlags::BACK
+        } else {
+            vk::CullModeFlags::NONE
+        })
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
     let multisample =

@@ -8,7 +8,7 @@ use super::slices::{self, Slice, SliceLimits};
 use crate::error::Result;
 use crate::eye::EyeScene;
 use crate::scene::{cone_cos, DepthCue, Flaps, LightKind, Material};
-use crate::shading::{AttenuationForm, FlatMethod, Overflow, SpecularModel};
+use crate::shading::{AttenuationForm, FlatMethod, LightAmbient, Overflow, SpecularModel, Viewer};
 
 /// `uniform Frame` (std140).
 #[repr(C)]
@@ -22,6 +22,9 @@ pub struct GpuFrame {
     pub depth_cue: [f32; 4],
     /// x: light count, y: specular model, z: flat method, w: overflow.
     pub params: [u32; 4],
+    /// x: light ambient attenuated (0) or constant (1), y: two-sided lighting, z: infinite
+    /// viewer, w: unused.
+    pub model: [u32; 4],
 }
 
 /// `struct Light` (std140, which for vec4 members is the same as std430).
@@ -181,6 +184,12 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                 Overflow::Scale => params::OVERFLOW_SCALE,
             },
         ],
+        model: [
+            (scene.model.light_ambient == LightAmbient::Constant) as u32,
+            scene.model.two_sided as u32,
+            (scene.model.viewer == Viewer::Infinite) as u32,
+            0,
+        ],
     };
     // Sorted by kind (points, directional, spots, Warn's): the specialised light loops rely on it.
     let mut sorted: Vec<_> = scene.lights.iter().collect();
@@ -197,26 +206,30 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
     let lights = sorted
         .into_iter()
         .map(|l| {
-            let (position, direction, exponent, flaps) = match l.kind {
+            // The inner cone's cosine: the outer one's (a hard edge) but for soft spots.
+            let (position, direction, exponent, flaps, cos_inner) = match l.kind {
                 LightKind::Point { position } => {
-                    (v4(position, LIGHT_POINT), [0.0; 4], 0.0, Flaps::NONE)
+                    (v4(position, LIGHT_POINT), [0.0; 4], 0.0, Flaps::NONE, 0.0)
                 }
                 LightKind::Directional { direction } => (
                     [0.0, 0.0, 0.0, LIGHT_DIRECTIONAL],
                     v4(direction, 0.0),
                     0.0,
                     Flaps::NONE,
+                    0.0,
                 ),
                 LightKind::Spot {
                     position,
                     direction,
                     cutoff_deg,
+                    inner_cutoff_deg,
                     exponent,
                 } => (
                     v4(position, LIGHT_SPOT),
                     v4(direction, cone_cos(cutoff_deg) as f32),
                     exponent as f32,
                     Flaps::NONE,
+                    cone_cos(inner_cutoff_deg) as f32,
                 ),
                 LightKind::Warn {
                     position,
@@ -229,6 +242,7 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                     v4(direction, cone_cos(cutoff_deg) as f32),
                     exponent as f32,
                     flaps,
+                    cone_cos(cutoff_deg) as f32,
                 ),
             };
             let k = l.attenuation;
@@ -236,7 +250,7 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
                 position,
                 direction,
                 ambient: v4(l.ambient, exponent),
-                diffuse: v4(l.diffuse, 0.0),
+                diffuse: v4(l.diffuse, cos_inner),
                 specular: v4(l.specular, 0.0),
                 attenuation: [k.a as f32, k.b as f32, k.c as f32, f_att_max],
                 flap_lo: bound(flaps.lo),

@@ -113,12 +113,12 @@ impl AnalyticDraw {
     }
 
     /// The nearest point at a distance > 0 along the unit eye-space ray `origin + t·dir` that
-    /// `accept` allows (e.g. the depth range).
+    /// `accept` allows, given its distance and unit normal (e.g. the depth range, the side).
     pub fn nearest(
         &self,
         origin: DVec3,
         dir: DVec3,
-        accept: impl Fn(f64) -> bool,
+        accept: impl Fn(f64, DVec3) -> bool,
     ) -> Option<SurfaceHit> {
         let o = self.eye_to_object.transform_point3(origin);
         let d = self.eye_to_object.transform_vector3(dir);
@@ -129,12 +129,15 @@ impl AnalyticDraw {
         let d = d / scale;
         // u is the object-space distance; t = u / scale the eye-space one.
         let roots = self.surface.roots(o, d);
-        let (u, t) = roots
+        let normal_at =
+            |u: f64| (self.normal_matrix * self.surface.gradient(o + u * d)).normalize();
+        let (t, normal) = roots
             .as_slice()
             .iter()
-            .map(|&u| (u, u / scale))
-            .find(|&(_, t)| t > 0.0 && accept(t))?;
-        let normal = (self.normal_matrix * self.surface.gradient(o + u * d)).normalize();
+            .map(|&u| (u / scale, u))
+            .filter(|&(t, _)| t > 0.0)
+            .map(|(t, u)| (t, normal_at(u)))
+            .find(|&(t, n)| accept(t, n))?;
         Some(SurfaceHit {
             draw: self.draw,
             distance: t,
@@ -561,7 +564,7 @@ mod tests {
         };
         let a = AnalyticDraw::new(5, &draw).expect("a sphere is analytic");
         let dir = DVec3::new(0.0, 1.0, -10.0).normalize();
-        let hit = a.nearest(DVec3::ZERO, dir, |_| true).expect("hits");
+        let hit = a.nearest(DVec3::ZERO, dir, |_, _| true).expect("hits");
         let p = dir * hit.distance;
         assert_eq!(hit.draw, 5);
         assert!(((p - DVec3::new(0.0, 0.0, -10.0)).length() - 2.0).abs() < 1e-12);
@@ -569,7 +572,7 @@ mod tests {
         assert!((hit.normal - n).length() < 1e-12);
         // The depth filter moves on to the far side.
         let back = a
-            .nearest(DVec3::ZERO, dir, |t| t > hit.distance + 1e-6)
+            .nearest(DVec3::ZERO, dir, |t, _| t > hit.distance + 1e-6)
             .expect("far side");
         assert!(back.distance > hit.distance && back.normal.z < 0.0);
         let cube = EyeDraw {

@@ -2,14 +2,16 @@
 //! glsl/lighting.glsl line by line; keep the two in step.
 //!
 //! I = ke + ka·Ia + Σ_i f_att,i · spot_i · (ka·Ia,i + kd·Id,i·max(N·L,0) + ks·Is,i·S)
-//! evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
+//! (with light_ambient = "constant", ka·Ia,i stands outside f_att,i · spot_i), evaluated in eye space, per RGB channel; then overflow handling (clamp, or scale by the
 //! largest channel) and depth cueing.
 
 use glam::{DMat3, DVec3};
 
 use crate::eye::EyeScene;
-use crate::scene::{cone_cos, DepthCue, Light, LightKind, Material};
-use crate::shading::{AttenuationForm, ModelChoices, Overflow, SpecularModel};
+use crate::scene::{cone_cos, spot_edge, DepthCue, Light, LightKind, Material};
+use crate::shading::{
+    AttenuationForm, LightAmbient, ModelChoices, Overflow, SpecularModel, Viewer,
+};
 
 /// What the model needs besides the surface point: the lights (in eye space) and the choices.
 #[derive(Debug, Clone, Copy)]
@@ -82,6 +84,15 @@ impl<'a> Lighting<'a> {
         }
     }
 
+    /// The unit view vector at eye-space point `p`: towards the eye (a local viewer), or along
+    /// the view axis everywhere (an infinite viewer).
+    pub fn view(&self, p: DVec3) -> DVec3 {
+        match self.model.viewer {
+            Viewer::Local => (-p).normalize(),
+            Viewer::Infinite => DVec3::Z,
+        }
+    }
+
     /// `p`: eye-space point, `n`: unit normal, `v`: unit vector from `p` to the eye.
     pub fn illuminate(&self, p: DVec3, n: DVec3, v: DVec3, m: &Material) -> DVec3 {
         let mut color = m.ke + m.ka * self.global_ambient;
@@ -122,17 +133,24 @@ impl<'a> Lighting<'a> {
                 if let LightKind::Spot {
                     direction,
                     cutoff_deg,
+                    inner_cutoff_deg,
                     exponent,
                     ..
+                } = light.kind
+                {
+                    // cos γ, γ the angle between −L and the light's axis.
+                    let cos_angle = (-l).dot(direction);
+                    let edge =
+                        spot_edge(cos_angle, cone_cos(cutoff_deg), cone_cos(inner_cutoff_deg));
+                    spot = power_near_one(gap(-l, direction), exponent) * edge;
                 }
-                | LightKind::Warn {
+                if let LightKind::Warn {
                     direction,
                     cutoff_deg,
                     exponent,
                     ..
                 } = light.kind
                 {
-                    // cos γ, γ the angle between −L and the light's axis.
                     let cos_angle = (-l).dot(direction);
                     spot = if cos_angle >= cone_cos(cutoff_deg) {
                         power_near_one(gap(-l, direction), exponent)
@@ -167,10 +185,11 @@ impl<'a> Lighting<'a> {
                 }
             };
         }
-        f_att
-            * spot
-            * (m.ka * light.ambient
-                + m.kd * light.diffuse * n_dot_l.max(0.0)
-                + m.ks * light.specular * s)
+        let ambient = m.ka * light.ambient;
+        let lit = m.kd * light.diffuse * n_dot_l.max(0.0) + m.ks * light.specular * s;
+        match self.model.light_ambient {
+            LightAmbient::Attenuated => f_att * spot * (ambient + lit),
+            LightAmbient::Constant => ambient + f_att * spot * lit,
+        }
     }
 }

@@ -8,7 +8,7 @@ use super::lighting::{unit_or, Lighting};
 use super::quadratic;
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
-use crate::shading::{FlatMethod, Interpolation, ShadingMode};
+use crate::shading::{Cull, FlatMethod, Interpolation, ShadingMode};
 
 /// One mesh in eye space: vertex positions and unit normals.
 struct EyeMesh {
@@ -111,8 +111,21 @@ impl<'a> Reference<'a> {
     /// The nearest triangle that the unit eye ray `dir` meets inside the depth range; on equal
     /// distances the lowest draw, then triangle, wins.
     pub(super) fn nearest(&self, dir: DVec3) -> Option<Hit> {
-        self.bvh
-            .nearest(DVec3::ZERO, dir, |h| self.in_depth_range(dir, h.distance))
+        let cull = self.scene.model.cull == Cull::Back;
+        self.bvh.nearest(DVec3::ZERO, dir, |h| {
+            self.in_depth_range(dir, h.distance) && !(cull && self.seen_from_behind(h))
+        })
+    }
+
+    /// Whether the eye sees the hit triangle's back: its corners run clockwise on screen,
+    /// which is how the rasteriser decides (gl_FrontFacing, back-face culling).
+    pub(super) fn seen_from_behind(&self, hit: &Hit) -> bool {
+        let mesh = &self.meshes[hit.draw];
+        let [p0, p1, p2] = self.scene.draws[hit.draw]
+            .mesh
+            .triangle(hit.triangle)
+            .map(|i| mesh.positions[i]);
+        (p1 - p0).cross(p2 - p0).dot(p0) > 0.0
     }
 
     /// The color that `mode` gives at `hit`, unquantised, interpolated as the scene says.
@@ -133,9 +146,15 @@ impl<'a> Reference<'a> {
         let corners = draw.mesh.triangle(hit.triangle);
         let [p0, p1, p2] = corners.map(|i| mesh.positions[i]);
         let lighting = self.lighting();
+        // Two-sided lighting reverses every normal of a triangle seen from behind.
+        let side = if self.scene.model.two_sided && self.seen_from_behind(hit) {
+            -1.0
+        } else {
+            1.0
+        };
         let vertex_color = |i: usize| {
             let p = mesh.positions[i];
-            lighting.illuminate(p, mesh.normals[i], (-p).normalize(), &draw.material)
+            lighting.illuminate(p, side * mesh.normals[i], lighting.view(p), &draw.material)
         };
         let b = match interpolation {
             Interpolation::Perspective => hit.barycentric,
@@ -146,19 +165,19 @@ impl<'a> Reference<'a> {
         match mode {
             ShadingMode::Phong => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
-                let v = (-p).normalize();
+                let v = lighting.view(p);
                 let sum = corners
                     .iter()
                     .zip(b)
                     .map(|(&i, w)| mesh.normals[i] * w)
                     .sum::<DVec3>();
-                lighting.illuminate(p, unit_or(sum, v), v, &draw.material)
+                lighting.illuminate(p, side * unit_or(sum, v), v, &draw.material)
             }
             ShadingMode::Quadratic => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
                 let field = quadratic::Field::new([p0, p1, p2], corners.map(|i| mesh.normals[i]));
-                let v = (-p).normalize();
-                lighting.illuminate(p, unit_or(field.value(b), v), v, &draw.material)
+                let v = lighting.view(p);
+                lighting.illuminate(p, side * unit_or(field.value(b), v), v, &draw.material)
             }
             ShadingMode::Gouraud => corners
                 .iter()
@@ -171,11 +190,18 @@ impl<'a> Reference<'a> {
                 }
                 FlatMethod::Centroid => {
                     let c = (p0 + p1 + p2) / 3.0;
-                    // Face normal in object space, then through the normal matrix (as flat.vert).
-                    let [o0, o1, o2] =
-                        corners.map(|i| DVec3::from_array(draw.mesh.positions[i].map(f64::from)));
-                    let v = (-c).normalize();
-                    let n = unit_or(draw.normal_matrix * (o1 - o0).cross(o2 - o0), v);
+                    // Face normal in object space, turned to agree with the vertex normals,
+                    // then through the normal matrix (as flat.comp).
+                    let object = |v: [f32; 3]| DVec3::from_array(v.map(f64::from));
+                    let [o0, o1, o2] = corners.map(|i| object(draw.mesh.positions[i]));
+                    let mut face = (o1 - o0).cross(o2 - o0);
+                    let vertex_sum: DVec3 =
+                        corners.iter().map(|&i| object(draw.mesh.normals[i])).sum();
+                    if face.dot(vertex_sum) < 0.0 {
+                        face = -face;
+                    }
+                    let v = lighting.view(c);
+                    let n = unit_or(side * (draw.normal_matrix * face), v);
                     lighting.illuminate(c, n, v, &draw.material)
                 }
             },

@@ -14,7 +14,7 @@ use super::bvh::Hit;
 use super::raycast::Reference;
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::shading::{Interpolation, ShadingMode};
+use crate::shading::{Cull, Interpolation, ShadingMode};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TruthOptions {
@@ -164,10 +164,13 @@ impl<'a> Tracer<'a> {
     fn sample(&self, x: f64, y: f64) -> Option<DVec3> {
         let dir = self.meshes.ray(x, y);
         let mut best = self.meshes.nearest(dir).map(Nearest::Mesh);
+        // The exact surfaces' normals point outward, as their meshes' windings do: a normal
+        // turned away from the eye marks the side the rasteriser sees as the back.
+        let cull = self.scene.model.cull == Cull::Back;
         for surface in &self.surfaces {
-            let Some(hit) =
-                surface.nearest(DVec3::ZERO, dir, |t| self.meshes.in_depth_range(dir, t))
-            else {
+            let Some(hit) = surface.nearest(DVec3::ZERO, dir, |t, n| {
+                self.meshes.in_depth_range(dir, t) && !(cull && n.dot(dir) > 0.0)
+            }) else {
                 continue;
             };
             // Nearest wins; on a tie the lower draw, as in the mesh queries.
@@ -188,7 +191,13 @@ impl<'a> Tracer<'a> {
                 let draw = &self.scene.draws[hit.draw];
                 let p = dir * hit.distance;
                 let lighting = self.meshes.lighting();
-                Some(lighting.illuminate(p, hit.normal, (-p).normalize(), &draw.material))
+                let from_behind = hit.normal.dot(dir) > 0.0;
+                let n = if self.scene.model.two_sided && from_behind {
+                    -hit.normal
+                } else {
+                    hit.normal
+                };
+                Some(lighting.illuminate(p, n, lighting.view(p), &draw.material))
             }
         }
     }

@@ -13,11 +13,14 @@ pub enum LightKind {
         direction: DVec3,
     },
     /// A point light restricted to a cone around `direction` (unit length), with intensity
-    /// cos^exponent of the angle to the axis inside `cutoff_deg` and zero outside.
+    /// cos^exponent of the angle to the axis inside `cutoff_deg` and zero outside; between
+    /// `inner_cutoff_deg` and `cutoff_deg` a soft edge (`spot_edge`) takes it smoothly to zero.
+    /// `inner_cutoff_deg == cutoff_deg` is the classic hard edge.
     Spot {
         position: DVec3,
         direction: DVec3,
         cutoff_deg: f64,
+        inner_cutoff_deg: f64,
         exponent: f64,
     },
     /// Warn's spotlight (seed 002): a point on a specular reflector aimed along `direction`
@@ -65,6 +68,22 @@ pub fn cone_cos(cutoff_deg: f64) -> f64 {
         -2.0
     } else {
         cutoff_deg.to_radians().cos()
+    }
+}
+
+/// A spot's edge factor at cos γ, for a cone whose cosines are `cos_outer` (the cutoff) and
+/// `cos_inner` ≥ `cos_outer`: 1 inside the inner cone, 0 outside the cutoff, and between them
+/// smoothstep(cos_outer, cos_inner, cos γ) = t²(3 − 2t), t linear in cos γ (three.js's
+/// penumbra; its first derivative is continuous at both ends, so the edge has no Mach band).
+/// Equal cosines give the hard edge: 1 where cos γ ≥ cos_outer.
+pub fn spot_edge(cos_angle: f64, cos_outer: f64, cos_inner: f64) -> f64 {
+    if cos_inner > cos_outer {
+        let t = ((cos_angle - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    } else if cos_angle >= cos_outer {
+        1.0
+    } else {
+        0.0
     }
 }
 

@@ -13,7 +13,7 @@ pub use camera::Camera;
 pub use depth_cue::DepthCue;
 pub use file::{load, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};
-pub use light::{cone_cos, Attenuation, Flaps, Light, LightKind};
+pub use light::{cone_cos, spot_edge, Attenuation, Flaps, Light, LightKind};
 pub(crate) use values::{exact, point_problem};
 pub use values::{
     MAX_ANGLE_DEG, MAX_ATTENUATION, MAX_COORDINATE, MAX_DEPTH, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR,

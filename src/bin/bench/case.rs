@@ -414,6 +414,7 @@ pub fn specialization_scenes(width: u32, height: u32) -> Vec<(&'static str, Scen
         position: DVec3::new(-2.0, 1.0, 3.0),
         direction: DVec3::new(0.5, -0.2, -1.0).normalize(),
         cutoff_deg: 25.0,
+        inner_cutoff_deg: 25.0,
         exponent: 4.0,
     };
     let mut mixed = vec![white(point), white(directional), white(spot)];

@@ -1,6 +1,7 @@
 //! The pipelines a plan asks for: one per program, each specialised for the scene, plus flat's
 //! per-triangle compute pass and the depth pre-pass where used.
 
+use crate::shading::Cull;
 use ash::vk;
 
 use super::fit::Shape;
@@ -66,6 +67,7 @@ impl<'c> Pipelines<'c> {
                     render_pass,
                     samples: shape.samples,
                     constants: &constants,
+                    cull_back_faces: plan.features.cull == Cull::Back,
                 },
             )
         };

@@ -65,6 +65,7 @@ impl Validator<'_> {
             LightKindFile::Point => {
                 forbid("direction", l.direction.is_some())?;
                 forbid("cutoff_deg", l.cutoff_deg.is_some())?;
+                forbid("inner_cutoff_deg", l.inner_cutoff_deg.is_some())?;
                 forbid("exponent", l.exponent.is_some())?;
                 forbid("flaps", l.flaps.is_some())?;
                 LightKind::Point {
@@ -75,6 +76,7 @@ impl Validator<'_> {
             LightKindFile::Directional => {
                 forbid("position", l.position.is_some())?;
                 forbid("cutoff_deg", l.cutoff_deg.is_some())?;
+                forbid("inner_cutoff_deg", l.inner_cutoff_deg.is_some())?;
                 forbid("exponent", l.exponent.is_some())?;
                 forbid("flaps", l.flaps.is_some())?;
                 LightKind::Directional {
@@ -99,6 +101,12 @@ impl Validator<'_> {
                     self.light_position(&f("position"), &need("position", &l.position)?)?;
                 let direction = self.unit(&f("direction"), &need("direction", &l.direction)?)?;
                 if warn {
+                    if l.inner_cutoff_deg.is_some() {
+                        return Err(self.err(
+                            f("inner_cutoff_deg"),
+                            "does not apply to a Warn light (its edge is its flaps and cone): use kind = \"spot\" for a soft edge",
+                        ));
+                    }
                     LightKind::Warn {
                         position,
                         direction,
@@ -116,11 +124,37 @@ impl Validator<'_> {
                             "does not apply to a spot light: use kind = \"warn\" for Warn's flaps",
                         ));
                     }
-                    LightKind::Spot {
-                        position,
-                        direction,
-                        cutoff_deg,
-                        exponent,
+                    let inner_cutoff_deg = l.inner_cutoff_deg.unwrap_or(cutoff_deg);
+                    if !(0.0..=cutoff_deg).contains(&inner_cutoff_deg) {
+                        return Err(self.err(
+                            f("inner_cutoff_deg"),
+                            format!(
+                                "{inner_cutoff_deg} is outside [0, cutoff_deg = {cutoff_deg}]: the inner cone lies inside the cutoff, e.g. {}",
+                                (cutoff_deg * 0.8).round()
+                            ),
+                        ));
+                    }
+                    if cutoff_deg == 180.0 {
+                        // GL's reading: a 180° cutoff is no cone at all, so no cos^e falloff
+                        // either; the light is a point light.
+                        if l.exponent.is_some_and(|e| e != 0.0) || inner_cutoff_deg < 180.0 {
+                            log::warn!(
+                                "{}",
+                                self.err(
+                                    f("cutoff_deg"),
+                                    "180 makes this spot a point light (as in GL): its exponent and inner cone are ignored; for Warn's cos^e light with no cone use kind = \"warn\""
+                                )
+                            );
+                        }
+                        LightKind::Point { position }
+                    } else {
+                        LightKind::Spot {
+                            position,
+                            direction,
+                            cutoff_deg,
+                            inner_cutoff_deg,
+                            exponent,
+                        }
                     }
                 }
             }
@@ -144,6 +178,15 @@ impl Validator<'_> {
                 f("attenuation"),
                 "a = b = c = 0 divides by zero: use [1, 0, 0] for none",
             ));
+        }
+        if matches!(kind, LightKind::Directional { .. }) && [a, b, c] != [1.0, 0.0, 0.0] {
+            log::warn!(
+                "{}",
+                self.err(
+                    f("attenuation"),
+                    "is ignored: a directional light has no position, so no distance to attenuate by; remove it, or use kind = \"point\" far away"
+                )
+            );
         }
         Ok(Light {
             kind,

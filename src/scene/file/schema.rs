@@ -12,7 +12,8 @@ use crate::antialias::Filter;
 use crate::encoding::Encoding;
 use crate::mesh::{NormalSource, Weighting};
 use crate::shading::{
-    AttenuationForm, FlatMethod, Interpolation, Overflow, ShadingMode, SpecularModel,
+    AttenuationForm, Cull, FlatMethod, Interpolation, LightAmbient, Overflow, ShadingMode,
+    SpecularModel, Viewer,
 };
 
 #[derive(Debug, Deserialize)]
@@ -113,6 +114,10 @@ pub(super) struct ShadingFile {
     pub(super) global_ambient: Vec<f64>,
     pub(super) overflow: Overflow,
     pub(super) attenuation: AttenuationForm,
+    pub(super) light_ambient: LightAmbient,
+    pub(super) two_sided: bool,
+    pub(super) cull: Cull,
+    pub(super) viewer: Viewer,
 }
 
 impl Default for ShadingFile {
@@ -125,6 +130,10 @@ impl Default for ShadingFile {
             global_ambient: vec![0.1; 3],
             overflow: Overflow::Clamp,
             attenuation: AttenuationForm::Plain,
+            light_ambient: LightAmbient::Attenuated,
+            two_sided: false,
+            cull: Cull::None,
+            viewer: Viewer::Local,
         }
     }
 }
@@ -294,6 +303,8 @@ pub(super) struct LightFile {
     #[serde(default = "default_attenuation")]
     pub(super) attenuation: Vec<f64>,
     pub(super) cutoff_deg: Option<f64>,
+    /// Spot lights: the inner cone of a soft edge, full intensity inside it.
+    pub(super) inner_cutoff_deg: Option<f64>,
     pub(super) exponent: Option<f64>,
     pub(super) flaps: Option<FlapsFile>,
 }
