@@ -3,7 +3,8 @@
 //! is worked out by hand in the comments and written down as a literal (or a short expression
 //! of literals), then checked against the f64 reference (`Lighting::illuminate`, and the ray
 //! caster's `Reference::pixel`) and against the GPU (a tiny scene rendered under the
-//! validation layer into the float target, so no 8-bit rounding).
+//! validation layer into the float target, so no 8-bit rounding), through both the specialised
+//! pipelines and the generic one.
 //!
 //! Seed 001's two worked problems are in worked_problems.rs; this file covers the rest of the
 //! model: emission, global and per-light ambient, Lambert, Phong (R·V)^e and Blinn (N·H)^e,
@@ -28,6 +29,8 @@ mod common;
 
 use glam::DVec3;
 use vkshade::eye::EyeScene;
+use vkshade::frame::Frame;
+use vkshade::gpu::RenderOptions;
 use vkshade::reference::{Hit, Lighting, Reference};
 use vkshade::scene::Scene;
 use vkshade::shading::ShadingMode;
@@ -101,9 +104,22 @@ fn check(
             modes.push(p.mode);
         }
     }
-    let frames = common::render(scene, &modes);
+    // The specialised pipelines (the scene's Features as constants) and the generic one (every
+    // feature on, light kinds and model choices read at run time): two paths through the GLSL.
+    let ctx = common::context();
+    let specialised = common::render_with(&ctx, scene, &modes);
+    let generic = RenderOptions {
+        generic: true,
+        ..RenderOptions::default()
+    };
+    let generic = common::render_with_options(&ctx, scene, &modes, &generic);
     for (i, p) in probes.iter().enumerate() {
-        let label = format!("{name}, {} ({}, pixel {:?})", p.what, p.mode.name(), p.pixel);
+        let label = format!(
+            "{name}, {} ({}, pixel {:?})",
+            p.what,
+            p.mode.name(),
+            p.pixel
+        );
         let (x, y) = p.pixel;
         let r = match &p.hit {
             Some(hit) => reference.shade(hit, p.mode),
@@ -112,14 +128,21 @@ fn check(
                 .unwrap_or_else(|| panic!("{label}: the reference sees nothing at this pixel")),
         }
         .to_array();
-        let frame = &frames[modes.iter().position(|&m| m == p.mode).unwrap()];
-        let g = frame.pixel(x, y);
-        assert!(g[3] > 0.5, "{label}: the GPU covers nothing at this pixel");
-        let g = [0, 1, 2].map(|c| f64::from(g[c]));
-        let (r_err, g_err) = (error_of(r, p.want), error_of(g, p.want));
-        let mut ok = r_err <= reference_tolerance && g_err <= GPU;
+        let m = modes.iter().position(|&m| m == p.mode).unwrap();
+        let gpu = |frames: &[Frame]| {
+            let g = frames[m].pixel(x, y);
+            assert!(g[3] > 0.5, "{label}: the GPU covers nothing at this pixel");
+            [0, 1, 2].map(|c| f64::from(g[c]))
+        };
+        let (g, h) = (gpu(&specialised), gpu(&generic));
+        let (r_err, g_err, h_err) = (
+            error_of(r, p.want),
+            error_of(g, p.want),
+            error_of(h, p.want),
+        );
+        let mut ok = r_err <= reference_tolerance && g_err <= GPU && h_err <= GPU;
         let mut report = format!(
-            "{label}: hand-worked {:?}\n  f64 reference {r:?}, off by {r_err:.1e} (allowed {reference_tolerance:e})\n  GPU           {g:?}, off by {g_err:.1e} (allowed {GPU:e})",
+            "{label}: hand-worked {:?}\n  f64 reference {r:?}, off by {r_err:.1e} (allowed {reference_tolerance:e})\n  GPU           {g:?}, off by {g_err:.1e} (allowed {GPU:e})\n  GPU, generic  {h:?}, off by {h_err:.1e} (allowed {GPU:e})",
             p.want
         );
         if let (0, Some(d)) = (i, direct) {
@@ -130,7 +153,9 @@ fn check(
             );
         }
         assert!(ok, "{report}");
-        eprintln!("{label}: reference off by {r_err:.1e}, GPU by {g_err:.1e}");
+        eprintln!(
+            "{label}: reference off by {r_err:.1e}, GPU by {g_err:.1e}, generic by {h_err:.1e}"
+        );
     }
 }
 
@@ -463,7 +488,11 @@ fn depth_cueing() {
     // front 6 > 4: nearer than the front plane, s0 = front_scale = 0.9;
     //   I' = 0.9·(0.5, 0.25, 1.0) + 0.1·(0.4, 0.45, 0.6) = (0.49, 0.27, 0.96).
     let scene = probe_scene(NO_AMBIENT, &material("[0.5, 0.25, 1.0]"), &cue(6.0, 0.9));
-    check_term("depth cue before the front plane", &scene, [0.49, 0.27, 0.96]);
+    check_term(
+        "depth cue before the front plane",
+        &scene,
+        [0.49, 0.27, 0.96],
+    );
 }
 
 #[test]
@@ -501,7 +530,11 @@ fn base_color_material() {
          specular_color = [0.2, 0.5, 1.0], shininess = 3.0",
         POINT,
     );
-    check_term("base color, specular color", &scene, [0.77072, 0.6688, 0.1536]);
+    check_term(
+        "base color, specular color",
+        &scene,
+        [0.77072, 0.6688, 0.1536],
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -641,7 +674,12 @@ fn gouraud_and_phong_inside_a_triangle_screen_linear() {
                 0,
                 EDGE,
             ),
-            probe("interior point", Phong, (4, 4), grey(0.72 / 0.616f64.sqrt())),
+            probe(
+                "interior point",
+                Phong,
+                (4, 4),
+                grey(0.72 / 0.616f64.sqrt()),
+            ),
             probe(
                 "interior point",
                 Phong,
@@ -667,7 +705,11 @@ fn gouraud_and_phong_inside_a_triangle_perspective_correct() {
         &scene,
         F32_INPUT,
         &[
-            on_edge(probe("edge point", Gouraud, (10, 4), grey(3.88 / 7.0)), 0, EDGE),
+            on_edge(
+                probe("edge point", Gouraud, (10, 4), grey(3.88 / 7.0)),
+                0,
+                EDGE,
+            ),
             probe("interior point", Gouraud, (4, 4), grey(9.48 / 11.0)),
             probe("interior point", Gouraud, (2, 10), grey(11.72 / 19.0)),
             on_edge(
@@ -675,7 +717,12 @@ fn gouraud_and_phong_inside_a_triangle_perspective_correct() {
                 0,
                 EDGE,
             ),
-            probe("interior point", Phong, (4, 4), grey(9.48 / 93.352f64.sqrt())),
+            probe(
+                "interior point",
+                Phong,
+                (4, 4),
+                grey(9.48 / 93.352f64.sqrt()),
+            ),
             probe(
                 "interior point",
                 Phong,
@@ -827,5 +874,11 @@ scale = [2.0, 1.0, 1.0]
     );
     let scene = common::scene_from(&generated, Some(dir.path()));
     probes.truncate(1);
-    check("scale x by 2, generated normals", &scene, F32_INPUT, &probes, None);
+    check(
+        "scale x by 2, generated normals",
+        &scene,
+        F32_INPUT,
+        &probes,
+        None,
+    );
 }
