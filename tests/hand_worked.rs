@@ -17,13 +17,14 @@
 //! Tolerances, and what each allows:
 //! - `EXACT` (1e-12): the f64 reference on a scene whose numbers are all exact in f64 (the
 //!   plane's corners ±10 and the probe point are exact; rotating by 90° leaves ~1e-16).
-//! - `F32_INPUT` (1e-6): the f64 reference on an OBJ mesh, whose normals are stored as f32
-//!   (0.8 is kept as 0.800000011920929, 1.5e-8 off) and renormalised; the error that reaches
-//!   an intensity is a few times that.
-//! - `GPU` (2e-5): f32 arithmetic through the projection, interpolation and the model (each
-//!   step ~6e-8 relative; pow as exp(e·log x) loses ~e·ε). 2e-5 is 1/200 of an 8-bit step,
-//!   so a wrong term (the smallest difference between any two readings tested here is >1e-3)
-//!   cannot pass.
+//! - `F32_INPUT` (1e-7): the f64 reference on an OBJ mesh, whose normals are stored as f32
+//!   (0.8 is kept as 0.800000011920929, 1.2e-8 off) and renormalised; the error that reaches
+//!   an intensity is about that (up to 1e-8 seen).
+//! - `GPU` (1e-5): f32 arithmetic through the projection, interpolation and the model (each
+//!   step ~6e-8 relative; pow as exp(e·log x) loses ~e·ε; up to 2.2e-7 seen on lavapipe).
+//!   1e-5 is 1/400 of an 8-bit step; each wrong reading checked for here (Phong for Blinn,
+//!   perspective for screen-linear, centroid for vertex average, M for the inverse transpose,
+//!   the clamp after the cue, ...) moves a value by 5e-3 or more, so none can pass.
 
 mod common;
 
@@ -621,14 +622,16 @@ f 3//3 4//4 2//2
 //     Phong    n_L = 0.75·(0, 0, 1) + 0.25·(0, −0.96, 0.28) = (0, −0.24, 0.82),
 //              n_R = (0.6, −0.24, 0.52),  n = n_L + (n_R − n_L)/3 = (0.2, −0.24, 0.72),
 //              |n|² = 0.04 + 0.0576 + 0.5184 = 0.616,  I = 0.72/√0.616 = 0.91737
-//     (Renormalising only at the end, as Phong shading does; the seeds interpolate normals
-//     component-wise along the edges and spans.)
+//     (Seed 003: n_C(α) = (1 − α)·n_A + α·n_B along the edges, n = (1 − β)·n_C + β·n_D along
+//     the span, component by component; normalised only at the end, for the lighting.)
 // Interior point off the symmetry line: pixel (2, 10), centre (2.5, 10.5): t = 9/12 = 3/4,
 // xR = 4.5, s = (2.5 − 1.5)/(4.5 − 1.5) = 1/3:
 //     Gouraud  I_L = 1 + 0.75·(0.28 − 1) = 0.46,  I_R = 0.6 + 0.75·(0.28 − 0.6) = 0.36,
 //              I = 0.46 − 0.1/3 = 1.28/3 = 0.42667
-//     Phong    the weights are (A, B, C) = (1/6, 1/12, 3/4) (B: (2.5 − 1.5)/12, C: 9/12), so
-//              12n = 2·(0, 0, 1) + 1·(0.8, 0, 0.6) + 9·(0, −0.96, 0.28) = (0.8, −8.64, 5.12),
+//     Phong    n_L = 0.25·(0, 0, 1) + 0.75·(0, −0.96, 0.28) = (0, −0.72, 0.46),
+//              n_R = 0.25·(0.8, 0, 0.6) + 0.75·(0, −0.96, 0.28) = (0.2, −0.72, 0.36),
+//              n = n_L + (n_R − n_L)/3 = (0.2/3, −0.72, 0.46 − 0.1/3) = (0.8, −8.64, 5.12)/12
+//              (the weights (A, B, C) = (1/6, 1/12, 3/4) = (2, 1, 9)/12, as they must be),
 //              |12n|² = 0.64 + 74.6496 + 26.2144 = 101.504,  I = 5.12/√101.504 = 0.50819
 //
 // Perspective-correct interpolation is linear on the triangle in eye space, not on screen: the
