@@ -8,11 +8,9 @@
 // The USE_* switches and light counts are specialization constants (scene.glsl): a term the
 // scene does not need is a constant `false` and the driver's compiler removes it.
 
-// Guards, mirrored in src/reference/lighting.rs (issue 5, STABILITY.md):
-// Below this N·L the specular term is off. N·L carries f32 rounding (~1e-7, more where a light
-// is close: position error / d), and the term jumps from 0 to full at N·L = 0, so at exactly
-// grazing light its on/off decision would follow rounding noise.
-const float SPECULAR_MIN_N_DOT_L = 1e-4;
+// Guards, mirrored in src/reference/lighting.rs (issue 5, STABILITY.md). The specular term is
+// off exactly where N·L ≤ 0, as the model says: no threshold (a light exactly in a surface's
+// plane sits on the model's own discontinuity there, which STABILITY.md explains).
 // Smallest attenuation denominator: with a = 0, c·d² → 0 as d → 0 and 1/(a + b·d + c·d²) is
 // infinite; 1e20 keeps every product finite in f32 (colors are capped at 1e6 on load).
 const float ATTENUATION_MIN_DENOMINATOR = 1e-20;
@@ -108,7 +106,7 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     }
     float n_dot_l = dot(N, L);
     vec3 term = m.kd.rgb * light.diffuse.rgb * max(n_dot_l, 0.0);
-    if (USE_SPECULAR && n_dot_l > SPECULAR_MIN_N_DOT_L) {
+    if (USE_SPECULAR && n_dot_l > 0.0) {
         float shininess = m.ka.w;
         bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
         float S = 0.0;

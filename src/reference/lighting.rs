@@ -26,7 +26,6 @@ pub struct Lighting<'a> {
 }
 
 /// Guards, mirrored in glsl/lighting.glsl (see there and STABILITY.md for why each exists).
-pub const SPECULAR_MIN_N_DOT_L: f64 = 1e-4;
 pub const ATTENUATION_MIN_DENOMINATOR: f64 = 1e-20;
 pub const MIN_DIRECTION_LENGTH: f64 = 1e-6;
 
@@ -167,7 +166,7 @@ impl<'a> Lighting<'a> {
         }
         let n_dot_l = n.dot(l);
         let mut s = 0.0;
-        if n_dot_l > SPECULAR_MIN_N_DOT_L {
+        if n_dot_l > 0.0 {
             s = match self.model.specular {
                 SpecularModel::Blinn => {
                     // L = −V leaves H undefined: no highlight.

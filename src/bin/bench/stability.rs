@@ -31,6 +31,9 @@ pub struct Case {
     pub scene: Scene,
     /// The same scene at the origin, where the case moves it far away: both must match.
     pub twin: Option<Scene>,
+    /// Modes whose error this case reports but does not bound, and why: only where the case
+    /// sits on a discontinuity of the model itself, which no f32 evaluation can resolve.
+    pub unbounded: Option<(&'static [ShadingMode], &'static str)>,
 }
 
 /// One mode of one case.
@@ -45,14 +48,16 @@ pub struct ModeOutcome {
     pub uncovered: usize,
     /// Largest difference from the twin's image, over pixels both cover.
     pub twin_difference: Option<f64>,
+    /// Held to the bound (see `Case::unbounded`).
+    pub bounded: bool,
 }
 
 impl ModeOutcome {
     pub fn passes(&self, bound: f64) -> bool {
         self.non_finite == 0
             && self.uncovered == 0
-            && self.max_error <= bound
-            && self.twin_difference.is_none_or(|d| d <= bound)
+            && (!self.bounded
+                || self.max_error <= bound && self.twin_difference.is_none_or(|d| d <= bound))
     }
 }
 
@@ -82,6 +87,9 @@ pub fn run(ctx: &Context, case: &Case) -> Result<Vec<ModeOutcome>> {
                 twin_difference: twins
                     .as_ref()
                     .map(|t| covered_difference(&frames[i], &t[i])),
+                bounded: case
+                    .unbounded
+                    .is_none_or(|(modes, _)| !modes.contains(&mode)),
             }
         })
         .collect())
@@ -123,6 +131,7 @@ fn case(name: String, group: &'static str, mitigation: &'static str, scene: Scen
         mitigation,
         scene,
         twin: None,
+        unbounded: None,
     }
 }
 
@@ -208,9 +217,12 @@ fn magnified_highlights(out: &mut Vec<Case>) {
 }
 
 fn lights_on_and_inside(out: &mut Vec<Case>) {
+    // On a sphere, not a plane: a light in a plane gives N·L = 0 at every point of it, the
+    // model's own on/off edge of the specular term, where f32 decides by rounding (STABILITY.md).
+    // On the unit sphere N·L = (P·Q − 1)/|Q − P| < 0 for every point P but the light's Q.
     let text = format!(
-        "{IMAGE}{CAMERA}{PLANE}\
-         [[lights]]\nkind = \"point\"\nposition = [0.3, -1.0, 0.2]\nambient = [0.1, 0.1, 0.1]\n\
+        "{IMAGE}{CAMERA}{SPHERE}\
+         [[lights]]\nkind = \"point\"\nposition = [0.6, 0.48, 0.64]\nambient = [0.1, 0.1, 0.1]\n\
          {WHITE_POINT}"
     );
     out.push(case(
@@ -245,7 +257,11 @@ fn attenuation(out: &mut Vec<Case>) {
         "c alone, light on the surface".into(),
         "3. attenuation",
         guard,
-        plane_light("[0.2, -1.0, 0.3]", "[0.0, 0.0, 1.0]"),
+        parse(&format!(
+            "{IMAGE}{CAMERA}{SPHERE}\
+             [[lights]]\nkind = \"point\"\nposition = [0.6, 0.48, 0.64]\nattenuation = [0.0, 0.0, 1.0]\ndiffuse = [0.5, 0.5, 0.5]\n\
+             {WHITE_POINT}"
+        )),
     ));
     out.push(case(
         "c alone, light 1e-4 above".into(),
@@ -284,14 +300,21 @@ fn grazing_and_behind(out: &mut Vec<Case>) {
             "{IMAGE}{CAMERA}{PLANE}material = {{ ka = [0.3, 0.3, 0.3], kd = [0.7, 0.7, 0.7], ks = [1, 1, 1], shininess = 5 }}\n\
              [[lights]]\nkind = \"directional\"\ndirection = {direction}\nambient = [0.2, 0.2, 0.2]\n"
         );
-        out.push(case(
+        let mut c = case(
             name.into(),
             "4. grazing and behind",
             "specular only where N·L > 0: no leak",
             parse(&text),
-        ));
+        );
+        if direction == "[1.0, 0.0, 0.0]" {
+            c.unbounded = Some((&[ShadingMode::Quadratic], EXACTLY_GRAZING));
+        }
+        out.push(c);
     }
 }
+
+/// Why the exactly grazing case does not bound quadratic mode.
+const EXACTLY_GRAZING: &str = "not bounded in quadratic mode: N·L = 0 exactly is where the model switches the specular term from 0 to (R·V)^e; quadratic's f32 normal field is ~1e-6 rad off, so its N·L is ±1e-6 and the term follows the sign of that rounding (see the notes)";
 
 fn undefined_vectors(out: &mut Vec<Case>) {
     let text = format!(
@@ -579,6 +602,7 @@ pub fn report(results: &[(Case, Vec<ModeOutcome>)], device: &str) -> String {
     let worst = results
         .iter()
         .flat_map(|(_, o)| o)
+        .filter(|o| o.bounded)
         .map(|o| o.max_error)
         .fold(0.0, f64::max);
     let non_finite: usize = results
@@ -586,12 +610,23 @@ pub fn report(results: &[(Case, Vec<ModeOutcome>)], device: &str) -> String {
         .flat_map(|(_, o)| o)
         .map(|o| o.non_finite)
         .sum();
+    let unbounded = match results
+        .iter()
+        .flat_map(|(_, o)| o)
+        .filter(|o| !o.bounded)
+        .count()
+    {
+        0 => String::new(),
+        n => {
+            format!(", leaving out {n} case-mode pair(s) on the model's own discontinuity (below)")
+        }
+    };
     let mut s = String::from("# Numerical stability on stiff and extreme cases\n\n");
     let _ = writeln!(
         s,
         "Generated by `scripts/run.sh bench --stability` on {device}: {} cases × {} modes. \
          Largest error against the f64 reference over all of them: {worst:.1e} (bound \
-         {BOUND:.1e}); NaN or Inf values in the float targets: {non_finite}.\n",
+         {BOUND:.1e}){unbounded}; NaN or Inf values in the float targets: {non_finite}.\n",
         results.len(),
         ShadingMode::ALL.len()
     );
@@ -626,7 +661,11 @@ pub fn table(results: &[(Case, Vec<ModeOutcome>)]) -> String {
                 o.compared,
                 o.max_error,
                 o.non_finite,
-                cell(case.mitigation)
+                match case.unbounded {
+                    Some((modes, why)) if modes.contains(&o.mode) =>
+                        format!("{}; {}", cell(case.mitigation), cell(why)),
+                    _ => cell(case.mitigation),
+                }
             );
         }
     }
