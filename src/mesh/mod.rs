@@ -4,7 +4,10 @@ mod normals;
 mod obj;
 mod shapes;
 
-pub use normals::{generate_normals, vertex_normals, NormalOptions, NormalSource, Weighting};
+pub use normals::{
+    generate_normals, vertex_normals, Generation, NormalOptions, NormalSource, Weighting,
+    OBJ_WELD_DEFAULT, SHAPE_WELD_DEFAULT,
+};
 pub use obj::{load_obj, load_obj_in, load_obj_with, LoadedObj, ObjPart};
 pub use shapes::{cube, plane, sphere, torus, Shape, MAX_TESSELLATION};
 

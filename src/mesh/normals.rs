@@ -49,44 +49,93 @@ pub struct NormalOptions {
     /// Faces whose normals differ by this angle or more, in degrees, do not smooth into each
     /// other across their shared edge; `None` smooths everywhere.
     pub crease_deg: Option<f64>,
+    /// Whether vertices with identical coordinates are one point when averaging; `None` takes
+    /// the mesh kind's default ([`NormalOptions::generation`]).
+    pub weld: Option<bool>,
 }
 
+/// Welding where the scene does not say: an OBJ file's vertex indices are its topology (two
+/// `v` lines are two vertices, as in GL, Blender and the peers), while a procedural shape's
+/// repeated vertices are only its generator's seams.
+pub const OBJ_WELD_DEFAULT: bool = false;
+/// See [`OBJ_WELD_DEFAULT`].
+pub const SHAPE_WELD_DEFAULT: bool = true;
+
 impl NormalOptions {
-    /// Whether generating changes anything over the default (uniform weighting, no crease).
+    /// Whether generating changes anything over the default (uniform weighting, no crease, the
+    /// mesh's own welding).
     pub fn is_custom_generation(&self) -> bool {
-        self.weighting != Weighting::default() || self.crease_deg.is_some()
+        self.weighting != Weighting::default() || self.crease_deg.is_some() || self.weld.is_some()
+    }
+
+    /// What generating does: this weighting and crease, welded as `weld` says or, where it
+    /// says nothing, as `weld_default` (the mesh kind's: [`OBJ_WELD_DEFAULT`],
+    /// [`SHAPE_WELD_DEFAULT`]).
+    pub fn generation(&self, weld_default: bool) -> Generation {
+        Generation {
+            weighting: self.weighting,
+            crease_deg: self.crease_deg,
+            weld: self.weld.unwrap_or(weld_default),
+        }
     }
 
     /// `mesh`, whose own normals are exact (a procedural shape's), with normals generated from
-    /// its triangles where the source is [`NormalSource::Generate`].
+    /// its triangles where the source is [`NormalSource::Generate`] (welded unless `weld` is
+    /// false).
     pub fn apply(&self, mesh: Mesh) -> Mesh {
         match self.source {
             NormalSource::File => mesh,
-            NormalSource::Generate => generate_normals(
-                &mesh.positions,
-                &mesh.indices,
-                self.weighting,
-                self.crease_deg,
-            ),
+            NormalSource::Generate => {
+                let generation = self.generation(SHAPE_WELD_DEFAULT);
+                generate_normals(&mesh.positions, &mesh.indices, &[], &generation)
+            }
         }
     }
 }
 
-/// One unit normal per position, smooth everywhere with uniform weighting: the normals of
-/// [`generate_normals`] with its defaults (which keeps positions and indices as they are).
+/// What [`generate_normals`] does: the weighting, the crease and whether equal coordinates are
+/// one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Generation {
+    pub weighting: Weighting,
+    pub crease_deg: Option<f64>,
+    pub weld: bool,
+}
+
+impl Default for Generation {
+    /// Uniform weighting, smooth everywhere, welded.
+    fn default() -> Self {
+        Generation {
+            weighting: Weighting::Uniform,
+            crease_deg: None,
+            weld: true,
+        }
+    }
+}
+
+/// One unit normal per position, smooth everywhere with uniform weighting and welded: the
+/// normals of [`generate_normals`] with [`Generation::default`] (which keeps positions and
+/// indices as they are).
 pub fn vertex_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> {
-    generate_normals(positions, indices, Weighting::Uniform, None).normals
+    generate_normals(positions, indices, &[], &Generation::default()).normals
 }
 
 /// Vertex normals for a triangle mesh: at each vertex, the normalised weighted sum of the unit
 /// normals of the faces around it. Faces are counter-clockwise seen from outside, their normal
 /// being `cross(p1 - p0, p2 - p0)`.
 ///
-/// Vertices with exactly the same coordinates are one point here (loaders split vertices at
-/// texture seams; treating the copies apart would show the seam). With `crease_deg`, the faces
-/// around a point fall into smooth groups: two faces sharing an edge there are in one group
-/// when their normals differ by less than `crease_deg`. Each group gets its own vertex: the
-/// first group to use an input vertex keeps it, others get copies appended after the input
+/// `polygon` gives, per triangle, the polygon it was cut from: consecutive triangles with the
+/// same number are one polygon (an OBJ quad is two). Uniform weighting counts each polygon
+/// once at each of its vertices, with its unit normal (the normalised sum of its triangles'
+/// cross products, Newell's normal for a fan); area and angle weighting do not depend on the
+/// cut anyway. Empty: every triangle is a polygon of its own.
+///
+/// With `weld`, vertices with exactly the same coordinates are one point (loaders split vertices
+/// at texture seams, and some files repeat them at patch seams; treating the copies apart shows
+/// the seam); without it, the vertex indices alone say which faces meet. With `crease_deg`, the
+/// faces around a point fall into smooth groups: two faces sharing an edge there are in one
+/// group when their normals differ by less than `crease_deg`. Each group gets its own vertex:
+/// the first group to use an input vertex keeps it, others get copies appended after the input
 /// positions. Without a crease nothing is split and positions and indices come back as given.
 ///
 /// Degenerate triangles (zero area or non-finite) add nothing to any normal and split nothing;
@@ -96,43 +145,91 @@ pub fn vertex_normals(positions: &[[f32; 3]], indices: &[u32]) -> Vec<[f32; 3]> 
 pub fn generate_normals(
     positions: &[[f32; 3]],
     indices: &[u32],
-    weighting: Weighting,
-    crease_deg: Option<f64>,
+    polygon: &[u32],
+    generation: &Generation,
 ) -> Mesh {
     let n = positions.len();
-    let indices: Vec<u32> = indices
+    // A `polygon` of the wrong length says nothing usable: every triangle its own polygon.
+    let polygon_of = |t: usize| {
+        if polygon.len() == indices.len() / 3 {
+            polygon[t]
+        } else {
+            t as u32
+        }
+    };
+    let (indices, polygon): (Vec<u32>, Vec<u32>) = indices
         .chunks_exact(3)
-        .filter(|t| t.iter().all(|&i| (i as usize) < n))
-        .flatten()
-        .copied()
-        .collect();
+        .enumerate()
+        .filter(|(_, t)| t.iter().all(|&i| (i as usize) < n))
+        .flat_map(|(t, tri)| tri.iter().map(move |&i| (i, polygon_of(t))))
+        .unzip();
     let at = |c: usize| positions[indices[c] as usize].map(f64::from);
     let faces: Vec<Option<Face>> = (0..indices.len() / 3)
         .map(|t| Face::new([at(3 * t), at(3 * t + 1), at(3 * t + 2)]))
         .collect();
-    let (weld, points) = weld(positions);
-    let point: Vec<u32> = indices.iter().map(|&v| weld[v as usize]).collect();
-    let (group, group_count) = match crease_deg {
+    let (point, points) = if generation.weld {
+        let (weld, points) = weld(positions);
+        (indices.iter().map(|&v| weld[v as usize]).collect(), points)
+    } else {
+        (indices.clone(), n)
+    };
+    let (group, group_count) = match generation.crease_deg {
         None => (point, points),
         Some(deg) => crease_groups(&point, points, &faces, deg.to_radians().cos()),
     };
 
     let mut sums = vec![[0.0f64; 3]; group_count];
-    for (t, face) in faces.iter().enumerate() {
-        let Some(face) = face else { continue };
-        let weights = match weighting {
-            Weighting::Uniform => [1.0; 3],
-            Weighting::Area => [face.cross_len; 3],
-            Weighting::Angle => {
-                let p = [at(3 * t), at(3 * t + 1), at(3 * t + 2)];
-                let (a0, a1) = (angle(p[0], p[1], p[2]), angle(p[1], p[2], p[0]));
-                [a0, a1, std::f64::consts::PI - a0 - a1]
+    let mut add = |g: u32, w: f64, n: [f64; 3]| {
+        for (sum, n) in sums[g as usize].iter_mut().zip(n) {
+            *sum += w * n;
+        }
+    };
+    // Triangles in polygons: runs of equal numbers (one corner of `polygon` per index).
+    let triangles: Vec<usize> = (0..faces.len()).collect();
+    for run in triangles.chunk_by(|&a, &b| polygon[3 * a] == polygon[3 * b]) {
+        match generation.weighting {
+            Weighting::Uniform => {
+                // The polygon's unit normal, once at each of its vertex groups.
+                let usable = || {
+                    run.iter()
+                        .filter_map(|&t| faces[t].as_ref().map(|f| (t, f)))
+                };
+                let mut area = [0.0f64; 3];
+                for (_, f) in usable() {
+                    for (a, u) in area.iter_mut().zip(f.unit) {
+                        *a += f.cross_len * u;
+                    }
+                }
+                let len = length(area);
+                let unit = match run {
+                    [t] => faces[*t].as_ref().map(|f| f.unit),
+                    _ => (len > DEGENERATE_CROSS).then(|| area.map(|c| c / len)),
+                };
+                let Some(unit) = unit else { continue };
+                let mut seen: Vec<u32> = Vec::new();
+                for (t, _) in usable() {
+                    for &g in &group[3 * t..3 * t + 3] {
+                        if !seen.contains(&g) {
+                            seen.push(g);
+                            add(g, 1.0, unit);
+                        }
+                    }
+                }
             }
-        };
-        for (k, w) in weights.into_iter().enumerate() {
-            let s = &mut sums[group[3 * t + k] as usize];
-            for (sum, n) in s.iter_mut().zip(face.unit) {
-                *sum += w * n;
+            Weighting::Area | Weighting::Angle => {
+                for &t in run {
+                    let Some(face) = &faces[t] else { continue };
+                    let weights = if generation.weighting == Weighting::Area {
+                        [face.cross_len; 3]
+                    } else {
+                        let p = [at(3 * t), at(3 * t + 1), at(3 * t + 2)];
+                        let (a0, a1) = (angle(p[0], p[1], p[2]), angle(p[1], p[2], p[0]));
+                        [a0, a1, std::f64::consts::PI - a0 - a1]
+                    };
+                    for (k, w) in weights.into_iter().enumerate() {
+                        add(group[3 * t + k], w, face.unit);
+                    }
+                }
             }
         }
     }
@@ -346,6 +443,21 @@ mod tests {
     use super::*;
     use crate::mesh::sphere;
 
+    /// Welded, each triangle its own polygon.
+    fn generate(
+        positions: &[[f32; 3]],
+        indices: &[u32],
+        weighting: Weighting,
+        crease_deg: Option<f64>,
+    ) -> Mesh {
+        let generation = Generation {
+            weighting,
+            crease_deg,
+            weld: true,
+        };
+        generate_normals(positions, indices, &[], &generation)
+    }
+
     fn close(a: [f32; 3], b: [f32; 3]) -> bool {
         (0..3).all(|i| (a[i] - b[i]).abs() < 1e-6)
     }
@@ -427,7 +539,7 @@ mod tests {
         assert_eq!(n[4], FALLBACK);
 
         // With a crease too; the out-of-range triangle is dropped, the rest kept.
-        let m = generate_normals(&p, &indices, Weighting::Angle, Some(30.0));
+        let m = generate(&p, &indices, Weighting::Angle, Some(30.0));
         assert_eq!(m.indices, indices[..12]);
         assert_eq!(m.positions.len(), 5);
         for v in [0, 1, 2] {
@@ -461,7 +573,7 @@ mod tests {
             [0.0, 2.0, 2.0],
         ];
         let indices = [0, 1, 2, 0, 3, 4];
-        let at_origin = |w| generate_normals(&p, &indices, w, None).normals[0];
+        let at_origin = |w| generate(&p, &indices, w, None).normals[0];
         let uniform = at_origin(Weighting::Uniform);
         let area = at_origin(Weighting::Area);
         let angle = at_origin(Weighting::Angle);
@@ -475,7 +587,7 @@ mod tests {
     fn cube_splits_at_a_crease() {
         let (p, indices) = cube();
         for weighting in [Weighting::Uniform, Weighting::Area, Weighting::Angle] {
-            let m = generate_normals(&p, &indices, weighting, Some(30.0));
+            let m = generate(&p, &indices, weighting, Some(30.0));
             assert_eq!(m.positions.len(), 24, "{weighting:?}: 8 corners × 3 faces");
             assert_eq!(m.indices.len(), indices.len());
             for t in 0..m.triangle_count() {
@@ -493,22 +605,73 @@ mod tests {
         // Two triangles of a face meet at two of its corners: only angle weighting counts the
         // face the same at all four (90° each), giving the exact diagonal.
         let (p, indices) = cube();
-        let m = generate_normals(&p, &indices, Weighting::Angle, None);
+        let m = generate(&p, &indices, Weighting::Angle, None);
         assert_eq!(m.positions, p);
         assert_eq!(m.indices, indices);
         for (pos, n) in p.iter().zip(&m.normals) {
             let diagonal = normalized(pos.map(f64::from));
             assert!(close(*n, diagonal), "{pos:?} -> {n:?}");
         }
-        let uniform = generate_normals(&p, &indices, Weighting::Uniform, None).normals;
+        let uniform = generate(&p, &indices, Weighting::Uniform, None).normals;
         let off = p
             .iter()
             .zip(&uniform)
             .filter(|(pos, n)| !close(**n, normalized(pos.map(f64::from))));
         assert!(
             off.count() > 0,
-            "uniform weighting counts triangles, not faces"
+            "uniform weighting counts triangles where it is not told the polygons"
         );
+    }
+
+    #[test]
+    fn uniform_weighting_counts_each_quad_once() {
+        // Told that triangles 2q and 2q + 1 are quad q, every corner sums its three faces'
+        // normals once each, e.g. (1, 1, 1) at (1, 1, 1): the exact diagonal, 1/√3 per axis.
+        let (p, indices) = cube();
+        let quads: Vec<u32> = (0..12).map(|t| t / 2).collect();
+        let generation = Generation::default();
+        let m = generate_normals(&p, &indices, &quads, &generation);
+        for (pos, n) in p.iter().zip(&m.normals) {
+            let diagonal = pos.map(|c| c / 3f32.sqrt());
+            assert!(close(*n, diagonal), "{pos:?} -> {n:?}");
+        }
+        // A polygon list of the wrong length is ignored: each triangle counts.
+        let ignored = generate_normals(&p, &indices, &quads[1..], &generation);
+        assert_eq!(ignored.normals, vertex_normals(&p, &indices));
+    }
+
+    #[test]
+    fn without_weld_equal_coordinates_stay_apart() {
+        // Two triangles sharing the coordinates of an edge under other vertex numbers, folded
+        // 90°: A = (0, 1, 2) with normal +z, B = (3, 4, 5) with normal +x. Unwelded, each
+        // vertex has one face; welded, the edge's copies get (1, 0, 1)/√2.
+        let p = [
+            [0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let indices = [0, 1, 2, 3, 4, 5];
+        let apart = Generation {
+            weld: false,
+            ..Generation::default()
+        };
+        let m = generate_normals(&p, &indices, &[], &apart);
+        for v in 0..3 {
+            assert!(
+                close(m.normals[v], [0.0, 0.0, 1.0]),
+                "{v}: {:?}",
+                m.normals[v]
+            );
+            assert!(close(m.normals[v + 3], [1.0, 0.0, 0.0]), "{}", v + 3);
+        }
+        let h = normalized([1.0, 0.0, 1.0]);
+        let welded = vertex_normals(&p, &indices);
+        for v in [0, 1, 3, 5] {
+            assert!(close(welded[v], h), "{v}: {:?}", welded[v]);
+        }
     }
 
     #[test]
@@ -516,10 +679,10 @@ mod tests {
         // 32 × 16: neighbouring faces differ by at most ~12°.
         let s = sphere(32, 16);
         for weighting in [Weighting::Uniform, Weighting::Area, Weighting::Angle] {
-            let m = generate_normals(&s.positions, &s.indices, weighting, Some(30.0));
+            let m = generate(&s.positions, &s.indices, weighting, Some(30.0));
             assert_eq!(m.positions.len(), s.positions.len(), "{weighting:?}");
             assert_eq!(m.indices, s.indices);
-            let smooth = generate_normals(&s.positions, &s.indices, weighting, None);
+            let smooth = generate(&s.positions, &s.indices, weighting, None);
             assert_eq!(m.normals, smooth.normals);
             // Close to the exact normals (the generated ones lean by at most ~1°).
             for (n, exact) in m.normals.iter().zip(&s.normals) {
@@ -551,11 +714,11 @@ mod tests {
             let b = normalized([0.0, f64::from(s), f64::from(c)]);
             let average = normalized([0.0, f64::from(s), 1.0 + f64::from(c)]);
 
-            let smooth = generate_normals(&p, &indices, Weighting::Uniform, None);
+            let smooth = generate(&p, &indices, Weighting::Uniform, None);
             for v in [0, 1, 3, 4] {
                 assert!(close(smooth.normals[v], average), "{fold_deg}°: vertex {v}");
             }
-            let m = generate_normals(&p, &indices, Weighting::Uniform, Some(30.0));
+            let m = generate(&p, &indices, Weighting::Uniform, Some(30.0));
             assert_eq!(m.positions.len(), 6, "copies already exist; nothing to add");
             let (expect_a, expect_b) = if crease_splits {
                 (a, b)
@@ -584,12 +747,12 @@ mod tests {
         ];
         let indices = [0, 1, 2, 0, 3, 4];
         assert_eq!(
-            generate_normals(&p, &indices, Weighting::Uniform, None)
+            generate(&p, &indices, Weighting::Uniform, None)
                 .positions
                 .len(),
             5
         );
-        let m = generate_normals(&p, &indices, Weighting::Uniform, Some(30.0));
+        let m = generate(&p, &indices, Weighting::Uniform, Some(30.0));
         assert_eq!(m.positions.len(), 6);
         assert_eq!(m.indices, [0, 1, 2, 5, 3, 4]);
         assert!(m.normals.iter().all(|&n| close(n, [0.0, 0.0, 1.0])));

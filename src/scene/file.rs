@@ -25,7 +25,7 @@ mod schema;
 
 use schema::{
     CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, NormalsFile, ObjectFile, Scale,
-    SceneFile, ShapeFile,
+    SceneFile, ShapeFile, Weld,
 };
 
 /// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
@@ -463,8 +463,8 @@ impl Validator<'_> {
                 let shape = self.shape(&f("shape"), s)?;
                 if normals.source == NormalSource::File && normals.is_custom_generation() {
                     log::warn!(
-                        "{}: {}: a shape's normals are exact, so weighting and crease_deg do not \
-                         apply: add source = \"generate\" to generate them from its triangles",
+                        "{}: {}: a shape's normals are exact, so weighting, crease_deg and weld do \
+                         not apply: add source = \"generate\" to generate them from its triangles",
                         shown(self.file),
                         f("normals")
                     );
@@ -589,6 +589,7 @@ impl Validator<'_> {
             source: n.source,
             weighting: n.weighting,
             crease_deg: n.crease_deg,
+            weld: n.weld.map(|Weld::Value(w)| w),
         })
     }
 

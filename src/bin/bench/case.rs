@@ -59,9 +59,14 @@ impl Geometry {
         }
     }
 
-    /// Load an OBJ file as one mesh (all its parts merged), for the sweep.
+    /// Load an OBJ file as one mesh (all its parts merged), for the sweep. Welded, as the
+    /// sweep's figures were measured (the teapot's patch seams hidden).
     pub fn load(name: &str, path: &Path) -> Result<Geometry> {
-        let loaded = mesh::load_obj(path)?;
+        let welded = mesh::NormalOptions {
+            weld: Some(true),
+            ..mesh::NormalOptions::default()
+        };
+        let loaded = mesh::load_obj_with(path, &welded)?;
         let mut merged = Mesh::default();
         for part in loaded.parts {
             let base = merged.positions.len() as u32;

@@ -161,6 +161,19 @@ pub(super) struct NormalsFile {
     #[serde(default)]
     pub(super) weighting: Weighting,
     pub(super) crease_deg: Option<f64>,
+    /// Whether equal coordinates are one vertex; left out, the mesh kind's default.
+    pub(super) weld: Option<Weld>,
+}
+
+/// A boolean; a wrong type gets a message that says what each value does.
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(
+    untagged,
+    expecting = "weld must be true (vertices with equal coordinates are one) or false (only \
+                 the mesh's own vertex numbers join faces)"
+)]
+pub(super) enum Weld {
+    Value(bool),
 }
 
 #[derive(Debug, Deserialize)]
