@@ -447,6 +447,16 @@ fn unknown_normals_source() {
 }
 
 #[test]
+fn wrong_type_normals_weld() {
+    for weld in ["\"yes\"", "1", "[true]"] {
+        assert_error(
+            &object(&format!("{SPHERE}\nnormals = {{ weld = {weld} }}")),
+            &["line 6", "weld must be true", "or false"],
+        );
+    }
+}
+
+#[test]
 fn wrong_type_normals() {
     assert_error(
         &object(&format!("{SPHERE}\nnormals = \"smooth\"")),
