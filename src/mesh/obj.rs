@@ -341,12 +341,14 @@ fn file_topology(text: &str, meshes: &[&Mesh]) -> Option<(Vec<[f32; 3]>, FileFac
 
 /// Every `f` (and, as tobj reads them, `l`) line of three or more corners as a fan of
 /// triangles by `v` numbers (1-based in the file, negative ones counting back from the `v`
-/// lines read so far). None where a corner is not a number in range: tobj would have failed.
+/// lines read so far; a face may name a `v` line after it, as tobj allows). None where a
+/// corner is not a number below the file's count of `v` lines: tobj would have failed.
 fn file_faces(text: &str) -> Option<FileFaces> {
     let mut faces = FileFaces {
         corners: Vec::new(),
         polygon: Vec::new(),
     };
+    let total = text.lines().filter(|l| is_vertex(l)).count() as i64;
     let (mut vertices, mut face) = (0i64, 0u32);
     let mut corners = Vec::new();
     for line in text.lines() {
@@ -361,7 +363,7 @@ fn file_faces(text: &str) -> Option<FileFaces> {
                     corners.push(
                         u32::try_from(index)
                             .ok()
-                            .filter(|&i| i64::from(i) < vertices)?,
+                            .filter(|&i| i64::from(i) < total)?,
                     );
                 }
                 if corners.len() < 3 {
@@ -704,6 +706,24 @@ mod tests {
         assert_eq!(part.mesh.positions.len(), 4);
         assert!(part.mesh.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]));
         assert_eq!(part.material, None);
+    }
+
+    #[test]
+    fn faces_are_matched_to_their_vertex_numbers() {
+        // A face before the `v` lines it names (tobj allows it), a negative index, an `l` line
+        // of three corners (a face to tobj) and a point: all matched to the file's numbers, so
+        // no fallback warning; the two triangles share v1 and v2 across the `g` line.
+        let text = "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\ng second\n\
+                    l 2 -1 -2\np 1\n";
+        let obj = load_text("numbers", text).unwrap();
+        assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+        assert_eq!(obj.parts.len(), 2);
+        for part in &obj.parts {
+            assert!(part.mesh.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]));
+        }
+        let faces = file_faces(text).unwrap();
+        assert_eq!(faces.corners, [0, 1, 2, 1, 3, 2]);
+        assert_eq!(faces.polygon, [0, 1]);
     }
 
     #[test]
