@@ -27,8 +27,9 @@ void main() {
     }
     // Two-sided lighting reverses the normal of a triangle seen from behind, which the fragment
     // stages learn from gl_FrontFacing (its winding on screen); here, from the same winding in
-    // eye space, seen from the eye at the origin.
-    bool back = IS_TWO_SIDED && dot(cross(e[1] - e[0], e[2] - e[0]), e[0]) > 0.0;
+    // eye space, seen from the eye at the origin, or along −z for an orthographic camera.
+    vec3 ray = frame.model.w != 0u ? vec3(0.0, 0.0, -1.0) : e[0];
+    bool back = IS_TWO_SIDED && dot(cross(e[1] - e[0], e[2] - e[0]), ray) > 0.0;
     float side = back ? -1.0 : 1.0;
     vec3 color = vec3(0.0);
     if (frame.params.z == FLAT_VERTEX_AVERAGE) {

@@ -36,7 +36,8 @@ layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
     vec4 depth_cue_color;  // rgb: I_dc
     vec4 depth_cue;        // front z_f, back z_b (eye-space depths), s_f, s_b
     uvec4 params;          // x: light count, y: specular model, z: flat method, w: overflow
-    uvec4 model;           // x: light ambient constant, y: two-sided, z: infinite viewer
+    uvec4 model;           // x: light ambient constant, y: two-sided, z: infinite viewer,
+                           // w: orthographic camera
 } frame;
 
 // One slice of an object (src/gpu/slices.rs), in elements from the start of the storage

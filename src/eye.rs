@@ -30,6 +30,8 @@ pub struct EyeScene<'a> {
     pub background: DVec3,
     pub antialias: Antialias,
     pub projection: DMat4,
+    /// Parallel rays along −z (an orthographic camera) rather than rays from the eye.
+    pub orthographic: bool,
     pub global_ambient: DVec3,
     pub model: ModelChoices,
     pub depth_cue: Option<DepthCue>,
@@ -70,6 +72,7 @@ impl<'a> EyeScene<'a> {
             background: scene.background,
             antialias: scene.antialias,
             projection: scene.camera.projection(scene.aspect()),
+            orthographic: scene.camera.is_orthographic(),
             global_ambient: scene.global_ambient,
             model: scene.model,
             depth_cue: scene.depth_cue,

@@ -531,3 +531,78 @@ fn light_count_beyond_the_pipeline_names_lights_and_the_fix() {
     }
     common::assert_validation_clean(&ctx);
 }
+
+// ---- the model's options (issue 17) -------------------------------------------------------
+
+#[test]
+fn inner_cone_wider_than_the_cutoff() {
+    assert_error(
+        &light("kind = \"spot\"\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\ncutoff_deg = 30.0\ninner_cutoff_deg = 40.0"),
+        &["lights[0].inner_cutoff_deg", "outside [0, cutoff_deg = 30]", "e.g. 24"],
+    );
+}
+
+#[test]
+fn inner_cone_on_a_warn_light() {
+    assert_error(
+        &light("kind = \"warn\"\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\ninner_cutoff_deg = 10.0"),
+        &["lights[0].inner_cutoff_deg", "Warn", "kind = \"spot\""],
+    );
+}
+
+#[test]
+fn inner_cone_on_a_point_light() {
+    assert_error(
+        &light("kind = \"point\"\nposition = [0, 2, 0]\ninner_cutoff_deg = 10.0"),
+        &[
+            "lights[0].inner_cutoff_deg",
+            "does not apply to a point light",
+        ],
+    );
+}
+
+#[test]
+fn orthographic_height_on_a_perspective_camera() {
+    assert_error(
+        &common::scene_text::camera("eye = [0, 0, 3]\ntarget = [0, 0, 0]\nheight = 4.0"),
+        &[
+            "camera.height",
+            "orthographic camera only",
+            "projection = \"orthographic\"",
+        ],
+    );
+}
+
+#[test]
+fn orthographic_height_out_of_range() {
+    for height in ["0.0", "-2.0", "1e300"] {
+        assert_error(
+            &common::scene_text::camera(&format!(
+                "eye = [0, 0, 3]\ntarget = [0, 0, 0]\nprojection = \"orthographic\"\nheight = {height}"
+            )),
+            &["camera.height", "world units"],
+        );
+    }
+}
+
+#[test]
+fn unknown_model_option_values() {
+    for (field, value, needle) in [
+        ("light_ambient", "\"sometimes\"", "attenuated"),
+        ("cull", "\"front\"", "back"),
+        ("viewer", "\"far\"", "infinite"),
+        ("two_sided", "\"yes\"", "two_sided"),
+    ] {
+        assert_error(
+            &with_camera(&format!("[shading]\n{field} = {value}\n")),
+            &[needle],
+        );
+    }
+    assert_error(
+        &format!(
+            "{}projection = \"fisheye\"\n",
+            common::scene_text::camera("eye = [0, 0, 3]\ntarget = [0, 0, 0]")
+        ),
+        &["perspective", "orthographic"],
+    );
+}

@@ -106,6 +106,17 @@ fn two_sided_lighting_lights_a_back_face_with_its_normal_reversed() {
         [0.57, 0.51, 0.45],
         "two-sided, back face",
     );
+    // The same through an orthographic camera (flat mode then decides the side along −z).
+    let ortho = from_below("two_sided = true").replace(
+        "up = [0.0, 0.0, -1.0]\n",
+        "up = [0.0, 0.0, -1.0]\nprojection = \"orthographic\"\n",
+    );
+    check_centre(
+        &ortho,
+        &ShadingMode::ALL,
+        [0.57, 0.51, 0.45],
+        "two-sided, back face, orthographic",
+    );
 }
 
 #[test]
@@ -418,6 +429,171 @@ diffuse = [0.3, 0.3, 0.3]
                     a.compared
                 );
             }
+        }
+    }
+}
+
+/// An orthographic camera: a unit sphere 3 or 10 units away, a view 4 units high on 33 × 33
+/// pixels, a directional light along the view axis, the infinite viewer (the default for an
+/// orthographic camera).
+fn orthographic(distance: f64) -> String {
+    format!(
+        "{IMAGE}[camera]\neye = [0.0, 0.0, {distance:.1}]\ntarget = [0.0, 0.0, 0.0]\nprojection = \"orthographic\"\nheight = 4.0\n\
+         [shading]\nglobal_ambient = [0.0, 0.0, 0.0]\n\
+         [[objects]]\nshape = {{ kind = \"sphere\", segments = 256 }}\n\
+         material = {{ ka = [0.0, 0.0, 0.0], kd = [1.0, 1.0, 1.0], ks = [0.0, 0.0, 0.0], shininess = 1.0 }}\n\
+         [[lights]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\n"
+    )
+}
+
+#[test]
+fn an_orthographic_camera_sees_parallel_rays() {
+    // Pixel x's centre is at eye-space x = (2(x + 0.5)/33 − 1) · 4/2. The unit sphere covers
+    // |x| < 1, i.e. 8.25 < x + 0.5 < 24.75: pixels 8 to 24 of the middle row, 17 of them, at
+    // any distance.
+    for distance in [3.0, 10.0] {
+        let scene = common::scene_from(&orthographic(distance), None);
+        assert_eq!(
+            scene.model.viewer,
+            vkshade::shading::Viewer::Infinite,
+            "the orthographic default"
+        );
+        for (mode, frame) in ShadingMode::ALL
+            .iter()
+            .zip(&common::render(&scene, &ShadingMode::ALL))
+        {
+            let row: Vec<u32> = (0..33).filter(|&x| pixel(frame, x, 16)[3] > 0.5).collect();
+            assert_eq!(
+                row,
+                (8..=24).collect::<Vec<_>>(),
+                "{} at distance {distance}: covered pixels of the middle row",
+                mode.name()
+            );
+        }
+    }
+    // Pixel (20, 16): x = (41/33 − 1) · 2 = 16/33 = 0.4848485, y = 0; on the unit sphere the
+    // normal is the point, N = (0.4848485, 0, √(1 − 0.2350781)) = (0.4848485, 0, 0.8745982),
+    // L = +z, so I = kd · N·L = 0.8745982 (exactly, in the truth's exact sphere at the pixel
+    // centre; Phong on the 256-segment mesh within 1e-3).
+    let scene = common::scene_from(&orthographic(3.0), None);
+    let eye = EyeScene::new(&scene);
+    let truth = vkshade::reference::render_truth(
+        &eye,
+        &vkshade::reference::TruthOptions {
+            samples_per_axis: 1,
+        },
+    );
+    let t = truth.color[(16 * 33 + 20) as usize];
+    assert_near("orthographic, exact sphere", t, [0.8745982; 3], 1e-7);
+    let frame = &common::render(&scene, &[ShadingMode::Phong])[0];
+    let p = pixel(frame, 20, 16);
+    assert_near(
+        "orthographic, Phong",
+        [p[0], p[1], p[2]],
+        [0.8745982; 3],
+        1e-3,
+    );
+}
+
+#[test]
+fn orthographic_images_agree_with_the_reference_in_every_mode() {
+    for (name, shading) in [
+        ("ortho", ""),
+        ("ortho-local", "viewer = \"local\"\ntwo_sided = true"),
+    ] {
+        let text = format!(
+            r#"
+[image]
+width = 120
+height = 90
+[camera]
+eye = [1.0, 1.5, 4.0]
+target = [0.0, 0.0, 0.0]
+projection = "orthographic"
+[shading]
+specular = "blinn"
+{shading}
+[[objects]]
+shape = {{ kind = "torus", major_radius = 1.0, minor_radius = 0.4, segments = 24, sides = 12 }}
+rotate_deg = [50.0, 0.0, 10.0]
+material = {{ ka = [0.2, 0.1, 0.1], kd = [0.8, 0.4, 0.3], ks = [0.6, 0.6, 0.6], shininess = 40.0 }}
+[[objects]]
+shape = {{ kind = "plane", size = 4.0, divisions = 2 }}
+translate = [0.0, -1.0, 0.0]
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 2.0]
+attenuation = [1.0, 0.05, 0.01]
+[[lights]]
+kind = "spot"
+position = [-2.0, 2.0, 1.0]
+direction = [0.6, -0.7, -0.3]
+cutoff_deg = 40.0
+inner_cutoff_deg = 25.0
+diffuse = [0.3, 0.4, 0.9]
+"#
+        );
+        let scene = common::scene_from(&text, None);
+        let eye = EyeScene::new(&scene);
+        for (&mode, frame) in ShadingMode::ALL
+            .iter()
+            .zip(&common::render(&scene, &ShadingMode::ALL))
+        {
+            let what = format!("options-{name}-{}", mode.name());
+            common::save(frame, &what);
+            let (coverage, mean) = common::coverage_and_mean(frame);
+            assert!(
+                coverage > 0.1 && mean > 0.03,
+                "{what}: empty or black image"
+            );
+            let a = common::assert_agrees(&eye, frame, mode, 3, 1.0 / 1024.0, &what);
+            assert!(
+                a.compared >= 200,
+                "{what}: only {} pixels compared",
+                a.compared
+            );
+        }
+    }
+}
+
+/// Which side a triangle is seen from depends on the projection: a square off to the side,
+/// turned nearly edge-on, faces an orthographic view but shows its back to the eye point.
+#[test]
+fn an_orthographic_view_decides_the_side_along_the_view_axis() {
+    // The square (plane normal +y) turned −90° about z (+y → +x), then −6° about y (+x →
+    // (cos 6°, 0, sin 6°) = (0.9945219, 0, 0.1045285)), centred at x = 2, camera on +z.
+    // (rotate_deg turns about z first, then y, then x: R = Rx·Ry·Rz.)
+    // Orthographic, looking along −z: N·(0, 0, 1) = 0.1045 > 0, a front face. From the eye
+    // point (0, 0, 12) the centre's direction to the eye is (−2, 0, 12): N·that = −1.989 +
+    // 1.254 < 0, a back face. Two-sided lighting must not flip it: with L = +z (the light travels
+    // −z), I = kd · N·L = 0.1045285; flipped it would be 0.
+    let text = format!(
+        "{IMAGE}[camera]\neye = [0.0, 0.0, 12.0]\ntarget = [0.0, 0.0, 0.0]\nprojection = \"orthographic\"\nheight = 6.0\n\
+         [shading]\nglobal_ambient = [0.0, 0.0, 0.0]\ntwo_sided = true\n\
+         [[objects]]\nshape = {{ kind = \"plane\", size = 20.0 }}\nrotate_deg = [0.0, -6.0, -90.0]\ntranslate = [2.0, 0.0, 0.0]\n\
+         material = {{ ka = [0.0, 0.0, 0.0], kd = [1.0, 1.0, 1.0], ks = [0.0, 0.0, 0.0], shininess = 1.0 }}\n\
+         [[lights]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\n"
+    );
+    let scene = common::scene_from(&text, None);
+    let eye = EyeScene::new(&scene);
+    let reference = Reference::new(&eye);
+    let frames = common::render(&scene, &ShadingMode::ALL);
+    // The square's in-plane axes are (0, −1, 0) and (−0.1045, 0, 0.9945), 10 units each way,
+    // so it spans x = 2 ± 1.045 (nearly edge-on) and depths 12 ± 9.9: columns 22 to 32 of a 6-unit-wide, 33-pixel
+    // view (x = (2(c + 0.5)/33 − 1) · 3). The side seen is the same at every point of it:
+    // N·(P − eye) is N·(centre − eye) for every P in its plane.
+    for (mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+        for x in 23..=25 {
+            let p = pixel(frame, x, 16);
+            assert_eq!(p[3], 1.0, "{}: pixel {x} not covered", mode.name());
+            assert_near(
+                &format!("orthographic side, {} pixel {x}", mode.name()),
+                [p[0], p[1], p[2]],
+                [0.1045285; 3],
+                1e-5,
+            );
+            let r = reference.pixel(x, 16, *mode).expect("covered");
+            assert_near("reference", r.to_array(), [0.1045285; 3], 1e-6);
         }
     }
 }

@@ -70,7 +70,7 @@ material = {{ ka = [0.2, 0.1, 0.1], kd = [0.8, 0.4, 0.3], ks = [0.6, 0.6, 0.6], 
 fn closed_form_sample(eye: &EyeScene, r: &Reference, x: f64, y: f64) -> Option<DVec3> {
     let draw = &eye.draws[0];
     let c = draw.model_view.transform_point3(DVec3::ZERO);
-    let dir = r.ray(x, y);
+    let dir = r.ray(x, y).dir;
     let m = dir.dot(c);
     let disc = m * m - c.length_squared() + 1.0;
     if disc < 0.0 {

@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use crate::scene::{unit_vector, Camera};
+use crate::scene::{unit_vector, Camera, Projection};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum CameraPath {
@@ -82,6 +82,14 @@ fn lerp(a: &Camera, b: &Camera, s: f64) -> Camera {
         fov_y_deg: mix(a.fov_y_deg, b.fov_y_deg),
         near: mix(a.near, b.near),
         far: mix(a.far, b.far),
+        projection: match (a.projection, b.projection) {
+            (Projection::Orthographic { height: h0 }, Projection::Orthographic { height: h1 }) => {
+                Projection::Orthographic {
+                    height: mix(h0, h1),
+                }
+            }
+            _ => a.projection,
+        },
     }
 }
 
@@ -97,6 +105,7 @@ mod tests {
             fov_y_deg: 40.0,
             near: 0.1,
             far: 50.0,
+            projection: Projection::Perspective,
         }
     }
 

@@ -332,6 +332,7 @@ fn with_fields(base: &Camera, f: &CameraFields) -> std::result::Result<Camera, P
         fov_y_deg: f.fov_y_deg.unwrap_or(base.fov_y_deg),
         near: f.near.unwrap_or(base.near),
         far: f.far.unwrap_or(base.far),
+        projection: base.projection,
     })
 }
 

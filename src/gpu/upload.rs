@@ -23,7 +23,7 @@ pub struct GpuFrame {
     /// x: light count, y: specular model, z: flat method, w: overflow.
     pub params: [u32; 4],
     /// x: light ambient attenuated (0) or constant (1), y: two-sided lighting, z: infinite
-    /// viewer, w: unused.
+    /// viewer, w: orthographic camera.
     pub model: [u32; 4],
 }
 
@@ -188,7 +188,7 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
             (scene.model.light_ambient == LightAmbient::Constant) as u32,
             scene.model.two_sided as u32,
             (scene.model.viewer == Viewer::Infinite) as u32,
-            0,
+            scene.orthographic as u32,
         ],
     };
     // Sorted by kind (points, directional, spots, Warn's): the specialised light loops rely on it.

@@ -11,5 +11,5 @@ mod truth;
 pub use agreement::{agree, Agreement};
 pub use bvh::Hit;
 pub use lighting::{gap, power_near_one, unit_or, Lighting};
-pub use raycast::Reference;
+pub use raycast::{Ray, Reference};
 pub use truth::{render_truth, Truth, TruthOptions};

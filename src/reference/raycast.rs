@@ -37,6 +37,13 @@ impl EyeMesh {
     }
 }
 
+/// An eye-space ray: `origin + t·dir`, `dir` unit length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ray {
+    pub origin: DVec3,
+    pub dir: DVec3,
+}
+
 pub struct Reference<'a> {
     scene: &'a EyeScene<'a>,
     meshes: Vec<EyeMesh>,
@@ -84,9 +91,9 @@ impl<'a> Reference<'a> {
         }
     }
 
-    /// Whether the point at `distance` along the unit eye ray `dir` lies inside the depth range.
-    pub(super) fn in_depth_range(&self, dir: DVec3, distance: f64) -> bool {
-        let depth = distance * -dir.z;
+    /// Whether the point at `distance` along the eye ray lies inside the depth range.
+    pub(super) fn in_depth_range(&self, ray: &Ray, distance: f64) -> bool {
+        let depth = -(ray.origin.z + distance * ray.dir.z);
         depth >= self.near && depth <= self.far
     }
 
@@ -94,26 +101,37 @@ impl<'a> Reference<'a> {
         Lighting::of(self.scene)
     }
 
-    /// The unit ray direction from the eye through image point (x, y) in pixels (0,0 = top-left
-    /// corner; pixel centers are at +0.5).
-    pub fn ray(&self, x: f64, y: f64) -> DVec3 {
+    /// The eye ray through image point (x, y) in pixels (0,0 = top-left corner; pixel centers
+    /// are at +0.5): from the eye, or, for an orthographic camera, from the plane z = 0 along −z.
+    pub fn ray(&self, x: f64, y: f64) -> Ray {
         let ndc_x = 2.0 * x / self.scene.width as f64 - 1.0;
         let ndc_y = 2.0 * y / self.scene.height as f64 - 1.0;
         let p = self.inverse_projection * DVec4::new(ndc_x, ndc_y, 0.5, 1.0);
-        (p.truncate() / p.w).normalize()
+        let p = p.truncate() / p.w;
+        if self.scene.orthographic {
+            Ray {
+                origin: DVec3::new(p.x, p.y, 0.0),
+                dir: DVec3::NEG_Z,
+            }
+        } else {
+            Ray {
+                origin: DVec3::ZERO,
+                dir: p.normalize(),
+            }
+        }
     }
 
     /// The nearest triangle that the ray through (x, y) meets inside the depth range.
     pub fn hit(&self, x: f64, y: f64) -> Option<Hit> {
-        self.nearest(self.ray(x, y))
+        self.nearest(&self.ray(x, y))
     }
 
-    /// The nearest triangle that the unit eye ray `dir` meets inside the depth range; on equal
-    /// distances the lowest draw, then triangle, wins.
-    pub(super) fn nearest(&self, dir: DVec3) -> Option<Hit> {
+    /// The nearest triangle that `ray` meets inside the depth range; on equal distances the
+    /// lowest draw, then triangle, wins.
+    pub(super) fn nearest(&self, ray: &Ray) -> Option<Hit> {
         let cull = self.scene.model.cull == Cull::Back;
-        self.bvh.nearest(DVec3::ZERO, dir, |h| {
-            self.in_depth_range(dir, h.distance) && !(cull && self.seen_from_behind(h))
+        self.bvh.nearest(ray.origin, ray.dir, |h| {
+            self.in_depth_range(ray, h.distance) && !(cull && self.seen_from_behind(h))
         })
     }
 
@@ -125,7 +143,13 @@ impl<'a> Reference<'a> {
             .mesh
             .triangle(hit.triangle)
             .map(|i| mesh.positions[i]);
-        (p1 - p0).cross(p2 - p0).dot(p0) > 0.0
+        // The direction the eye looks in at p0.
+        let look = if self.scene.orthographic {
+            DVec3::NEG_Z
+        } else {
+            p0
+        };
+        (p1 - p0).cross(p2 - p0).dot(look) > 0.0
     }
 
     /// The color that `mode` gives at `hit`, unquantised, interpolated as the scene says.
@@ -255,12 +279,13 @@ mod tests {
 
     /// The ray caster as it was before the BVH: every draw, every triangle, in order.
     fn linear_hit(r: &Reference, x: f64, y: f64) -> Option<Hit> {
-        let dir = r.ray(x, y);
+        let ray = r.ray(x, y);
+        let dir = ray.dir;
         let mut best: Option<Hit> = None;
         for (d, (mesh, draw)) in r.meshes.iter().zip(&r.scene.draws).enumerate() {
             for t in 0..draw.mesh.triangle_count() {
                 let corners = draw.mesh.triangle(t).map(|i| mesh.positions[i]);
-                let Some((dist, b1, b2)) = intersect(DVec3::ZERO, dir, corners) else {
+                let Some((dist, b1, b2)) = intersect(ray.origin, dir, corners) else {
                     continue;
                 };
                 let depth = dist * -dir.z;

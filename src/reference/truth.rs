@@ -162,14 +162,15 @@ impl<'a> Tracer<'a> {
 
     /// The exact color where the ray through image point (x, y) meets the scene.
     fn sample(&self, x: f64, y: f64) -> Option<DVec3> {
-        let dir = self.meshes.ray(x, y);
-        let mut best = self.meshes.nearest(dir).map(Nearest::Mesh);
+        let ray = self.meshes.ray(x, y);
+        let dir = ray.dir;
+        let mut best = self.meshes.nearest(&ray).map(Nearest::Mesh);
         // The exact surfaces' normals point outward, as their meshes' windings do: a normal
         // turned away from the eye marks the side the rasteriser sees as the back.
         let cull = self.scene.model.cull == Cull::Back;
         for surface in &self.surfaces {
-            let Some(hit) = surface.nearest(DVec3::ZERO, dir, |t, n| {
-                self.meshes.in_depth_range(dir, t) && !(cull && n.dot(dir) > 0.0)
+            let Some(hit) = surface.nearest(ray.origin, dir, |t, n| {
+                self.meshes.in_depth_range(&ray, t) && !(cull && n.dot(dir) > 0.0)
             }) else {
                 continue;
             };
@@ -189,7 +190,7 @@ impl<'a> Tracer<'a> {
             )),
             Nearest::Surface(hit) => {
                 let draw = &self.scene.draws[hit.draw];
-                let p = dir * hit.distance;
+                let p = ray.origin + dir * hit.distance;
                 let lighting = self.meshes.lighting();
                 let from_behind = hit.normal.dot(dir) > 0.0;
                 let n = if self.scene.model.two_sided && from_behind {

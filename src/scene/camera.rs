@@ -1,4 +1,4 @@
-//! A perspective pinhole camera and its matrices, composed in f64.
+//! The camera, a perspective pinhole or an orthographic view, and its matrices, composed in f64.
 
 use glam::{DMat4, DVec3};
 
@@ -10,10 +10,26 @@ pub struct Camera {
     pub eye: DVec3,
     pub target: DVec3,
     pub up: DVec3,
+    /// The perspective's vertical field of view (unused by an orthographic camera).
     pub fov_y_deg: f64,
     pub near: f64,
     pub far: f64,
+    pub projection: Projection,
 }
+
+/// How eye space maps to the image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// Rays from the eye through the image: things farther away look smaller.
+    Perspective,
+    /// Parallel rays along the view axis; `height` is the view's height in world units.
+    Orthographic { height: f64 },
+}
+
+/// The largest orthographic view height: its reciprocal must stay a normal f32.
+pub const MAX_ORTHO_HEIGHT: f64 = 1e18;
+/// The smallest one: below it a pixel is smaller than f32 resolves positions near the axis.
+pub const MIN_ORTHO_HEIGHT: f64 = 1e-12;
 
 impl Camera {
     /// World to eye space (right-handed, looking down -z).
@@ -26,10 +42,24 @@ impl Camera {
     /// reversing it puts that crowding where a float depth buffer has its finest steps (near
     /// 0), so near = 1e-4 with far = 1e6 still separates surfaces 0.5 apart at depth 1000.
     pub fn projection(&self, aspect: f64) -> DMat4 {
-        // perspective_rh maps its first plane to depth 0: give it the far plane first.
-        let mut p = DMat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.far, self.near);
+        // Both map their first depth plane to depth 0: give them the far plane first.
+        let mut p = match self.projection {
+            Projection::Perspective => {
+                DMat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.far, self.near)
+            }
+            // Linear depth needs no reversal for precision, but reversed Z keeps one depth
+            // test (GREATER) for both projections.
+            Projection::Orthographic { height } => {
+                let (h, w) = (height / 2.0, height * aspect / 2.0);
+                DMat4::orthographic_rh(-w, w, -h, h, self.far, self.near)
+            }
+        };
         p.y_axis.y = -p.y_axis.y;
         p
+    }
+
+    pub fn is_orthographic(&self) -> bool {
+        matches!(self.projection, Projection::Orthographic { .. })
     }
 
     /// Why this camera cannot be used, as the field (named as in a scene file's `[camera]`) and
@@ -66,6 +96,17 @@ impl Camera {
                 "up",
                 "is parallel to the view direction: pick another up".into(),
             ));
+        }
+        if let Projection::Orthographic { height } = self.projection {
+            if !(MIN_ORTHO_HEIGHT..=MAX_ORTHO_HEIGHT).contains(&height) {
+                return Some((
+                    "height",
+                    format!(
+                        "{} is outside {MIN_ORTHO_HEIGHT:e} to {MAX_ORTHO_HEIGHT:e}: the orthographic view's height in world units, e.g. 4",
+                        num(height)
+                    ),
+                ));
+            }
         }
         if !(MIN_FOV_DEG..=MAX_FOV_DEG).contains(&self.fov_y_deg) {
             return Some((

@@ -11,21 +11,21 @@ use glam::{DMat4, DQuat, DVec3, EulerRot};
 use super::values::{
     exact, exponent_problem, num, point_problem, MAX_ANGLE_DEG, MAX_COORDINATE, MAX_DEPTH, MIN_SIZE,
 };
-use super::{Camera, DepthCue, Material, Object, Part, Scene};
+use super::{Camera, DepthCue, Material, Object, Part, Projection, Scene};
 use crate::antialias::{self, Antialias, Filter};
 use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::input::{self, shown};
 use crate::material::MAX_COEFFICIENT;
 use crate::mesh::{self, NormalOptions, NormalSource, Shape};
-use crate::shading::ModelChoices;
+use crate::shading::{ModelChoices, Viewer};
 
 mod lights;
 mod schema;
 
 use schema::{
-    CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, NormalsFile, ObjectFile, Scale,
-    SceneFile, ShapeFile, Weld,
+    CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, NormalsFile, ObjectFile,
+    ProjectionFile, Scale, SceneFile, ShapeFile, Weld,
 };
 
 /// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
@@ -290,6 +290,11 @@ impl Validator<'_> {
             .enumerate()
             .map(|(i, l)| self.light(i, l))
             .collect::<Result<Vec<_>>>()?;
+        let viewer = raw.shading.viewer.unwrap_or(if camera.is_orthographic() {
+            Viewer::Infinite
+        } else {
+            Viewer::Local
+        });
         Ok(Scene {
             width,
             height,
@@ -307,7 +312,7 @@ impl Validator<'_> {
                 light_ambient: raw.shading.light_ambient,
                 two_sided: raw.shading.two_sided,
                 cull: raw.shading.cull,
-                viewer: raw.shading.viewer,
+                viewer,
             },
             global_ambient,
             depth_cue,
@@ -399,13 +404,34 @@ impl Validator<'_> {
                 .map(DVec3::from_array)
                 .map_err(|m| self.err(format!("camera.{field}"), m))
         };
+        let eye = three("eye", &c.eye)?;
+        let target = three("target", &c.target)?;
+        let projection = match c.projection {
+            ProjectionFile::Perspective => {
+                if c.height.is_some() {
+                    return Err(self.err(
+                        "camera.height",
+                        "applies to an orthographic camera only: add projection = \"orthographic\", or remove it (fov_y_deg sets a perspective's view)",
+                    ));
+                }
+                Projection::Perspective
+            }
+            // By default, what the perspective would see at the target's distance, so switching
+            // the projection keeps the framing there.
+            ProjectionFile::Orthographic => Projection::Orthographic {
+                height: c.height.unwrap_or_else(|| {
+                    2.0 * (target - eye).length() * (c.fov_y_deg.to_radians() / 2.0).tan()
+                }),
+            },
+        };
         let camera = Camera {
-            eye: three("eye", &c.eye)?,
-            target: three("target", &c.target)?,
+            eye,
+            target,
             up: three("up", &c.up)?,
             fov_y_deg: c.fov_y_deg,
             near: c.near,
             far: c.far,
+            projection,
         };
         match camera.problem() {
             Some((field, message)) => Err(self.err(format!("camera.{field}"), message)),

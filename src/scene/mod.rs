@@ -9,7 +9,7 @@ mod values;
 use glam::{DMat4, DVec3};
 
 pub use crate::material::Material;
-pub use camera::Camera;
+pub use camera::{Camera, Projection};
 pub use depth_cue::DepthCue;
 pub use file::{load, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};

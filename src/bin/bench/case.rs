@@ -17,7 +17,9 @@ use vkshade::metrics::{self, ErrorStats, ImageErrors};
 use crate::timing::{MedianCi, Spread};
 use vkshade::output;
 use vkshade::reference::{render_truth, Truth, TruthOptions};
-use vkshade::scene::{Attenuation, Camera, Light, LightKind, Material, Object, Part, Scene};
+use vkshade::scene::{
+    Attenuation, Camera, Light, LightKind, Material, Object, Part, Projection, Scene,
+};
 use vkshade::shading::{FlatMethod, Interpolation, ModelChoices, ShadingMode, SpecularModel};
 
 /// What the sweep renders: an analytic sphere or torus at a tessellation, or a mesh file.
@@ -197,6 +199,7 @@ pub fn scene(case: &Case) -> Scene {
             fov_y_deg: 40.0,
             near: 0.5,
             far: 10.0,
+            projection: Projection::Perspective,
         },
         mode: ShadingMode::Phong,
         model: ModelChoices {

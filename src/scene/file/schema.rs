@@ -86,6 +86,18 @@ pub(super) struct CameraFile {
     pub(super) near: f64,
     #[serde(default = "default_far")]
     pub(super) far: f64,
+    #[serde(default)]
+    pub(super) projection: ProjectionFile,
+    /// Orthographic: the view's height in world units.
+    pub(super) height: Option<f64>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum ProjectionFile {
+    #[default]
+    Perspective,
+    Orthographic,
 }
 
 pub(super) fn zero3() -> Vec<f64> {
@@ -117,7 +129,8 @@ pub(super) struct ShadingFile {
     pub(super) light_ambient: LightAmbient,
     pub(super) two_sided: bool,
     pub(super) cull: Cull,
-    pub(super) viewer: Viewer,
+    /// Local for a perspective camera, infinite for an orthographic one, where not given.
+    pub(super) viewer: Option<Viewer>,
 }
 
 impl Default for ShadingFile {
@@ -133,7 +146,7 @@ impl Default for ShadingFile {
             light_ambient: LightAmbient::Attenuated,
             two_sided: false,
             cull: Cull::None,
-            viewer: Viewer::Local,
+            viewer: None,
         }
     }
 }
