@@ -597,3 +597,56 @@ fn an_orthographic_view_decides_the_side_along_the_view_axis() {
         }
     }
 }
+
+/// The hard spot edge aliases: one sample per pixel puts each edge pixel wholly inside or
+/// outside the cone, half a jump from the area average the truth has there. A soft edge is a
+/// smooth signal and has no such error; supersampling only shrinks the hard edge's.
+/// Measured against the truth at 8 × 8 samples per pixel, Phong on a plane (exact there).
+#[test]
+fn the_hard_spot_edge_aliases_and_the_soft_one_does_not() {
+    let scene = |edge: &str, supersample: u32| {
+        format!(
+            "[image]\nwidth = 128\nheight = 128\nsupersample = {supersample}\n\
+             [camera]\neye = [0.0, 6.0, 0.01]\ntarget = [0.0, 0.0, 0.0]\n\
+             [shading]\nglobal_ambient = [0.0, 0.0, 0.0]\n\
+             [[objects]]\nshape = {{ kind = \"plane\", size = 12.0 }}\n\
+             material = {{ ka = [0.0, 0.0, 0.0], kd = [0.8, 0.8, 0.8], ks = [0.0, 0.0, 0.0], shininess = 1.0 }}\n\
+             [[lights]]\nkind = \"spot\"\nposition = [0.3, 3.0, 0.2]\ndirection = [0.0, -1.0, 0.0]\nexponent = 0.0\n{edge}\n"
+        )
+    };
+    let measure = |edge: &str, supersample: u32| {
+        let scene = common::scene_from(&scene(edge, supersample), None);
+        let eye = EyeScene::new(&scene);
+        let frame = &common::render(&scene, &[ShadingMode::Phong])[0];
+        let truth = vkshade::reference::render_truth(
+            &eye,
+            &vkshade::reference::TruthOptions {
+                samples_per_axis: 8,
+            },
+        );
+        let e = vkshade::metrics::compare(frame, &truth).interior;
+        eprintln!(
+            "{:>42}, supersample {supersample}: RMSE {:.2e}, max {:.3}, over 8/255 {:.2}%",
+            edge.replace('\n', ", "),
+            e.rmse,
+            e.max_abs,
+            100.0 * e.over_8_255
+        );
+        e
+    };
+    let hard = measure("cutoff_deg = 30.0", 1);
+    let hard_ss = measure("cutoff_deg = 30.0", 4);
+    let soft = measure("cutoff_deg = 30.0\ninner_cutoff_deg = 22.0", 1);
+    // The jump at the edge is kd · cos θ ≈ 0.8 · 0.87; an edge pixel's error reaches a good
+    // part of it.
+    assert!(hard.max_abs > 0.2, "hard edge, 1 spp: {hard:?}");
+    assert!(
+        hard_ss.max_abs < hard.max_abs && hard_ss.rmse < hard.rmse / 2.0,
+        "{hard_ss:?}"
+    );
+    assert!(soft.max_abs < 8.0 / 255.0, "soft edge, 1 spp: {soft:?}");
+    assert!(
+        soft.rmse < hard.rmse / 10.0,
+        "soft {soft:?} vs hard {hard:?}"
+    );
+}
