@@ -650,3 +650,26 @@ fn the_hard_spot_edge_aliases_and_the_soft_one_does_not() {
         "soft {soft:?} vs hard {hard:?}"
     );
 }
+
+/// The specular term is on exactly where N·L > 0 (no threshold). With e = 0 it is ks·Is
+/// wherever it is on (x^0 = 1), so its switch shows directly.
+#[test]
+fn the_specular_term_switches_exactly_at_n_dot_l_zero() {
+    // A square facing the camera (N = +z), a directional light travelling (−cos α, 0, −sin α)
+    // so L = (cos α, 0, sin α) and N·L = sin α; the infinite viewer.
+    let text = |sin_alpha: f64| {
+        let cos_alpha = (1.0 - sin_alpha * sin_alpha).sqrt();
+        facing(
+            "viewer = \"infinite\"",
+            "{ ka = [0.0, 0.0, 0.0], kd = [1.0, 1.0, 1.0], ks = [0.5, 0.5, 0.5], shininess = 0.0 }",
+        )
+        .replace(
+            "direction = [0.0, 0.0, -1.0]",
+            &format!("direction = [{:.17}, 0.0, {:.17}]", -cos_alpha, -sin_alpha),
+        )
+    };
+    // N·L = 5e-5: I = kd·N·L + ks·1 = 0.00005 + 0.5 = 0.50005 (a 1e-4 threshold gave 0.00005).
+    check_centre(&text(5e-5), &ShadingMode::ALL, [0.50005; 3], "N·L = 5e-5");
+    // N·L = 0 exactly (the light in the square's plane): no diffuse, no specular, I = 0.
+    check_centre(&text(0.0), &ShadingMode::ALL, [0.0; 3], "N·L = 0");
+}
