@@ -32,7 +32,7 @@ use glam::DVec3;
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
 use vkshade::gpu::RenderOptions;
-use vkshade::reference::{Hit, Lighting, Reference};
+use vkshade::reference::{Lighting, Reference};
 use vkshade::scene::Scene;
 use vkshade::shading::ShadingMode;
 
@@ -46,9 +46,6 @@ struct Probe {
     mode: ShadingMode,
     pixel: (u32, u32),
     want: [f64; 3],
-    /// Where the reference is asked instead of through the pixel's ray: this hit (see
-    /// `on_edge`).
-    hit: Option<Hit>,
 }
 
 fn probe(what: &'static str, mode: ShadingMode, pixel: (u32, u32), want: [f64; 3]) -> Probe {
@@ -57,23 +54,7 @@ fn probe(what: &'static str, mode: ShadingMode, pixel: (u32, u32), want: [f64; 3
         mode,
         pixel,
         want,
-        hit: None,
     }
-}
-
-/// A probe whose pixel centre lies exactly on the edge two triangles share. The GPU's
-/// rasteriser gives the pixel to exactly one of them (the top-left rule); the reference's ray
-/// caster (Möller–Trumbore, not watertight) may give it to neither, its ray passing a rounding
-/// error beside both. So the reference is asked at the point itself: triangle `triangle` of
-/// draw 0 with the eye-space (perspective-correct) weights `barycentric` of its corners.
-fn on_edge(mut p: Probe, triangle: usize, barycentric: [f64; 3]) -> Probe {
-    p.hit = Some(Hit {
-        draw: 0,
-        triangle,
-        barycentric,
-        distance: 0.0, // unused by shading
-    });
-    p
 }
 
 fn grey(v: f64) -> [f64; 3] {
@@ -122,13 +103,13 @@ fn check(
             p.pixel
         );
         let (x, y) = p.pixel;
-        let r = match &p.hit {
-            Some(hit) => reference.shade(hit, p.mode),
-            None => reference
-                .pixel(x, y, p.mode)
-                .unwrap_or_else(|| panic!("{label}: the reference sees nothing at this pixel")),
-        }
-        .to_array();
+        // A pixel centre exactly on an edge two triangles share (the tilted quad's (10, 4)): the rasteriser
+        // gives it to one (the top-left rule), the reference's watertight ray test to both (the
+        // lower triangle wins the tie); an edge point's value depends on that edge alone.
+        let r = reference
+            .pixel(x, y, p.mode)
+            .unwrap_or_else(|| panic!("{label}: the reference sees nothing at this pixel"))
+            .to_array();
         let m = modes.iter().position(|&m| m == p.mode).unwrap();
         let gpu = |frames: &[Frame]| {
             let g = frames[m].pixel(x, y);
@@ -650,11 +631,6 @@ f 3//3 4//4 2//2
 //                       I = 11.72/√214.568 = 0.80010
 // The near vertex A (z = 2) gains weight over the far one C (z = 8).
 
-/// The edge point (10.5, 4.5) on triangle A C B (corners in that order): its eye-space weights
-/// are the perspective-correct ones, (A, C, B) = (0, 1/7, 6/7); the reference turns them into
-/// the screen-linear (0, 1/4, 3/4) itself where the scene asks for that.
-const EDGE: [f64; 3] = [0.0, 1.0 / 7.0, 6.0 / 7.0];
-
 #[test]
 fn gouraud_and_phong_inside_a_triangle_screen_linear() {
     let (_dir, scene) = mesh_scene(
@@ -669,14 +645,10 @@ fn gouraud_and_phong_inside_a_triangle_screen_linear() {
         &scene,
         F32_INPUT,
         &[
-            on_edge(probe("edge point", Gouraud, (10, 4), grey(0.52)), 0, EDGE),
+            probe("edge point", Gouraud, (10, 4), grey(0.52)),
             probe("interior point", Gouraud, (4, 4), grey(0.72)),
             probe("interior point", Gouraud, (2, 10), grey(1.28 / 3.0)),
-            on_edge(
-                probe("edge point", Phong, (10, 4), grey(0.52 / 0.688f64.sqrt())),
-                0,
-                EDGE,
-            ),
+            probe("edge point", Phong, (10, 4), grey(0.52 / 0.688f64.sqrt())),
             probe(
                 "interior point",
                 Phong,
@@ -708,18 +680,10 @@ fn gouraud_and_phong_inside_a_triangle_perspective_correct() {
         &scene,
         F32_INPUT,
         &[
-            on_edge(
-                probe("edge point", Gouraud, (10, 4), grey(3.88 / 7.0)),
-                0,
-                EDGE,
-            ),
+            probe("edge point", Gouraud, (10, 4), grey(3.88 / 7.0)),
             probe("interior point", Gouraud, (4, 4), grey(9.48 / 11.0)),
             probe("interior point", Gouraud, (2, 10), grey(11.72 / 19.0)),
-            on_edge(
-                probe("edge point", Phong, (10, 4), grey(3.88 / 39.016f64.sqrt())),
-                0,
-                EDGE,
-            ),
+            probe("edge point", Phong, (10, 4), grey(3.88 / 39.016f64.sqrt())),
             probe(
                 "interior point",
                 Phong,

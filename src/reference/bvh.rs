@@ -259,28 +259,47 @@ fn better(hit: &Hit, best: Option<&Hit>) -> bool {
     })
 }
 
-/// Möller–Trumbore for the ray `origin + t·dir`: (t, b1, b2) with t > 0, two-sided.
+/// The ray `origin + t·dir` against a triangle: (t, b1, b2) with t > 0, two-sided, watertight
+/// (Woop, Benthin & Wald 2013). The corners are sheared into the ray's frame, where each edge
+/// function depends on that edge's two corners alone, so the two triangles sharing an edge
+/// compute the same value with opposite signs, and a ray exactly on the edge hits both (the
+/// caller's tie-break picks one) instead of slipping between them by a rounding error, as
+/// Möller–Trumbore's test could.
 pub fn intersect(origin: DVec3, dir: DVec3, [p0, p1, p2]: [DVec3; 3]) -> Option<(f64, f64, f64)> {
-    let e1 = p1 - p0;
-    let e2 = p2 - p0;
-    let h = dir.cross(e2);
-    let det = e1.dot(h);
-    if det.abs() < 1e-300 {
+    // kz: the ray's largest axis; kx, ky the others, swapped to keep the winding.
+    let abs = dir.abs();
+    let kz = if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    };
+    let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+    if dir[kz] < 0.0 {
+        std::mem::swap(&mut kx, &mut ky);
+    }
+    let (sx, sy, sz) = (dir[kx] / dir[kz], dir[ky] / dir[kz], 1.0 / dir[kz]);
+    let shear = |p: DVec3| {
+        let a = p - origin;
+        (a[kx] - sx * a[kz], a[ky] - sy * a[kz], sz * a[kz])
+    };
+    let (ax, ay, az) = shear(p0);
+    let (bx, by, bz) = shear(p1);
+    let (cx, cy, cz) = shear(p2);
+    // Edge functions: u is p0's weight (the edge p1 p2), v p1's, w p2's.
+    let u = cx * by - cy * bx;
+    let v = ax * cy - ay * cx;
+    let w = bx * ay - by * ax;
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
         return None; // the ray is parallel to the triangle, or the triangle has no area
     }
-    let inv = 1.0 / det;
-    let s = origin - p0;
-    let b1 = s.dot(h) * inv;
-    if !(0.0..=1.0).contains(&b1) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let b2 = dir.dot(q) * inv;
-    if b2 < 0.0 || b1 + b2 > 1.0 {
-        return None;
-    }
-    let t = e2.dot(q) * inv;
-    (t > 0.0).then_some((t, b1, b2))
+    let t = (u * az + v * bz + w * cz) / det;
+    (t > 0.0).then_some((t, v / det, w / det))
 }
 
 #[cfg(test)]
@@ -347,6 +366,30 @@ mod tests {
             hits += usize::from(fast.is_some());
         }
         assert!(hits > rays / 4, "only {hits} of {rays} rays hit");
+    }
+
+    /// Watertight: rays aimed at points on the edge two triangles share (a skewed quad's
+    /// diagonal, in general position) never pass between them.
+    #[test]
+    fn no_ray_slips_between_two_triangles_sharing_an_edge() {
+        let q = [
+            DVec3::new(-1.3, -0.7, -3.1),
+            DVec3::new(1.1, -0.9, -2.6),
+            DVec3::new(0.9, 1.2, -3.7),
+            DVec3::new(-1.2, 0.8, -3.3),
+        ];
+        let (first, second) = ([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
+        let mut rng = Rng(0x9e3779b97f4a7c15);
+        for _ in 0..20_000 {
+            let s = rng.unit();
+            let on_edge = q[0] + (q[2] - q[0]) * s;
+            let origin = DVec3::new(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit());
+            let dir = (on_edge - origin).normalize();
+            assert!(
+                intersect(origin, dir, first).is_some() || intersect(origin, dir, second).is_some(),
+                "the ray through {on_edge} from {origin} missed both triangles"
+            );
+        }
     }
 
     #[test]
