@@ -349,6 +349,29 @@ fn a_directional_light_with_attenuation_gets_a_warning() {
     );
 }
 
+/// Saves `frame` for a person to look at; asserts it is lit, agrees with the reference within
+/// a quarter of an 8-bit step, and compares at least `min_compared` pixels.
+fn assert_lit_and_agrees(
+    eye: &EyeScene,
+    frame: &Frame,
+    mode: ShadingMode,
+    what: &str,
+    min_compared: usize,
+) {
+    common::save(frame, what);
+    let (coverage, mean) = common::coverage_and_mean(frame);
+    assert!(
+        coverage > 0.1 && mean > 0.03,
+        "{what}: empty or black image"
+    );
+    let a = common::assert_agrees(eye, frame, mode, 3, 1.0 / 1024.0, what);
+    assert!(
+        a.compared >= min_compared,
+        "{what}: only {} pixels compared",
+        a.compared
+    );
+}
+
 /// Every option, on a scene with curved surfaces, several lights and both sides in view: the
 /// GPU agrees with the reference in every mode, specialised and generic.
 #[test]
@@ -414,20 +437,9 @@ diffuse = [0.3, 0.3, 0.3]
         );
         for (i, &mode) in ShadingMode::ALL.iter().enumerate() {
             for (path, frame) in [("specialised", &specialised[i]), ("generic", &generic[i])] {
-                let what = format!("options-{name}-{}-{path}", mode.name());
-                common::save(frame, &what);
-                let (coverage, mean) = common::coverage_and_mean(frame);
-                assert!(
-                    coverage > 0.1 && mean > 0.03,
-                    "{what}: empty or black image"
-                );
-                let a = common::assert_agrees(&eye, frame, mode, 3, 1.0 / 1024.0, &what);
                 // Culling leaves the sphere alone, and flat mode samples away from edges.
-                assert!(
-                    a.compared >= 80,
-                    "{what}: only {} pixels compared",
-                    a.compared
-                );
+                let what = format!("options-{name}-{}-{path}", mode.name());
+                assert_lit_and_agrees(&eye, frame, mode, &what, 80);
             }
         }
     }
@@ -540,18 +552,7 @@ diffuse = [0.3, 0.4, 0.9]
             .zip(&common::render(&scene, &ShadingMode::ALL))
         {
             let what = format!("options-{name}-{}", mode.name());
-            common::save(frame, &what);
-            let (coverage, mean) = common::coverage_and_mean(frame);
-            assert!(
-                coverage > 0.1 && mean > 0.03,
-                "{what}: empty or black image"
-            );
-            let a = common::assert_agrees(&eye, frame, mode, 3, 1.0 / 1024.0, &what);
-            assert!(
-                a.compared >= 200,
-                "{what}: only {} pixels compared",
-                a.compared
-            );
+            assert_lit_and_agrees(&eye, frame, mode, &what, 200);
         }
     }
 }
