@@ -1,6 +1,7 @@
 //! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
-//! file:line message. Stages that include interpolation.glsl get a screen-linear variant too.
+//! file:line message. Stages that include interpolation.glsl get a screen-linear variant too,
+//! and stages with varyings for two-sided lighting a two-sided one.
 //! `#include "interface.glsl"` is generated from src/gpu/interface.rs, the one place where the
 //! binding numbers, light-kind codes and specialization constants are written.
 
@@ -39,13 +40,38 @@ fn main() {
         let file_name = path.file_name().unwrap().to_string_lossy().into_owned();
         // A qualifier cannot be a specialization constant: a stage that includes
         // interpolation.glsl is compiled a second time with SCREEN_LINEAR defined
-        // (gouraud.vert -> gouraud.vert.spv and gouraud-screen-linear.vert.spv).
-        let mut variants = vec![(file_name.clone(), None)];
-        if source.contains("#include \"interpolation.glsl\"") {
-            let (stem, ext) = file_name.split_once('.').expect("a stage has an extension");
-            variants.push((format!("{stem}-screen-linear.{ext}"), Some("SCREEN_LINEAR")));
+        // (gouraud.vert -> gouraud.vert.spv and gouraud-screen-linear.vert.spv). Nor can a
+        // varying: a stage with varyings for two-sided lighting only (Gouraud's back colors,
+        // which cost a one-sided frame 3 to 7 % on lavapipe) is compiled with and without
+        // TWO_SIDED_VARYINGS too (gouraud-two-sided.vert, gouraud-screen-linear-two-sided.vert).
+        let (stem, ext) = file_name.split_once('.').expect("a stage has an extension");
+        let mut variants = vec![(stem.to_string(), Vec::new())];
+        for (marker, suffix, define) in [
+            (
+                "#include \"interpolation.glsl\"",
+                "-screen-linear",
+                "SCREEN_LINEAR",
+            ),
+            (
+                "#ifdef TWO_SIDED_VARYINGS",
+                "-two-sided",
+                "TWO_SIDED_VARYINGS",
+            ),
+        ] {
+            if source.contains(marker) {
+                let more: Vec<_> = variants
+                    .iter()
+                    .map(|(name, defines)| {
+                        let mut defines = defines.clone();
+                        defines.push(define);
+                        (format!("{name}{suffix}"), defines)
+                    })
+                    .collect();
+                variants.extend(more);
+            }
         }
-        for (output, define) in variants {
+        for (output, defines) in variants {
+            let output = format!("{output}.{ext}");
             let mut options = shaderc::CompileOptions::new().expect("shaderc options");
             options.set_target_env(
                 shaderc::TargetEnv::Vulkan,
@@ -53,7 +79,7 @@ fn main() {
             );
             options.set_optimization_level(shaderc::OptimizationLevel::Performance);
             options.set_warnings_as_errors();
-            if let Some(name) = define {
+            for name in &defines {
                 options.add_macro_definition(name, None);
             }
             options.set_include_callback(|name, _kind, _from, _depth| {
@@ -79,10 +105,8 @@ fn main() {
                     std::fs::write(&file, artifact.as_binary_u8()).expect("cannot write SPIR-V");
                     compiled.push(output.clone());
                 }
-                Err(e) => failures.push(match define {
-                    Some(d) => format!("{e}(with {d} defined)"),
-                    None => e.to_string(),
-                }),
+                Err(e) if defines.is_empty() => failures.push(e.to_string()),
+                Err(e) => failures.push(format!("{e}(with {} defined)", defines.join(", "))),
             }
         }
     }

@@ -16,16 +16,27 @@ fn stage(name: &str) -> &'static [u8] {
 }
 
 /// The vertex and fragment SPIR-V of a shading mode, as bytes. A mode that interpolates has a
-/// screen-linear (noperspective) variant; flat mode interpolates nothing.
-pub fn stages(mode: ShadingMode, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
+/// screen-linear (noperspective) variant; flat mode interpolates nothing. A mode with varyings
+/// for two-sided lighting only has a variant with them, for `two_sided` (one that may light
+/// back faces: the scene asks for it, or the generic path decides at run time).
+pub fn stages(
+    mode: ShadingMode,
+    interpolation: Interpolation,
+    two_sided: bool,
+) -> (&'static [u8], &'static [u8]) {
     let spec = mode.spec();
-    let variant = match interpolation {
+    let screen_linear = match interpolation {
         Interpolation::ScreenLinear if spec.interpolates => "-screen-linear",
         _ => "",
     };
+    let sides = if two_sided && spec.two_sided_varyings {
+        "-two-sided"
+    } else {
+        ""
+    };
     (
-        stage(&format!("{}{variant}.vert", spec.shaders)),
-        stage(&format!("{}{variant}.frag", spec.shaders)),
+        stage(&format!("{}{screen_linear}{sides}.vert", spec.shaders)),
+        stage(&format!("{}{screen_linear}{sides}.frag", spec.shaders)),
     )
 }
 
@@ -47,10 +58,12 @@ mod tests {
     fn every_mode_has_its_stages() {
         for mode in ShadingMode::ALL {
             for interpolation in [Interpolation::Perspective, Interpolation::ScreenLinear] {
-                let (vert, frag) = stages(mode, interpolation);
-                // SPIR-V's magic number, little-endian.
-                assert_eq!(vert[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
-                assert_eq!(frag[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                for two_sided in [false, true] {
+                    let (vert, frag) = stages(mode, interpolation, two_sided);
+                    // SPIR-V's magic number, little-endian.
+                    assert_eq!(vert[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                    assert_eq!(frag[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                }
             }
         }
         assert!(!flat_compute().is_empty() && !floor_stages().0.is_empty());

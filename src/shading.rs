@@ -42,6 +42,9 @@ pub struct ModeSpec {
     pub per_fragment: bool,
     /// Interpolates something across the triangle, so it has a screen-linear variant.
     pub interpolates: bool,
+    /// Needs varyings of its own for two-sided lighting (Gouraud's back colors), so its shaders
+    /// have a two-sided variant (`#ifdef TWO_SIDED_VARYINGS`) and the one-sided one goes without.
+    pub two_sided_varyings: bool,
 }
 
 /// Every shading mode, in `ShadingMode::ALL` order.
@@ -54,6 +57,7 @@ pub const MODES: [ModeSpec; 4] = [
         compute_pass: true,
         per_fragment: false,
         interpolates: false,
+        two_sided_varyings: false,
     },
     ModeSpec {
         mode: ShadingMode::Gouraud,
@@ -63,6 +67,7 @@ pub const MODES: [ModeSpec; 4] = [
         compute_pass: false,
         per_fragment: false,
         interpolates: true,
+        two_sided_varyings: true,
     },
     ModeSpec {
         mode: ShadingMode::Phong,
@@ -72,6 +77,7 @@ pub const MODES: [ModeSpec; 4] = [
         compute_pass: false,
         per_fragment: true,
         interpolates: true,
+        two_sided_varyings: false,
     },
     ModeSpec {
         mode: ShadingMode::Quadratic,
@@ -81,6 +87,7 @@ pub const MODES: [ModeSpec; 4] = [
         compute_pass: false,
         per_fragment: true,
         interpolates: true,
+        two_sided_varyings: false,
     },
 ];
 

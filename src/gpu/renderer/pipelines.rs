@@ -17,9 +17,13 @@ use crate::shading::{Fetch, Interpolation};
 
 /// The Vulkan side of a program: its shaders and how its vertices arrive.
 impl Program {
-    fn stages(self, interpolation: Interpolation) -> (&'static [u8], &'static [u8]) {
+    fn stages(
+        self,
+        interpolation: Interpolation,
+        two_sided: bool,
+    ) -> (&'static [u8], &'static [u8]) {
         match self {
-            Program::Shade(m) => shaders::stages(m, interpolation),
+            Program::Shade(m) => shaders::stages(m, interpolation, two_sided),
             Program::Floor => shaders::floor_stages(),
         }
     }
@@ -84,7 +88,9 @@ impl<'c> Pipelines<'c> {
             .transpose()?;
         let mut shading = Vec::with_capacity(plan.programs.len());
         for &program in &plan.programs {
-            let (vertex, fragment) = program.stages(plan.features.interpolation);
+            // The generic path decides two-sided lighting at run time: it needs the varyings.
+            let two_sided = plan.generic || plan.features.two_sided;
+            let (vertex, fragment) = program.stages(plan.features.interpolation, two_sided);
             let depth = if prepass && program.shades_per_fragment() {
                 DepthUse::AfterPrepass
             } else {
