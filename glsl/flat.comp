@@ -21,21 +21,23 @@ void main() {
         p[k] = fetch(v[k], 0u);
     }
     mat3 normal_matrix = mat3(draw.normal_matrix);
-    vec3 e[3];
-    for (uint k = 0u; k < 3u; ++k) {
-        e[k] = (draw.model_view * vec4(p[k], 1.0)).xyz;
-    }
     // Two-sided lighting reverses the normal of a triangle seen from behind, which the fragment
     // stages learn from gl_FrontFacing (its winding on screen); here, from the same winding in
     // eye space, seen from the eye at the origin, or along −z for an orthographic camera.
-    vec3 ray = frame.model.w != 0u ? vec3(0.0, 0.0, -1.0) : e[0];
-    bool back = IS_TWO_SIDED && dot(cross(e[1] - e[0], e[2] - e[0]), ray) > 0.0;
-    float side = back ? -1.0 : 1.0;
+    float side = 1.0;
+    if (IS_TWO_SIDED) {
+        vec3 e0 = (draw.model_view * vec4(p[0], 1.0)).xyz;
+        vec3 e1 = (draw.model_view * vec4(p[1], 1.0)).xyz;
+        vec3 e2 = (draw.model_view * vec4(p[2], 1.0)).xyz;
+        vec3 ray = frame.model.w != 0u ? vec3(0.0, 0.0, -1.0) : e0;
+        side = dot(cross(e1 - e0, e2 - e0), ray) > 0.0 ? -1.0 : 1.0;
+    }
     vec3 color = vec3(0.0);
     if (frame.params.z == FLAT_VERTEX_AVERAGE) {
         for (uint k = 0u; k < 3u; ++k) {
+            vec3 P = (draw.model_view * vec4(p[k], 1.0)).xyz;
             vec3 N = side * normalize(normal_matrix * fetch(v[k], 3u));
-            color += illuminate(e[k], N, view_vector(e[k]), draw.material);
+            color += illuminate(P, N, view_vector(P), draw.material);
         }
         color /= 3.0;
     } else {
