@@ -436,3 +436,61 @@ fn missing_vulkan_pieces_name_the_package_to_install() {
     assert!(listing(&dir).is_empty(), "something was written");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `bench --scene FILE`: one JSON line with the peer's fields, times that add up, the mode asked.
+#[test]
+fn bench_times_one_scene_in_steady_state() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+        .args([
+            "--scene",
+            "assets/scenes/default.toml",
+            "--frames",
+            "3",
+            "--mode",
+            "flat",
+        ])
+        .current_dir(common::manifest_dir())
+        .env_remove("VKSHADE_VALIDATE")
+        .output()
+        .expect("run bench");
+    let out = common::assert_ok(&o);
+    let line: serde_json::Value = serde_json::from_str(out.trim()).expect("one JSON line");
+    for field in [
+        "load_ms",
+        "setup_ms",
+        "upload_pipeline_ms",
+        "first_frame_ms",
+        "frame_readback_ms_median",
+        "frame_readback_ms_min",
+        "frame_readback_ms_mean",
+        "submit_to_fence_ms_median",
+        "readback_copy_ms_median",
+    ] {
+        let v = line[field]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{field} in {out}"));
+        assert!(v.is_finite() && v >= 0.0, "{field} = {v}");
+    }
+    let f = |k: &str| line[k].as_f64().unwrap();
+    assert!(f("frame_readback_ms_min") <= f("frame_readback_ms_median"));
+    assert!(f("submit_to_fence_ms_median") <= f("frame_readback_ms_median") + 1e-3);
+    assert_eq!(line["frames"], 3);
+    assert_eq!(line["shading"], "flat");
+    assert_eq!(
+        (line["width"].as_u64(), line["height"].as_u64()),
+        (Some(800), Some(600))
+    );
+    assert!(line["triangles"].as_u64().unwrap() > 1000, "{out}");
+    // A bad mode is a usage error that names the modes.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+        .args(["--scene", "assets/scenes/default.toml", "--mode", "toon"])
+        .current_dir(common::manifest_dir())
+        .output()
+        .expect("run bench");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("flat, gouraud, phong, quadratic"),
+        "{}",
+        stderr(&o)
+    );
+}

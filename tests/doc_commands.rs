@@ -189,6 +189,12 @@ const EXAMPLES: &[Example] = &[
     ),
     run("scripts/run.sh bench --stability", &["STABILITY.md"]),
     instead(
+        "scripts/run.sh bench --scene assets/scenes/teapot.toml --frames 20",
+        "scripts/run.sh bench --scene assets/scenes/teapot.toml --frames 2 | grep -q '\"frame_readback_ms_median\":'",
+        "two frames take the same path, and the JSON line has the peer's fields",
+        &[],
+    ),
+    instead(
         "scripts/run.sh bench --batch-cost --report",
         "scripts/run.sh bench --batch-cost --report --images 2",
         "16 images a round by default: 2 take the same path",

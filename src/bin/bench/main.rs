@@ -12,6 +12,7 @@ mod plot;
 mod report;
 mod specialization;
 mod stability;
+mod steady;
 mod sweep;
 mod tables;
 mod timing;
@@ -34,7 +35,8 @@ use vkshade::gpu::{Context, ContextOptions};
         bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
         bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
         bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md\n  \
-        bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md"
+        bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md\n  \
+        bench --scene S.toml --frames 50   steady-state timing of one scene (the peers' JSON fields)"
 )]
 struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
@@ -99,12 +101,31 @@ struct Args {
     /// (BENCHMARKS.md includes it).
     #[arg(long)]
     specialization: bool,
+    /// Instead of the sweep: steady-state timing of this scene file in one process (load,
+    /// context, renderer, a first frame, then --frames frames, default 50), printed as one JSON
+    /// line with the wgpu peer's field names.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// With --scene: the shading mode to time (default: the scene's).
+    #[arg(long, value_parser = parse_mode)]
+    mode: Option<vkshade::shading::ShadingMode>,
+}
+
+fn parse_mode(name: &str) -> Result<vkshade::shading::ShadingMode, String> {
+    vkshade::shading::ShadingMode::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown mode {name:?}: use one of {}",
+            vkshade::shading::ShadingMode::names()
+        )
+    })
 }
 
 /// One of the modes the flags ask for: the stability cases, the batch cost, the specialisation
 /// comparison, or the sweep.
 fn run(args: &Args) -> Result<()> {
-    if args.stability {
+    if let Some(scene) = &args.scene {
+        steady::run_steady(args, scene)
+    } else if args.stability {
         report::run_stability(args)
     } else if args.batch_cost {
         batch_cost::run_batch_cost(args)

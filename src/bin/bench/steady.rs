@@ -1,0 +1,118 @@
+//! `bench --scene FILE`: steady-state timing of one scene in one process, with the wgpu peer's
+//! JSON field names (`../shared/peers/wgpu-peer`), so the comparison needs no outside harness.
+//!
+//! The scene is loaded once, the Vulkan context and one renderer (buffers uploaded, the mode's
+//! pipeline built) are made once; then a first frame and `--frames` more, each
+//! `Renderer::render`: record, submit, wait on the fence and copy the pixels out (vkshade
+//! always reads back, so each frame is the peer's `frame_readback`). The colour target is the
+//! one `render -o OUT.png` picks for the scene's 8-bit PNG.
+
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use serde::Serialize;
+
+use vkshade::eye::EyeScene;
+use vkshade::gpu::{Program, RenderOptions, Renderer};
+use vkshade::output::ImageFormat;
+
+use crate::{context, out, Args};
+
+/// One JSON line; milliseconds. Fields the peer prints under the same name mean the same.
+#[derive(Serialize)]
+struct Steady {
+    load_ms: f64,
+    setup_ms: f64,
+    upload_pipeline_ms: f64,
+    first_frame_ms: f64,
+    frame_readback_ms_median: f64,
+    frame_readback_ms_min: f64,
+    frame_readback_ms_mean: f64,
+    submit_to_fence_ms_median: f64,
+    readback_copy_ms_median: f64,
+    gpu_draw_ms_median: Option<f64>,
+    adapter: String,
+    color_target: &'static str,
+    frames: usize,
+    triangles: usize,
+    width: u32,
+    height: u32,
+    shading: &'static str,
+    lights: usize,
+}
+
+/// Milliseconds since `t`, to the microsecond (as the peer rounds).
+fn ms(t: Instant) -> f64 {
+    round3(t.elapsed().as_secs_f64() * 1e3)
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1e3).round() / 1e3
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
+    let frames = args.frames.unwrap_or(50).max(1);
+    let t = Instant::now();
+    let scene = vkshade::scene::load(path)?;
+    let eye = EyeScene::new(&scene);
+    let load_ms = ms(t);
+
+    let t = Instant::now();
+    let ctx = context(args)?;
+    let setup_ms = ms(t);
+
+    let mode = args.mode.unwrap_or(scene.mode);
+    let options = RenderOptions {
+        depth_prepass: !args.no_depth_prepass,
+        target: ImageFormat::Png8.color_target(scene.encoding, &scene.antialias),
+        ..RenderOptions::default()
+    };
+    let t = Instant::now();
+    let mut renderer = Renderer::with_options(&ctx, &eye, &[Program::from(mode)], &options)
+        .with_context(|| format!("{}", path.display()))?;
+    let upload_pipeline_ms = ms(t);
+
+    let t = Instant::now();
+    renderer.render(mode)?;
+    let first_frame_ms = ms(t);
+
+    let (mut wall, mut fence, mut copy, mut gpu) = (vec![], vec![], vec![], vec![]);
+    for _ in 0..frames {
+        let t = Instant::now();
+        let frame = renderer.render(mode)?;
+        wall.push(ms(t));
+        fence.push(round3(frame.timings.submit_to_fence_ms));
+        copy.push(round3(frame.timings.readback_ms));
+        gpu.extend(frame.timings.gpu_draw_ms.map(round3));
+    }
+    let line = Steady {
+        load_ms,
+        setup_ms,
+        upload_pipeline_ms,
+        first_frame_ms,
+        frame_readback_ms_min: wall.iter().copied().fold(f64::INFINITY, f64::min),
+        frame_readback_ms_mean: round3(wall.iter().sum::<f64>() / wall.len() as f64),
+        frame_readback_ms_median: median(&mut wall),
+        submit_to_fence_ms_median: median(&mut fence),
+        readback_copy_ms_median: median(&mut copy),
+        gpu_draw_ms_median: (!gpu.is_empty()).then(|| median(&mut gpu)),
+        adapter: ctx.device_name().to_string(),
+        color_target: renderer.color_target().name(),
+        frames,
+        triangles: scene.triangle_count(),
+        width: scene.width,
+        height: scene.height,
+        shading: mode.name(),
+        lights: scene.lights.len(),
+    };
+    out(&serde_json::to_string(&line)?)
+}
