@@ -1,5 +1,6 @@
 //! Triangle meshes: OBJ loading, vertex-normal generation and procedural shapes.
 
+mod faces;
 mod normals;
 mod obj;
 mod shapes;
