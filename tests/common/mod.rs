@@ -5,6 +5,7 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 pub mod fuzz;
+pub mod hand;
 pub mod scene_text;
 
 use std::path::{Path, PathBuf};
