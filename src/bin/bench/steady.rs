@@ -1,5 +1,6 @@
 //! `bench --scene FILE`: steady-state timing of one scene in one process, with the wgpu peer's
-//! JSON field names (`../shared/peers/wgpu-peer`), so the comparison needs no outside harness.
+//! JSON field names (the outside wgpu renderer used for side-by-side timing), so the
+//! comparison needs no outside harness.
 //!
 //! The scene is loaded once, the Vulkan context and one renderer (buffers uploaded, the mode's
 //! pipeline built) are made once; then a first frame and `--frames` more, each
