@@ -17,6 +17,7 @@ use vkshade::eye::EyeScene;
 use vkshade::gpu::{Program, RenderOptions, Renderer};
 use vkshade::output::ImageFormat;
 
+use crate::timing::Spread;
 use crate::{context, out, Args};
 
 /// One JSON line; milliseconds. Fields the peer prints under the same name mean the same.
@@ -49,15 +50,6 @@ fn ms(t: Instant) -> f64 {
 
 fn round3(x: f64) -> f64 {
     (x * 1e3).round() / 1e3
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
 }
 
 pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
@@ -100,12 +92,12 @@ pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
         setup_ms,
         upload_pipeline_ms,
         first_frame_ms,
-        frame_readback_ms_min: wall.iter().copied().fold(f64::INFINITY, f64::min),
+        frame_readback_ms_median: Spread::of(&wall).median,
+        frame_readback_ms_min: Spread::of(&wall).min,
         frame_readback_ms_mean: round3(wall.iter().sum::<f64>() / wall.len() as f64),
-        frame_readback_ms_median: median(&mut wall),
-        submit_to_fence_ms_median: median(&mut fence),
-        readback_copy_ms_median: median(&mut copy),
-        gpu_draw_ms_median: (!gpu.is_empty()).then(|| median(&mut gpu)),
+        submit_to_fence_ms_median: Spread::of(&fence).median,
+        readback_copy_ms_median: Spread::of(&copy).median,
+        gpu_draw_ms_median: (!gpu.is_empty()).then(|| Spread::of(&gpu).median),
         adapter: ctx.device_name().to_string(),
         color_target: renderer.color_target().name(),
         frames,
