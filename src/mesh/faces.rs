@@ -5,7 +5,6 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::obj::is_vertex;
 use super::{generate_normals, Mesh, NormalOptions, OBJ_WELD_DEFAULT};
 use crate::input::shown;
 
@@ -134,7 +133,6 @@ pub(super) fn file_faces(text: &str) -> Option<FileFaces> {
         corners: Vec::new(),
         polygon: Vec::new(),
     };
-    let total = text.lines().filter(|l| is_vertex(l)).count() as i64;
     let (mut vertices, mut face) = (0i64, 0u32);
     let mut corners = Vec::new();
     for line in text.lines() {
@@ -146,11 +144,7 @@ pub(super) fn file_faces(text: &str) -> Option<FileFaces> {
                 for word in words {
                     let x: i64 = word.split('/').next()?.parse().ok()?;
                     let index = if x < 0 { vertices + x } else { x - 1 };
-                    corners.push(
-                        u32::try_from(index)
-                            .ok()
-                            .filter(|&i| i64::from(i) < total)?,
-                    );
+                    corners.push(u32::try_from(index).ok()?);
                 }
                 if corners.len() < 3 {
                     continue;
@@ -166,5 +160,7 @@ pub(super) fn file_faces(text: &str) -> Option<FileFaces> {
             _ => {}
         }
     }
-    Some(faces)
+    // One pass: a face may name a `v` line after it, so the count is known only now.
+    let within = |&v: &u32| i64::from(v) < vertices;
+    faces.corners.iter().all(within).then_some(faces)
 }

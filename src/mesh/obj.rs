@@ -453,7 +453,7 @@ fn at_line(line: Option<usize>, message: &str) -> String {
     }
 }
 
-pub(super) fn is_vertex(line: &str) -> bool {
+fn is_vertex(line: &str) -> bool {
     line.split_whitespace().next() == Some("v")
 }
 
