@@ -290,26 +290,27 @@ fn attenuation(out: &mut Vec<Case>) {
 }
 
 fn grazing_and_behind(out: &mut Vec<Case>) {
-    for (name, direction) in [
-        ("grazing light, N·L = 0", "[1.0, 0.0, 0.0]"),
-        ("grazing light, N·L = +1e-7", "[1.0, -1e-7, 0.0]"),
-        ("grazing light, N·L = −1e-7", "[1.0, 1e-7, 0.0]"),
-        ("light behind the surface", "[0.0, 1.0, 0.2]"),
+    let exactly_grazing: Option<(&'static [ShadingMode], &'static str)> =
+        Some((&[ShadingMode::Quadratic], EXACTLY_GRAZING));
+    for (name, direction, unbounded) in [
+        ("grazing light, N·L = 0", "[1.0, 0.0, 0.0]", exactly_grazing),
+        ("grazing light, N·L = +1e-7", "[1.0, -1e-7, 0.0]", None),
+        ("grazing light, N·L = −1e-7", "[1.0, 1e-7, 0.0]", None),
+        ("light behind the surface", "[0.0, 1.0, 0.2]", None),
     ] {
         let text = format!(
             "{IMAGE}{CAMERA}{PLANE}material = {{ ka = [0.3, 0.3, 0.3], kd = [0.7, 0.7, 0.7], ks = [1, 1, 1], shininess = 5 }}\n\
              [[lights]]\nkind = \"directional\"\ndirection = {direction}\nambient = [0.2, 0.2, 0.2]\n"
         );
-        let mut c = case(
-            name.into(),
-            "4. grazing and behind",
-            "specular only where N·L > 0: no leak",
-            parse(&text),
-        );
-        if direction == "[1.0, 0.0, 0.0]" {
-            c.unbounded = Some((&[ShadingMode::Quadratic], EXACTLY_GRAZING));
-        }
-        out.push(c);
+        out.push(Case {
+            unbounded,
+            ..case(
+                name.into(),
+                "4. grazing and behind",
+                "specular only where N·L > 0: no leak",
+                parse(&text),
+            )
+        });
     }
 }
 
