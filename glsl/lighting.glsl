@@ -146,16 +146,16 @@ vec3 illuminate(vec3 P, vec3 N, vec3 V, Material m) {
         }
     } else {
         // Lights are uploaded sorted by kind: points, then directional, then spots.
-        for (uint i = 0u; i < POINT_LIGHTS; ++i) {
+        [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
             color += light_term(lights[i], LIGHT_POINT, P, N, V, m);
         }
-        for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
+        [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
             color += light_term(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, P, N, V, m);
         }
-        for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
+        [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
             color += light_term(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, P, N, V, m);
         }
-        for (uint i = 0u; i < WARN_LIGHTS; ++i) {
+        [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
             uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
             color += light_term(lights[first + i], LIGHT_WARN, P, N, V, m);
         }

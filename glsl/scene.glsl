@@ -1,3 +1,4 @@
+#extension GL_EXT_control_flow_attributes : require  // [[unroll]] over the light loops
 // Scene data shared by every pipeline: descriptor set 0 and the per-draw push constants.
 // Layouts match src/gpu/upload.rs (std140 for the uniform block, std430 for storage buffers).
 
