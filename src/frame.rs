@@ -1,4 +1,5 @@
-//! A rendered image as linear float RGBA, with how long it took.
+//! A rendered image, with how long it took: as linear float RGBA for measuring, or as the
+//! 8-bit target's own bytes where the output needs no more (a linear 8-bit PNG).
 
 /// Linear float RGBA, row-major from the top-left. Alpha is 1 where an object covers the pixel
 /// and 0 on the background, so coverage is known exactly; with anti-aliasing it is the covered
@@ -39,5 +40,42 @@ impl Frame {
             .flatten()
             .filter(|v| !v.is_finite())
             .count()
+    }
+}
+
+/// A rendered image as the 8-bit target holds it: RGBA bytes, row-major from the top-left, byte
+/// k meaning k/255. The same values a [`Frame`] of that target holds, without the float copy:
+/// at 1920×1080 decoding to float cost 2.4 ms a frame and a 33 MB allocation (BENCHMARKS.md).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Frame8 {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+    pub timings: FrameTimings,
+}
+
+impl Frame8 {
+    /// The same image as linear float RGBA (exact: k/255 quantises back to k).
+    pub fn to_frame(&self) -> Frame {
+        let value: [f32; 256] = std::array::from_fn(|i| i as f32 / 255.0);
+        Frame {
+            width: self.width,
+            height: self.height,
+            pixels: self
+                .rgba
+                .chunks_exact(4)
+                .map(|t| [0, 1, 2, 3].map(|c| value[t[c] as usize]))
+                .collect(),
+            timings: self.timings,
+        }
+    }
+
+    /// The RGB bytes, alpha dropped, as an 8-bit PNG holds them.
+    pub fn rgb(&self) -> Vec<u8> {
+        let mut rgb = Vec::with_capacity(self.rgba.len() / 4 * 3);
+        for t in self.rgba.chunks_exact(4) {
+            rgb.extend_from_slice(&t[..3]);
+        }
+        rgb
     }
 }

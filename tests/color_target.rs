@@ -113,3 +113,63 @@ fn narrow_targets_write_the_float_targets_files_within_one_step() {
         }
     }
 }
+
+/// The 8-bit readback (`render_rgba8_into`, what `render` writes an 8-bit PNG from) holds the
+/// same values as the float readback of the same target, writes the same file byte for byte,
+/// and reuses its buffer from frame to frame; other targets refuse it.
+#[test]
+fn eight_bit_readback_is_the_float_readback_of_the_same_target() {
+    use vkshade::eye::EyeScene;
+    use vkshade::frame::Frame8;
+    use vkshade::gpu::{Program, Renderer};
+    use vkshade::output::{encode_frame, encode_frame8, ImageFormat};
+
+    let ctx = common::context();
+    let scene = common::scene_from(SCENE, None);
+    let eye = EyeScene::new(&scene);
+    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
+    let options = |target| RenderOptions {
+        target,
+        ..Default::default()
+    };
+    let mut renderer =
+        Renderer::with_options(&ctx, &eye, &programs, &options(ColorTarget::Unorm8)).unwrap();
+    assert!(renderer.reads_rgba8());
+    let path = std::path::Path::new("out.png");
+    let mut frame8 = Frame8::default();
+    for &mode in &ShadingMode::ALL {
+        let float = renderer.render(mode).unwrap();
+        renderer
+            .render_rgba8_into(mode.into(), &mut frame8)
+            .unwrap();
+        let kept = frame8.rgba.as_ptr();
+        renderer
+            .render_rgba8_into(mode.into(), &mut frame8)
+            .unwrap();
+        assert_eq!(
+            kept,
+            frame8.rgba.as_ptr(),
+            "{}: the buffer was reallocated",
+            mode.name()
+        );
+        let (covered, mean) = common::coverage_and_mean(&float);
+        assert!(covered > 0.2 && mean > 0.1, "{}: nearly empty", mode.name());
+        assert_eq!(frame8.to_frame().pixels, float.pixels, "{}", mode.name());
+        assert_eq!(
+            encode_frame8(path, &frame8).unwrap(),
+            encode_frame(path, &float, ImageFormat::Png8, Encoding::Linear).unwrap(),
+            "{}: the files differ",
+            mode.name()
+        );
+    }
+    assert!(encode_frame8(std::path::Path::new("out.exr"), &frame8).is_err());
+    drop(renderer);
+
+    let mut float_target =
+        Renderer::with_options(&ctx, &eye, &programs, &options(ColorTarget::Float)).unwrap();
+    assert!(!float_target.reads_rgba8());
+    let refused = float_target.render_rgba8_into(ShadingMode::Phong.into(), &mut frame8);
+    assert!(refused.is_err_and(|e| e.to_string().contains("8-bit target")));
+    drop(float_target);
+    common::assert_validation_clean(&ctx);
+}

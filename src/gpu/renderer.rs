@@ -27,7 +27,7 @@ use crate::antialias;
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
-use crate::frame::{Frame, FrameTimings};
+use crate::frame::{Frame, Frame8, FrameTimings};
 use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
 
@@ -186,6 +186,71 @@ impl<'c> Renderer<'c> {
 
     /// Render with `program` (one given at creation) and read the image back.
     pub fn render_program(&mut self, program: Program) -> Result<Frame> {
+        let timings = self.draw(program)?;
+        let start = Instant::now();
+        let (extent, target) = (self.shape.extent, self.shape.target);
+        let pixels = target.decode(self.readback_bytes()?);
+        let frame = Frame {
+            width: extent.width,
+            height: extent.height,
+            pixels,
+            timings: FrameTimings {
+                readback_ms: start.elapsed().as_secs_f64() * 1e3,
+                ..timings
+            },
+        };
+        if self.plan.supersample() <= 1 {
+            return Ok(frame);
+        }
+        let start = Instant::now();
+        let mut small =
+            antialias::downsample(&frame, self.plan.supersample(), self.plan.antialias.filter);
+        small.timings.downsample_ms = start.elapsed().as_secs_f64() * 1e3;
+        Ok(small)
+    }
+
+    /// Whether [`render_rgba8_into`](Self::render_rgba8_into) can serve this renderer: an 8-bit
+    /// target without supersampling, so the target's bytes are the image.
+    pub fn reads_rgba8(&self) -> bool {
+        self.shape.target == ColorTarget::Unorm8 && self.plan.supersample() <= 1
+    }
+
+    /// As [`render_program`](Self::render_program), into `frame` as the 8-bit target holds it:
+    /// one copy out of mapped memory, no float conversion, and no allocation once `frame` has
+    /// held an image of this size. Refused unless [`reads_rgba8`](Self::reads_rgba8).
+    pub fn render_rgba8_into(&mut self, program: Program, frame: &mut Frame8) -> Result<()> {
+        if !self.reads_rgba8() {
+            return Err(Error::Usage(format!(
+                "8-bit readback needs the 8-bit target without supersampling; this renderer has \
+                 the {} target and supersample {}",
+                self.shape.target.name(),
+                self.plan.supersample()
+            )));
+        }
+        let timings = self.draw(program)?;
+        let start = Instant::now();
+        let bytes = self.readback_bytes()?;
+        frame.rgba.clear();
+        frame.rgba.extend_from_slice(bytes);
+        frame.width = self.shape.extent.width;
+        frame.height = self.shape.extent.height;
+        frame.timings = FrameTimings {
+            readback_ms: start.elapsed().as_secs_f64() * 1e3,
+            ..timings
+        };
+        Ok(())
+    }
+
+    /// The target's texels in the readback buffer, tightly packed, after a frame.
+    fn readback_bytes(&self) -> Result<&[u8]> {
+        let (extent, target) = (self.shape.extent, self.shape.target);
+        let used = (extent.width as u64 * extent.height as u64 * target.bytes_per_pixel()) as usize;
+        Ok(&self.targets.readback.mapped("readback")?[..used])
+    }
+
+    /// Record and submit a frame with `program`, and wait for it: the draw's timings (the
+    /// readback and downsampling ones are left 0 for the caller).
+    fn draw(&mut self, program: Program) -> Result<FrameTimings> {
         let pipeline = self
             .pipelines
             .for_program(program)
@@ -216,33 +281,12 @@ impl<'c> Renderer<'c> {
         }
         let submit_to_fence_ms = start.elapsed().as_secs_f64() * 1e3;
         unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
-        let gpu_draw_ms = self.gpu_draw_ms()?;
-
-        let start = Instant::now();
-        let bytes = self.targets.readback.mapped("readback")?;
-        let (extent, target) = (self.shape.extent, self.shape.target);
-        let used = (extent.width as u64 * extent.height as u64 * target.bytes_per_pixel()) as usize;
-        let pixels = target.decode(&bytes[..used]);
-        let readback_ms = start.elapsed().as_secs_f64() * 1e3;
-        let frame = Frame {
-            width: extent.width,
-            height: extent.height,
-            pixels,
-            timings: FrameTimings {
-                gpu_draw_ms,
-                submit_to_fence_ms,
-                readback_ms,
-                downsample_ms: 0.0,
-            },
-        };
-        if self.plan.supersample() <= 1 {
-            return Ok(frame);
-        }
-        let start = Instant::now();
-        let mut small =
-            antialias::downsample(&frame, self.plan.supersample(), self.plan.antialias.filter);
-        small.timings.downsample_ms = start.elapsed().as_secs_f64() * 1e3;
-        Ok(small)
+        Ok(FrameTimings {
+            gpu_draw_ms: self.gpu_draw_ms()?,
+            submit_to_fence_ms,
+            readback_ms: 0.0,
+            downsample_ms: 0.0,
+        })
     }
 
     fn gpu_draw_ms(&self) -> Result<Option<f64>> {

@@ -23,7 +23,7 @@ use image::{ImageBuffer, ImageEncoder, Rgb, RgbImage};
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;
 use crate::error::{Error, Result};
-use crate::frame::Frame;
+use crate::frame::{Frame, Frame8};
 use crate::plan::ColorTarget;
 use crate::text;
 
@@ -170,6 +170,22 @@ pub fn encode_frame(
         ImageFormat::Exr => encode_exr(frame).map_err(image_error)?,
         ImageFormat::Pfm => encode_pfm(frame),
     })
+}
+
+/// The bytes of an 8-bit `frame` as an 8-bit PNG (RGB, alpha dropped), to be written under
+/// `path`: byte for byte what [`encode_frame`] writes for the same image as a float [`Frame`]
+/// in linear encoding, without its float round trip. Refused for a float name.
+pub fn encode_frame8(path: &Path, frame: &Frame8) -> Result<Vec<u8>> {
+    ImageFormat::Png8.check_name(path)?;
+    let image = RgbImage::from_raw(frame.width, frame.height, frame.rgb()).ok_or_else(|| {
+        Error::Internal(format!(
+            "{} bytes of RGBA for a {}×{} image",
+            frame.rgba.len(),
+            frame.width,
+            frame.height
+        ))
+    })?;
+    encode_png_for(path, &image)
 }
 
 /// OpenEXR of the frame's RGBA, every value as the f32 it is.

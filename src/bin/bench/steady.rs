@@ -3,10 +3,10 @@
 //! comparison needs no outside harness.
 //!
 //! The scene is loaded once, the Vulkan context and one renderer (buffers uploaded, the mode's
-//! pipeline built) are made once; then a first frame and `--frames` more, each
-//! `Renderer::render`: record, submit, wait on the fence and copy the pixels out (vkshade
-//! always reads back, so each frame is the peer's `frame_readback`). The colour target is the
-//! one `render -o OUT.png` picks for the scene's 8-bit PNG.
+//! pipeline built) are made once; then a first frame and `--frames` more, each recorded,
+//! submitted, waited on and copied out (vkshade always reads back, so each frame is the peer's
+//! `frame_readback`). The colour target is the one `render -o OUT.png` picks for the scene's
+//! 8-bit PNG; with the 8-bit target the copy is `Renderer::render_rgba8_into`, into one buffer.
 
 use std::time::Instant;
 
@@ -14,6 +14,7 @@ use anyhow::{Context as _, Result};
 use serde::Serialize;
 
 use vkshade::eye::EyeScene;
+use vkshade::frame::Frame8;
 use vkshade::gpu::{Program, RenderOptions, Renderer};
 use vkshade::output::ImageFormat;
 
@@ -79,25 +80,33 @@ pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
     let first_frame_ms = ms(t);
 
     let (mut wall, mut fence, mut copy, mut gpu) = (vec![], vec![], vec![], vec![]);
+    // An 8-bit PNG's frames are read back as the target's bytes into one reused buffer, as
+    // `render` writes them (and as the peers read back into a preallocated array).
+    let mut rgba = Frame8::default();
     for _ in 0..frames {
         let t = Instant::now();
-        let frame = renderer.render(mode)?;
+        let timings = if renderer.reads_rgba8() {
+            renderer.render_rgba8_into(Program::from(mode), &mut rgba)?;
+            rgba.timings
+        } else {
+            renderer.render(mode)?.timings
+        };
         wall.push(ms(t));
-        fence.push(round3(frame.timings.submit_to_fence_ms));
-        copy.push(round3(frame.timings.readback_ms));
-        gpu.extend(frame.timings.gpu_draw_ms.map(round3));
+        fence.push(round3(timings.submit_to_fence_ms));
+        copy.push(round3(timings.readback_ms));
+        gpu.extend(timings.gpu_draw_ms.map(round3));
     }
     let line = Steady {
         load_ms,
         setup_ms,
         upload_pipeline_ms,
         first_frame_ms,
-        frame_readback_ms_median: Spread::of(&wall).median,
+        frame_readback_ms_median: round3(Spread::of(&wall).median),
         frame_readback_ms_min: Spread::of(&wall).min,
         frame_readback_ms_mean: round3(wall.iter().sum::<f64>() / wall.len() as f64),
-        submit_to_fence_ms_median: Spread::of(&fence).median,
-        readback_copy_ms_median: Spread::of(&copy).median,
-        gpu_draw_ms_median: (!gpu.is_empty()).then(|| Spread::of(&gpu).median),
+        submit_to_fence_ms_median: round3(Spread::of(&fence).median),
+        readback_copy_ms_median: round3(Spread::of(&copy).median),
+        gpu_draw_ms_median: (!gpu.is_empty()).then(|| round3(Spread::of(&gpu).median)),
         adapter: ctx.device_name().to_string(),
         color_target: renderer.color_target().name(),
         frames,
