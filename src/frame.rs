@@ -79,3 +79,28 @@ impl Frame8 {
         rgb
     }
 }
+
+/// A frame as read back for a file: float, or for a linear 8-bit PNG the 8-bit target's own
+/// bytes ([`Renderer::render_for_file`](crate::gpu::Renderer::render_for_file)).
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyFrame {
+    Float(Frame),
+    Rgba8(Frame8),
+}
+
+impl AnyFrame {
+    pub fn timings(&self) -> FrameTimings {
+        match self {
+            AnyFrame::Float(f) => f.timings,
+            AnyFrame::Rgba8(f) => f.timings,
+        }
+    }
+
+    /// The image as linear float RGBA (exact for both).
+    pub fn to_frame(&self) -> Frame {
+        match self {
+            AnyFrame::Float(f) => f.clone(),
+            AnyFrame::Rgba8(f) => f.to_frame(),
+        }
+    }
+}

@@ -192,6 +192,46 @@ fn batch_reuses_one_context_and_renderer_across_jobs() {
     assert_eq!(decode(&dir.join("d.png")).dimensions(), (32, 48));
 }
 
+/// Images are written on a thread beside the rendering: a write that fails still stops the
+/// batch there, the images before it are written whole and logged, and none after it is written.
+/// The failure is made at a known moment: a.png's write pauses (the test aid of
+/// `output::write`) while a file takes the name b.png's folder needs.
+#[test]
+fn a_failed_write_stops_the_batch_with_the_images_before_it_written() {
+    let dir = temp_dir("failed-write");
+    let jobs = "scene = \"scene.toml\"\n\
+        [[jobs]]\noutput = \"a.png\"\n\n[[jobs]]\noutput = \"sub/b.png\"\n\n\
+        [[jobs]]\noutput = \"c.png\"\n\n[[jobs]]\noutput = \"d.png\"\n";
+    let jobs = write_jobs(&dir, jobs);
+    let marker = dir.join("paused");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(["--batch", jobs.to_str().unwrap(), "--validate"])
+        .current_dir(&dir)
+        .env(vkshade::output::TEST_PAUSE_VARIABLE, &marker)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start render");
+    let start = std::time::Instant::now();
+    while !marker.exists() {
+        assert!(start.elapsed().as_secs() < 60, "a.png's write never paused");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    std::fs::write(dir.join("sub"), "a file where b.png's folder goes").unwrap();
+    std::fs::remove_file(&marker).unwrap();
+    let o = child.wait_with_output().unwrap();
+    let (stdout, stderr) = (text(&o.stdout), text(&o.stderr));
+    assert!(!o.status.success(), "the batch must fail:\n{stdout}");
+    assert!(stderr.contains("b.png"), "names the output: {stderr}");
+    assert_eq!(decode(&dir.join("a.png")).dimensions(), (64, 48));
+    assert!(!dir.join("c.png").exists() && !dir.join("d.png").exists());
+    let logged = rendered(&stdout);
+    assert!(
+        logged.len() == 1 && logged[0].ends_with("/a.png"),
+        "only a.png is logged:\n{stdout}"
+    );
+}
+
 #[test]
 fn batch_images_match_single_renders() {
     let dir = temp_dir("match");

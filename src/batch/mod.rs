@@ -10,6 +10,7 @@
 mod camera_path;
 mod jobs;
 mod shard;
+mod writer;
 
 use std::path::Path;
 use std::time::Instant;
@@ -24,9 +25,10 @@ use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::{Context, ContextOptions, Renderer};
-use crate::output::{self, Existing};
+use crate::output::{self, Existing, ImageFormat};
 use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
+use writer::{Pending, Writer, Written};
 
 /// Renderers kept at once: each holds its meshes and full-size targets on the device, so a
 /// batch over many scenes or sizes must not keep one per kind forever.
@@ -152,8 +154,28 @@ pub fn run(
     }
     let ctx = Context::new(&options.context)?;
     summary.contexts = 1;
+    std::thread::scope(|scope| {
+        let writer = Writer::start(scope);
+        let rendered = render_images(batch, &todo, &ctx, options, &writer, &mut log, &mut summary);
+        // Whatever stopped the loop, the images already queued are written and reported.
+        let reported = report(writer.finish(), &mut log, &mut summary);
+        rendered.and(reported)
+    })?;
+    Ok(summary)
+}
+
+/// Render the images `todo` in order, each handed to `writer` once it is checked.
+fn render_images(
+    batch: &mut Batch,
+    todo: &[usize],
+    ctx: &Context,
+    options: &Options,
+    writer: &Writer,
+    log: &mut dyn FnMut(&str) -> Result<()>,
+    summary: &mut Summary,
+) -> Result<()> {
     let mut kept: Vec<Kept> = Vec::new();
-    for k in todo {
+    for &k in todo {
         let t = Instant::now();
         let image = &batch.images[k];
         let job = &batch.jobs[image.job];
@@ -193,13 +215,17 @@ pub fn run(
                     ..options.render
                 };
                 let plan = RenderPlan::new(&eye, &programs, &render);
-                let renderer = Renderer::with_plan(&ctx, &eye, plan).map_err(in_job)?;
+                let renderer = Renderer::with_plan(ctx, &eye, plan).map_err(in_job)?;
                 summary.renderers += 1;
                 kept.push(Kept { key, renderer });
                 kept.len() - 1
             }
         };
-        let frame = kept[slot].renderer.render(job.mode).map_err(in_job)?;
+        let png8 = image.format == ImageFormat::Png8;
+        let frame = kept[slot]
+            .renderer
+            .render_for_file(job.mode.into(), png8)
+            .map_err(in_job)?;
         // Check before writing, so an image rendered with a validation error is never kept.
         let report = ctx.validation_report();
         if !report.is_clean() {
@@ -210,16 +236,37 @@ pub fn run(
                 messages: report.messages.clone(),
             });
         }
-        create_parent(&image.output)?;
-        output::write_frame(&image.output, &frame, image.format, encoding)?;
+        let pending = Pending {
+            frame,
+            path: image.output.clone(),
+            format: image.format,
+            encoding,
+            started: t,
+        };
+        if !writer.send(pending) {
+            break; // the writer stopped; `finish` reports why
+        }
+        self::report(writer.written(), log, summary)?;
+    }
+    Ok(())
+}
+
+/// Log the images written, in order; the first that failed stops the run.
+fn report(
+    written: Vec<Written>,
+    log: &mut dyn FnMut(&str) -> Result<()>,
+    summary: &mut Summary,
+) -> Result<()> {
+    for w in written {
+        w.result?;
         summary.rendered += 1;
         log(&format!(
             "image     {:>9.1} ms  -> {}",
-            t.elapsed().as_secs_f64() * 1e3,
-            crate::input::shown(&image.output)
+            w.started.elapsed().as_secs_f64() * 1e3,
+            crate::input::shown(&w.path)
         ))?;
     }
-    Ok(summary)
+    Ok(())
 }
 
 /// What image `k` needs of a renderer.

@@ -12,7 +12,7 @@ use vkshade::antialias::{self, Filter};
 use vkshade::budget::{self, Budget};
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
-use vkshade::frame::{Frame, Frame8, FrameTimings};
+use vkshade::frame::{AnyFrame, Frame};
 use vkshade::gpu::{Context, ContextOptions, Renderer};
 use vkshade::input;
 use vkshade::output;
@@ -402,13 +402,8 @@ fn run(args: &Args) -> Result<()> {
     let mut frames = Vec::new();
     for &mode in &modes {
         let t = Instant::now();
-        let frame = if renderer.reads_rgba8() && format == output::ImageFormat::Png8 {
-            let mut frame = Frame8::default();
-            renderer.render_rgba8_into(mode.into(), &mut frame)?;
-            Rendered::Rgba8(frame)
-        } else {
-            Rendered::Float(renderer.render(mode)?)
-        };
+        let png8 = format == output::ImageFormat::Png8;
+        let frame = renderer.render_for_file(mode.into(), png8)?;
         let timings = frame.timings();
         say!(
             "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
@@ -440,15 +435,12 @@ fn run(args: &Args) -> Result<()> {
     let mut files = Vec::new();
     for (frame, path) in frames.iter().zip(&outputs) {
         let t = Instant::now();
-        let bytes = match frame {
-            Rendered::Float(frame) => output::encode_frame(path, frame, format, scene.encoding)?,
-            Rendered::Rgba8(frame) => output::encode_frame8(path, frame)?,
-        };
+        let bytes = output::encode_any(path, frame, format, scene.encoding)?;
         files.push((format.extension(), path.clone(), bytes, ms(t)));
     }
     if let Some(path) = sheet {
         let t = Instant::now();
-        let floats: Vec<Frame> = frames.iter().map(Rendered::to_frame).collect();
+        let floats: Vec<Frame> = frames.iter().map(AnyFrame::to_frame).collect();
         let labelled: Vec<_> = modes.iter().map(|m| m.name()).zip(&floats).collect();
         let image = output::sheet_encoded(&labelled, scene.encoding);
         files.push((
@@ -478,29 +470,6 @@ fn run(args: &Args) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// A frame as rendered: float, or for an 8-bit PNG the 8-bit target's own bytes (no float
-/// round trip; the same file).
-enum Rendered {
-    Float(Frame),
-    Rgba8(Frame8),
-}
-
-impl Rendered {
-    fn timings(&self) -> FrameTimings {
-        match self {
-            Rendered::Float(f) => f.timings,
-            Rendered::Rgba8(f) => f.timings,
-        }
-    }
-
-    fn to_frame(&self) -> Frame {
-        match self {
-            Rendered::Float(f) => f.clone(),
-            Rendered::Rgba8(f) => f.to_frame(),
-        }
-    }
 }
 
 fn run_batch(args: &Args, jobs: &Path) -> Result<()> {

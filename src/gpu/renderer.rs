@@ -27,7 +27,7 @@ use crate::antialias;
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
-use crate::frame::{Frame, Frame8, FrameTimings};
+use crate::frame::{AnyFrame, Frame, Frame8, FrameTimings};
 use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
 
@@ -239,6 +239,17 @@ impl<'c> Renderer<'c> {
             ..timings
         };
         Ok(())
+    }
+
+    /// A frame for a file: the 8-bit target's bytes where `png8` (the file is an 8-bit PNG)
+    /// and [`reads_rgba8`](Self::reads_rgba8), else the float readback.
+    pub fn render_for_file(&mut self, program: Program, png8: bool) -> Result<AnyFrame> {
+        if png8 && self.reads_rgba8() {
+            let mut frame = Frame8::default();
+            self.render_rgba8_into(program, &mut frame)?;
+            return Ok(AnyFrame::Rgba8(frame));
+        }
+        self.render_program(program).map(AnyFrame::Float)
     }
 
     /// The target's texels in the readback buffer, tightly packed, after a frame.

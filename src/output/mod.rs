@@ -23,7 +23,7 @@ use image::{ImageBuffer, ImageEncoder, Rgb, RgbImage};
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;
 use crate::error::{Error, Result};
-use crate::frame::{Frame, Frame8};
+use crate::frame::{AnyFrame, Frame, Frame8};
 use crate::plan::ColorTarget;
 use crate::text;
 
@@ -170,6 +170,27 @@ pub fn encode_frame(
         ImageFormat::Exr => encode_exr(frame).map_err(image_error)?,
         ImageFormat::Pfm => encode_pfm(frame),
     })
+}
+
+/// The bytes of `frame` as `format`, to be written under `path`: [`encode_frame`] or, for the
+/// 8-bit target's bytes, [`encode_frame8`] (which only an 8-bit linear PNG can hold).
+pub fn encode_any(
+    path: &Path,
+    frame: &AnyFrame,
+    format: ImageFormat,
+    encoding: Encoding,
+) -> Result<Vec<u8>> {
+    match frame {
+        AnyFrame::Float(frame) => encode_frame(path, frame, format, encoding),
+        AnyFrame::Rgba8(frame) if format == ImageFormat::Png8 && encoding == Encoding::Linear => {
+            encode_frame8(path, frame)
+        }
+        AnyFrame::Rgba8(_) => Err(Error::Internal(format!(
+            "8-bit target bytes cannot be written as {} in {} encoding",
+            format.extension(),
+            encoding.name()
+        ))),
+    }
 }
 
 /// The bytes of an 8-bit `frame` as an 8-bit PNG (RGB, alpha dropped), to be written under
