@@ -259,6 +259,9 @@ fn run(args: &Args) -> Result<()> {
     if let Some(jobs) = &args.batch {
         return run_batch(args, jobs);
     }
+    // The Vulkan context starts on its own thread while the scene loads (it takes 25 to 60 ms,
+    // about what loading a mid-sized OBJ takes); --explain opens no device.
+    let early_context = (!args.explain).then(|| EarlyContext::start(args));
     let t = Instant::now();
     let budget = args
         .max_memory
@@ -367,15 +370,11 @@ fn run(args: &Args) -> Result<()> {
     }
 
     let t = Instant::now();
-    let options = ContextOptions {
-        validate: args.validate,
-        device_name: args.device.clone(),
-        gpu_assisted: false,
-    }
-    .validate_from_env();
-    let ctx = Context::new(&options)?;
+    let (ctx, made_ms) = early_context
+        .expect("a context is started unless --explain")
+        .wait()?;
     say!(
-        "vulkan    {:>9.1} ms  {}{}",
+        "vulkan    {:>9.1} ms  {}{}, made in {made_ms:.1} ms beside the scene",
         ms(t),
         ctx.device_name(),
         if ctx.is_validating() {
@@ -399,24 +398,40 @@ fn run(args: &Args) -> Result<()> {
         renderer.color_target().name()
     );
 
-    let mut frames = Vec::new();
-    for &mode in &modes {
-        let t = Instant::now();
-        let png8 = format == output::ImageFormat::Png8;
-        let frame = renderer.render_for_file(mode.into(), png8)?;
-        let timings = frame.timings();
-        say!(
-            "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
-            mode.name(),
-            ms(t),
-            timings
-                .gpu_draw_ms
-                .map_or("n/a".into(), |g| format!("{g:.1} ms")),
-            timings.submit_to_fence_ms,
-            timings.readback_ms,
-        );
-        frames.push(frame);
-    }
+    let png8 = format == output::ImageFormat::Png8;
+    let encoding = scene.encoding;
+    // Each frame is encoded on a thread of its own while the next mode renders; the files are
+    // written only after the validation check below.
+    let encoded = std::thread::scope(|scope| -> Result<Vec<_>> {
+        let mut encoders = Vec::new();
+        for (&mode, path) in modes.iter().zip(&outputs) {
+            let t = Instant::now();
+            let frame = renderer.render_for_file(mode.into(), png8)?;
+            let timings = frame.timings();
+            say!(
+                "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
+                mode.name(),
+                ms(t),
+                timings
+                    .gpu_draw_ms
+                    .map_or("n/a".into(), |g| format!("{g:.1} ms")),
+                timings.submit_to_fence_ms,
+                timings.readback_ms,
+            );
+            encoders.push(scope.spawn(move || {
+                let t = Instant::now();
+                let bytes = output::encode_any(path, &frame, format, encoding);
+                (frame, bytes, ms(t))
+            }));
+        }
+        encoders
+            .into_iter()
+            .map(|e| {
+                e.join()
+                    .map_err(|_| anyhow::anyhow!("encoding an image panicked"))
+            })
+            .collect()
+    })?;
     drop(renderer);
     // Check validation before writing, so a run that fails leaves no images behind.
     let report = ctx.validation_report();
@@ -433,10 +448,10 @@ fn run(args: &Args) -> Result<()> {
 
     // Every file of the run, or none: a failure leaves the old ones as they were.
     let mut files = Vec::new();
-    for (frame, path) in frames.iter().zip(&outputs) {
-        let t = Instant::now();
-        let bytes = output::encode_any(path, frame, format, scene.encoding)?;
-        files.push((format.extension(), path.clone(), bytes, ms(t)));
+    let mut frames = Vec::new();
+    for ((frame, bytes, encode_ms), path) in encoded.into_iter().zip(&outputs) {
+        files.push((format.extension(), path.clone(), bytes?, encode_ms));
+        frames.push(frame);
     }
     if let Some(path) = sheet {
         let t = Instant::now();
@@ -470,6 +485,43 @@ fn run(args: &Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// A Vulkan context being made on a thread of its own. Dropped unwaited (an error before the
+/// device was needed), it still waits for the thread, so the process never exits while a
+/// driver is part-way through its setup.
+struct EarlyContext(Option<std::thread::JoinHandle<(vkshade::Result<Context>, f64)>>);
+
+impl EarlyContext {
+    fn start(args: &Args) -> EarlyContext {
+        let options = ContextOptions {
+            validate: args.validate,
+            device_name: args.device.clone(),
+            gpu_assisted: false,
+        }
+        .validate_from_env();
+        EarlyContext(Some(std::thread::spawn(move || {
+            let t = Instant::now();
+            (Context::new(&options), ms(t))
+        })))
+    }
+
+    /// The context, and how long it took to make.
+    fn wait(mut self) -> Result<(Context, f64)> {
+        let thread = self.0.take().expect("waited once");
+        let (ctx, made_ms) = thread
+            .join()
+            .map_err(|_| anyhow::anyhow!("the thread making the Vulkan context panicked"))?;
+        Ok((ctx?, made_ms))
+    }
+}
+
+impl Drop for EarlyContext {
+    fn drop(&mut self) {
+        if let Some(thread) = self.0.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
