@@ -14,6 +14,7 @@ use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::gpu::{Context, ContextOptions, Renderer};
 use vkshade::input;
+use vkshade::mesh::MeshCache;
 use vkshade::output;
 use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use vkshade::scene::{self, Scene};
@@ -77,6 +78,11 @@ struct Args {
     /// shaded too).
     #[arg(long)]
     no_depth_prepass: bool,
+    /// Parse every OBJ file, neither reading nor writing the mesh cache (large OBJ files are
+    /// otherwise kept, parsed, in $XDG_CACHE_HOME/vkshade or ~/.cache/vkshade, or
+    /// $VKSHADE_CACHE_DIR; VKSHADE_NO_CACHE=1 also turns it off).
+    #[arg(long)]
+    no_cache: bool,
     /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
     #[arg(long)]
     device: Option<String>,
@@ -265,7 +271,12 @@ fn run(args: &Args) -> Result<()> {
     let (mut scene, name) = match &args.scene {
         Some(path) => {
             let name = path.file_stem().unwrap_or("render".as_ref()).to_os_string();
-            (scene::load_within(path, budget)?, name)
+            let cache = if args.no_cache {
+                MeshCache::Off
+            } else {
+                MeshCache::from_env()
+            };
+            (scene::load_cached(path, budget, cache)?, name)
         }
         None => {
             let here = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");

@@ -79,7 +79,10 @@ impl<'c> Renderer<'c> {
     /// pipelines and commands. Refuses first what the device cannot hold.
     pub fn with_plan(ctx: &'c Context, scene: &EyeScene, plan: RenderPlan) -> Result<Self> {
         let shape = Shape::fit(ctx, scene, &plan)?;
+        let t = std::time::Instant::now();
         let packed = upload::pack(scene, shape.slices)?;
+        // The end of a mesh's way from its file: buffers as the GPU reads them, in host memory.
+        log::debug!("packed in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         shape.fit_buffers(ctx, &plan, &packed)?;
         let targets = Targets::new(ctx, &shape)?;
         let buffers = SceneBuffers::upload(ctx, &plan, &shape.uniforms, &shape.windows, &packed)?;

@@ -1,10 +1,13 @@
 //! Triangle meshes: OBJ loading, vertex-normal generation and procedural shapes.
 
+mod cache;
+mod check;
 mod faces;
 mod normals;
 mod obj;
 mod shapes;
 
+pub use cache::{load_obj_cached, Cached, MeshCache, CACHED_FROM_BYTES};
 pub use normals::{
     generate_normals, vertex_normals, Generation, NormalOptions, NormalSource, Weighting,
     OBJ_WELD_DEFAULT, SHAPE_WELD_DEFAULT,

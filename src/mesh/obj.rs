@@ -6,7 +6,9 @@ use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
+use rayon::prelude::*;
 
+use super::check::attribute_out_of_range;
 use super::faces::whole_file_normals;
 use super::{Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
@@ -14,7 +16,7 @@ use crate::input::{self, shown};
 use crate::material::{Material, MAX_COEFFICIENT, MAX_EXPONENT};
 
 /// One object, group or material run of an OBJ file, triangulated.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ObjPart {
     pub name: String,
     pub mesh: Mesh,
@@ -23,7 +25,7 @@ pub struct ObjPart {
 }
 
 /// A loaded OBJ file: its parts and anything that was wrong but not fatal.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct LoadedObj {
     pub parts: Vec<ObjPart>,
     pub warnings: Vec<String>,
@@ -60,12 +62,72 @@ pub fn load_obj_in(path: &Path, normals: &NormalOptions, scene_folder: &Path) ->
 }
 
 fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Result<LoadedObj> {
-    let text = input::read_text(
+    let text = obj_text(path, read_obj_bytes(path)?)?;
+    Ok(load_text(path, &text, normals, scene_folder)?.0)
+}
+
+/// The bytes of the OBJ file `path`, within its size limit.
+pub(super) fn read_obj_bytes(path: &Path) -> Result<Vec<u8>> {
+    input::read_bytes(
         path,
         "an OBJ file",
         input::MAX_OBJ_BYTES,
         "decimate the mesh (e.g. Blender's Decimate modifier) or split it into several OBJ files",
+    )
+}
+
+/// The size of the OBJ file `path` and the XXH3-128 hash of its bytes, read as
+/// [`read_obj_bytes`] reads them but never held whole.
+pub(super) fn hash_obj(path: &Path) -> Result<(u64, u128)> {
+    let mut h = xxhash_rust::xxh3::Xxh3::new();
+    let len = input::read_pieces(
+        path,
+        "an OBJ file",
+        input::MAX_OBJ_BYTES,
+        "decimate the mesh (e.g. Blender's Decimate modifier) or split it into several OBJ files",
+        |piece| h.update(piece),
     )?;
+    Ok((len, h.digest128()))
+}
+
+/// The OBJ file `path`'s bytes as text.
+pub(super) fn obj_text(path: &Path, bytes: Vec<u8>) -> Result<String> {
+    input::text(path, "an OBJ file", bytes)
+}
+
+/// A material library an OBJ's `mtllib` line read: its path, and the hash of its text (None
+/// where it could not be read), so the mesh cache can tell whether it changed.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Library {
+    pub(super) path: PathBuf,
+    pub(super) hash: Option<u64>,
+}
+
+fn read_mtl(path: &Path) -> Result<String> {
+    input::read_text(
+        path,
+        "an MTL file",
+        input::MAX_MTL_BYTES,
+        "remove unused materials or split the library",
+    )
+}
+
+/// The hash [`Library`] records for the library at `path`, read as a load reads it.
+pub(super) fn library_hash(path: &Path) -> Option<u64> {
+    read_mtl(path)
+        .ok()
+        .map(|t| xxhash_rust::xxh3::xxh3_64(t.as_bytes()))
+}
+
+/// An OBJ file `path` whose text is `text` loaded as [`load_obj_in`] says, with the material
+/// libraries it read.
+pub(super) fn load_text(
+    path: &Path,
+    text: &str,
+    normals: &NormalOptions,
+    scene_folder: Option<&Path>,
+) -> Result<(LoadedObj, Vec<Library>)> {
+    let mut stages = Stages::start();
     let fail = |message: String| Error::Mesh {
         path: path.to_owned(),
         message,
@@ -85,28 +147,32 @@ fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Re
     // `mtllib` line, the names of the materials it loaded (None where it failed).
     let warnings = RefCell::new(Vec::new());
     let libraries: RefCell<Vec<Option<Vec<String>>>> = RefCell::new(Vec::new());
+    let read: RefCell<Vec<Library>> = RefCell::new(Vec::new());
     let load_mtl = |name: &Path| {
         let full = folder.join(name);
-        let result = input::read_text(
-            &full,
-            "an MTL file",
-            input::MAX_MTL_BYTES,
-            "remove unused materials or split the library",
-        )
-        .map_err(|e| match e {
-            Error::Read { source, .. } => source.to_string(),
-            Error::Input { message, .. } => message,
-            other => other.to_string(),
-        })
-        .and_then(|mtl| short_color_line(&mtl).map_or(Ok(mtl), Err))
-        .and_then(|mtl| {
-            tobj::load_mtl_buf(&mut Cursor::new(&mtl)).map_err(|e| {
-                let line = failing_line(&mtl, |prefix| {
-                    tobj::load_mtl_buf(&mut Cursor::new(prefix)).err() == Some(e)
-                });
-                at_line(line, &e.to_string())
-            })
+        let text = read_mtl(&full);
+        read.borrow_mut().push(Library {
+            path: full.clone(),
+            hash: text
+                .as_ref()
+                .ok()
+                .map(|t| xxhash_rust::xxh3::xxh3_64(t.as_bytes())),
         });
+        let result = text
+            .map_err(|e| match e {
+                Error::Read { source, .. } => source.to_string(),
+                Error::Input { message, .. } => message,
+                other => other.to_string(),
+            })
+            .and_then(|mtl| short_color_line(&mtl).map_or(Ok(mtl), Err))
+            .and_then(|mtl| {
+                tobj::load_mtl_buf(&mut Cursor::new(&mtl)).map_err(|e| {
+                    let line = failing_line(&mtl, |prefix| {
+                        tobj::load_mtl_buf(&mut Cursor::new(prefix)).err() == Some(e)
+                    });
+                    at_line(line, &e.to_string())
+                })
+            });
         if let Ok(real) = std::fs::canonicalize(&full) {
             if !trees.is_empty() && !trees.iter().any(|t| real.starts_with(t)) {
                 warnings.borrow_mut().push(format!(
@@ -132,15 +198,17 @@ fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Re
             tobj::LoadError::OpenFileFailed
         })
     };
-    if let Some((line, e)) = attribute_out_of_range(&text) {
+    if let Some((line, e)) = attribute_out_of_range(text) {
         return Err(fail(at_line(Some(line), &describe(e, &text))));
     }
+    stages.lap("index check");
     // single_index, triangulate, ignore_points and ignore_lines: one index buffer of triangles.
     let options = tobj::GPU_LOAD_OPTIONS;
-    let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(&text), &options, load_mtl)
-        .map_err(|e| fail(describe(e, &text)))?;
+    let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(text), &options, load_mtl)
+        .map_err(|e| fail(describe(e, text)))?;
+    stages.lap("tobj");
     let mut warnings = warnings.into_inner();
-    warnings.extend(unknown_materials(&text, &libraries.into_inner(), path));
+    warnings.extend(unknown_materials(text, &libraries.into_inner(), path));
 
     // Failed libraries were warned about above; whatever did load is still used.
     let materials: Vec<Material> = materials
@@ -161,11 +229,11 @@ fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Re
         }
         let positions: Vec<[f32; 3]> = m
             .positions
-            .chunks_exact(3)
+            .par_chunks_exact(3)
             .map(|c| [c[0], c[1], c[2]])
             .collect();
-        if positions.iter().flatten().any(|c| !c.is_finite()) {
-            let line = find_line(&text, non_finite_vertex);
+        if positions.par_iter().flatten().any(|c| !c.is_finite()) {
+            let line = find_line(text, non_finite_vertex);
             return Err(fail(at_line(line, "vertex coordinate is not finite")));
         }
         let from_file = match normals.source {
@@ -192,17 +260,20 @@ fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Re
         let material = m.material_id.and_then(|id| materials.get(id).copied());
         loaded.push((model.name, mesh, material));
     }
+    stages.lap("copies");
     // Normals are generated over the whole file at once, so a surface split into groups or
     // materials has no seam where the parts meet.
     let meshes: Vec<&Mesh> = loaded.iter().map(|(_, mesh, _)| mesh).collect();
     if meshes.iter().any(|m| m.normals.is_empty()) {
-        let generated = whole_file_normals(&text, &meshes, normals, path, &mut warnings);
+        let generated = whole_file_normals(text, &meshes, normals, path, &mut warnings);
         for ((_, mesh, _), normals) in loaded.iter_mut().zip(generated) {
             if let Some(generated) = normals {
                 *mesh = generated;
             }
         }
     }
+    stages.lap("normals");
+    stages.log(path);
     let parts: Vec<ObjPart> = loaded
         .into_iter()
         .map(|(name, mesh, material)| ObjPart {
@@ -221,7 +292,38 @@ fn load(path: &Path, normals: &NormalOptions, scene_folder: Option<&Path>) -> Re
             shown(path)
         ));
     }
-    Ok(LoadedObj { parts, warnings })
+    Ok((LoadedObj { parts, warnings }, read.into_inner()))
+}
+
+/// The milliseconds each stage of a load took, for `RUST_LOG=vkshade=debug`.
+struct Stages {
+    last: std::time::Instant,
+    laps: Vec<(&'static str, f64)>,
+}
+
+impl Stages {
+    fn start() -> Self {
+        Stages {
+            last: std::time::Instant::now(),
+            laps: Vec::new(),
+        }
+    }
+
+    fn lap(&mut self, stage: &'static str) {
+        let now = std::time::Instant::now();
+        self.laps
+            .push((stage, (now - self.last).as_secs_f64() * 1e3));
+        self.last = now;
+    }
+
+    fn log(&self, path: &Path) {
+        let laps: Vec<String> = self
+            .laps
+            .iter()
+            .map(|(stage, ms)| format!("{stage} {ms:.1} ms"))
+            .collect();
+        log::debug!("{}: loaded: {}", shown(path), laps.join(", "));
+    }
 }
 
 /// tobj panics on an MTL `Ka`, `Kd`, `Ks` or `Ke` line of fewer than three numbers; such a
@@ -236,62 +338,12 @@ fn short_color_line(mtl: &str) -> Option<String> {
     })
 }
 
-/// The first face corner whose texture-coordinate or normal index lies outside the file's, as
-/// tobj resolves it (1-based, negative counting back, 0 or -(read so far + 1) meaning none;
-/// checked only where the file has such values at all). tobj bounds these indices with
-/// unchecked arithmetic (`vt * 2 + 1`, `vn * 3 + 2`), which overflows far out of range: a
-/// panic in debug builds; in release a wrapped bound that passes, then an out-of-bounds panic
-/// or the wrong normal. So they are rejected here first. Lines tobj fails to parse are left to
-/// it; `l` lines of three or more corners are faces to tobj.
-fn attribute_out_of_range(text: &str) -> Option<(usize, tobj::LoadError)> {
-    let count = |word: &str| {
-        let lines = text.lines();
-        lines
-            .filter(|l| l.split_whitespace().next() == Some(word))
-            .count() as i128
-    };
-    let totals = [count("vt"), count("vn")];
-    let mut before = [0i128; 2];
-    for (i, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("vt") => before[0] += 1,
-            Some("vn") => before[1] += 1,
-            Some("f" | "l") => {
-                let corners: Vec<&str> = words.collect();
-                if corners.len() < 3 {
-                    continue;
-                }
-                for corner in corners {
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    for (k, part) in parts.iter().enumerate().skip(1).take(2) {
-                        let Ok(x) = part.parse::<isize>() else {
-                            continue;
-                        };
-                        let (x, n) = (x as i128, k - 1);
-                        let index = if x < 0 { before[n] + x } else { x - 1 };
-                        if totals[n] > 0 && index != -1 && !(0..totals[n]).contains(&index) {
-                            let error = [
-                                tobj::LoadError::FaceTexCoordOutOfBounds,
-                                tobj::LoadError::FaceNormalOutOfBounds,
-                            ];
-                            return Some((i + 1, error[n]));
-                        }
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
-}
-
 /// The file's normals, normalised, if there is one per vertex and none is zero or non-finite.
 fn unit_normals(raw: &[f32], count: usize) -> Option<Vec<[f32; 3]>> {
     if raw.len() != 3 * count {
         return None;
     }
-    raw.chunks_exact(3)
+    raw.par_chunks_exact(3)
         .map(|c| {
             let v = [c[0], c[1], c[2]].map(f64::from);
             let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -406,6 +458,10 @@ fn failing_line(text: &str, fails: impl Fn(&str) -> bool) -> Option<usize> {
 /// the names it loaded, or None where it failed (already warned about: its names are not
 /// reported again). Each name is reported once, at its first line.
 fn unknown_materials(text: &str, libraries: &[Option<Vec<String>>], path: &Path) -> Vec<String> {
+    // Most large files name no material: no `usemtl` line, nothing to read line by line.
+    if !text.contains("usemtl") {
+        return Vec::new();
+    }
     let mut known: HashSet<&str> = HashSet::new();
     let (mut seen, mut failed) = (0, false);
     let mut reported = HashSet::new();

@@ -17,7 +17,7 @@ use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::input::{self, shown};
 use crate::material::MAX_COEFFICIENT;
-use crate::mesh::{self, NormalOptions, NormalSource, Shape};
+use crate::mesh::{self, MeshCache, NormalOptions, NormalSource, Shape};
 use crate::shading::{ModelChoices, Viewer};
 
 mod lights;
@@ -41,15 +41,20 @@ const MAX_IMAGE_SIDE: i64 = 16384;
 /// Read, parse and validate a scene file, loading its meshes, within the machine's memory
 /// budget (`Budget::from_machine`, asked only if the scene has geometry to count).
 pub fn load(path: &Path) -> Result<Scene> {
-    load_with(path, None)
+    load_with(path, None, MeshCache::Off)
 }
 
 /// As `load`, refusing before it is built geometry that would not fit `budget`.
 pub fn load_within(path: &Path, budget: Budget) -> Result<Scene> {
-    load_with(path, Some(budget))
+    load_with(path, Some(budget), MeshCache::Off)
 }
 
-fn load_with(path: &Path, budget: Option<Budget>) -> Result<Scene> {
+/// As `load_within`, reading and writing large OBJ meshes through `cache`.
+pub fn load_cached(path: &Path, budget: Budget, cache: MeshCache) -> Result<Scene> {
+    load_with(path, Some(budget), cache)
+}
+
+fn load_with(path: &Path, budget: Option<Budget>, cache: MeshCache) -> Result<Scene> {
     let text = input::read_text(
         path,
         "a scene file",
@@ -57,25 +62,32 @@ fn load_with(path: &Path, budget: Option<Budget>) -> Result<Scene> {
         "keep meshes in OBJ files named by `mesh`, or check the path names a scene",
     )?;
     let base = path.parent().unwrap_or(Path::new("."));
-    parse_with(&text, path, base, budget)
+    parse_with(&text, path, base, budget, cache)
 }
 
 /// Parse and validate scene text. `file` names it in errors; mesh paths resolve against `base`.
 pub fn parse(text: &str, file: &Path, base: &Path) -> Result<Scene> {
-    parse_with(text, file, base, None)
+    parse_with(text, file, base, None, MeshCache::Off)
 }
 
 /// As `parse`, within `budget` for the geometry.
 pub fn parse_within(text: &str, file: &Path, base: &Path, budget: Budget) -> Result<Scene> {
-    parse_with(text, file, base, Some(budget))
+    parse_with(text, file, base, Some(budget), MeshCache::Off)
 }
 
-fn parse_with(text: &str, file: &Path, base: &Path, budget: Option<Budget>) -> Result<Scene> {
+fn parse_with(
+    text: &str,
+    file: &Path,
+    base: &Path,
+    budget: Option<Budget>,
+    cache: MeshCache,
+) -> Result<Scene> {
     let raw: SceneFile = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
     let v = Validator {
         file,
         budget: budget.map(OnceCell::from).unwrap_or_default(),
         geometry: Cell::new(0),
+        cache,
     };
     v.scene(raw, base)
 }
@@ -142,6 +154,8 @@ struct Validator<'a> {
     budget: OnceCell<Budget>,
     /// Geometry bytes taken so far by the objects built.
     geometry: Cell<u64>,
+    /// Where large OBJ meshes are cached.
+    cache: MeshCache,
 }
 
 impl Validator<'_> {
@@ -455,7 +469,8 @@ impl Validator<'_> {
                     .map_or(0, |m| m.len())
                     .saturating_mul(budget::OBJ_PARSE_BYTES_PER_BYTE);
                 self.fits(&f("mesh"), parsing)?;
-                let loaded = mesh::load_obj_in(&path, &normals, base).map_err(|e| match e {
+                let loaded = mesh::load_obj_cached(&path, &normals, base, &self.cache);
+                let loaded = loaded.map_err(|e| match e {
                     Error::Read { source, .. } => self.err(
                         f("mesh"),
                         format!(
@@ -467,6 +482,8 @@ impl Validator<'_> {
                     }
                     other => self.err(f("mesh"), other.to_string()),
                 })?;
+                let (loaded, cached) = loaded;
+                log::debug!("{name}: mesh cache: {cached:?}");
                 for w in &loaded.warnings {
                     log::warn!("{w}");
                 }

@@ -11,7 +11,7 @@ use glam::{DMat4, DVec3};
 pub use crate::material::Material;
 pub use camera::{Camera, Projection};
 pub use depth_cue::DepthCue;
-pub use file::{load, load_within, parse, parse_within};
+pub use file::{load, load_cached, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, spot_edge, Attenuation, Flaps, Light, LightKind};
 pub(crate) use values::{exact, point_problem};

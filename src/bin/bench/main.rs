@@ -109,6 +109,10 @@ struct Args {
     /// With --scene: the shading mode to time (default: the scene's).
     #[arg(long, value_parser = parse_mode)]
     mode: Option<vkshade::shading::ShadingMode>,
+    /// With --scene: parse the scene's OBJ files, neither reading nor writing the mesh cache
+    /// (as render's --no-cache).
+    #[arg(long)]
+    no_cache: bool,
 }
 
 fn parse_mode(name: &str) -> Result<vkshade::shading::ShadingMode, String> {

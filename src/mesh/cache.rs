@@ -1,0 +1,466 @@
+//! The mesh cache: a loaded OBJ kept on disk under a hash of everything that made it (the
+//! OBJ's bytes, its paths, the normal options, the format and crate versions), with the
+//! material libraries it read and their hashes, so loading the same file with the same options
+//! again reads the result instead of parsing it.
+//!
+//! Entries are written whole to a temporary file in the cache folder and renamed into place, so
+//! concurrent writers each leave a complete entry (the last rename wins). Every read checks the
+//! magic, the format, the key, the length and a checksum of the payload, then the payload's own
+//! lengths and indices: a truncated or corrupt entry is a warning and is rebuilt, never a crash.
+//! No fsync: a torn entry after a power cut fails its checksum and is rebuilt like any other.
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+use rayon::prelude::*;
+use xxhash_rust::xxh3::{xxh3_128, Xxh3};
+
+use super::obj::{self, Library};
+use super::{LoadedObj, Mesh, NormalOptions, ObjPart};
+use crate::error::Result;
+use crate::input::shown;
+use crate::material::Material;
+
+/// Where loaded meshes are cached, if anywhere.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum MeshCache {
+    /// Every load parses the file.
+    #[default]
+    Off,
+    /// Entries live in this folder (made when the first one is written).
+    In(PathBuf),
+}
+
+/// OBJ files smaller than this are parsed every time: they load in a few milliseconds, so an
+/// entry would save little and still cost a file per mesh (measured in HANDOVER-load.md:
+/// teapot, 206 KiB, loads in about 3 ms).
+pub const CACHED_FROM_BYTES: u64 = 1 << 20;
+
+/// The entry layout's version: change it whenever the payload's encoding changes.
+const FORMAT: u32 = 1;
+const MAGIC: [u8; 8] = *b"VKSHMESH";
+/// Magic, format, key, payload length, payload checksum.
+const HEADER_BYTES: usize = 8 + 4 + 16 + 8 + 16;
+
+/// What the cache did for one load.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Cached {
+    /// The cache is off.
+    Off,
+    /// The file is below [`CACHED_FROM_BYTES`]: parsed, not cached.
+    Small,
+    /// Read from the cache.
+    Hit,
+    /// Parsed and written to the cache (`false`: the write failed, with a warning).
+    Miss { written: bool },
+    /// The entry was corrupt (the reason), so the file was parsed and the entry rewritten.
+    Rebuilt(String),
+}
+
+impl MeshCache {
+    /// The cache the environment asks for: none when `VKSHADE_NO_CACHE` is set (to anything
+    /// but `0`), else `VKSHADE_CACHE_DIR`, else `$XDG_CACHE_HOME/vkshade`, else
+    /// `~/.cache/vkshade`; none when neither HOME nor XDG_CACHE_HOME is set.
+    pub fn from_env() -> MeshCache {
+        let var = |name| std::env::var_os(name).filter(|v| !v.is_empty());
+        if var("VKSHADE_NO_CACHE").is_some_and(|v| v != "0") {
+            return MeshCache::Off;
+        }
+        if let Some(dir) = var("VKSHADE_CACHE_DIR") {
+            return MeshCache::In(dir.into());
+        }
+        // The XDG base directory rules: a relative XDG_CACHE_HOME is to be ignored.
+        let xdg = var("XDG_CACHE_HOME").map(PathBuf::from);
+        if let Some(dir) = xdg.filter(|d| d.is_absolute()) {
+            return MeshCache::In(dir.join("vkshade"));
+        }
+        match var("HOME") {
+            Some(home) => MeshCache::In(Path::new(&home).join(".cache/vkshade")),
+            None => MeshCache::Off,
+        }
+    }
+
+    pub fn folder(&self) -> Option<&Path> {
+        match self {
+            MeshCache::Off => None,
+            MeshCache::In(dir) => Some(dir),
+        }
+    }
+}
+
+/// As [`load_obj_in`](super::load_obj_in), through `cache`: an OBJ of at least
+/// [`CACHED_FROM_BYTES`] whose entry is whole and whose material libraries are unchanged is
+/// read from it; otherwise it is parsed and its entry written. Either way the result, warnings
+/// included, is the same as a parse's. A cache that cannot be written is a warning.
+pub fn load_obj_cached(
+    path: &Path,
+    normals: &NormalOptions,
+    scene_folder: &Path,
+    cache: &MeshCache,
+) -> Result<(LoadedObj, Cached)> {
+    let t = std::time::Instant::now();
+    let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
+    let parse = |bytes: Vec<u8>| {
+        let text = obj::obj_text(path, bytes)?;
+        obj::load_text(path, &text, normals, Some(scene_folder))
+    };
+    let folder = match cache.folder() {
+        Some(f) => f,
+        None => return Ok((parse(obj::read_obj_bytes(path)?)?.0, Cached::Off)),
+    };
+    // Hashed as it is read, not held: a hit never needs the text.
+    let (len, hash) = obj::hash_obj(path)?;
+    if len < CACHED_FROM_BYTES {
+        return Ok((parse(obj::read_obj_bytes(path)?)?.0, Cached::Small));
+    }
+    let hash_ms = ms(t);
+    let wanted = key(path, normals, scene_folder, hash);
+    let entry = folder.join(format!("{wanted:032x}.mesh"));
+    let mut state = Cached::Miss { written: false };
+    match read_entry(&entry, wanted) {
+        Ok(Some((obj, libraries))) if unchanged(&libraries) => {
+            log::debug!(
+                "{}: mesh cache hit: OBJ read and hashed {hash_ms:.1} ms, entry {:.1} ms",
+                shown(path),
+                ms(t) - hash_ms
+            );
+            return Ok((obj, Cached::Hit));
+        }
+        Ok(_) => {}
+        Err(why) => {
+            log::warn!(
+                "{}: mesh cache entry for {} is corrupt ({why}): it is rebuilt",
+                shown(&entry),
+                shown(path)
+            );
+            state = Cached::Rebuilt(why);
+        }
+    }
+    let bytes = obj::read_obj_bytes(path)?;
+    // Keyed by the bytes parsed: the file may have changed since it was hashed.
+    let written = key(path, normals, scene_folder, xxh3_128(&bytes));
+    let (obj, libraries) = parse(bytes)?;
+    let entry = folder.join(format!("{written:032x}.mesh"));
+    match write_entry(folder, &entry, written, &obj, &libraries) {
+        Ok(()) => {
+            if let Cached::Miss { written } = &mut state {
+                *written = true;
+            }
+        }
+        Err(e) => log::warn!(
+            "{}: cannot write the mesh cache ({e}): set VKSHADE_CACHE_DIR to a writable folder, \
+             or pass --no-cache",
+            shown(folder)
+        ),
+    }
+    Ok((obj, state))
+}
+
+/// A 128-bit hash of `bytes`, over all cores: 8 MiB pieces hashed apart, then their hashes.
+fn digest(bytes: &[u8]) -> u128 {
+    const PIECE: usize = 8 << 20;
+    if bytes.len() <= PIECE {
+        return xxh3_128(bytes);
+    }
+    let pieces: Vec<u128> = bytes.par_chunks(PIECE).map(xxh3_128).collect();
+    let mut all = Xxh3::new();
+    for p in pieces {
+        all.update(&p.to_le_bytes());
+    }
+    all.update(&(bytes.len() as u64).to_le_bytes());
+    all.digest128()
+}
+
+/// The entry's name, from `obj_hash` (the OBJ's bytes' XXH3-128) and everything else the
+/// loaded result depends on but the material libraries
+/// (checked by their hashes in the entry). The paths are in because the warnings name them and
+/// the check that libraries lie in the scene's or the OBJ's folder resolves them.
+fn key(path: &Path, normals: &NormalOptions, scene_folder: &Path, obj_hash: u128) -> u128 {
+    let mut h = Xxh3::new();
+    let mut field = |b: &[u8]| {
+        h.update(&(b.len() as u64).to_le_bytes());
+        h.update(b);
+    };
+    field(&FORMAT.to_le_bytes());
+    field(env!("CARGO_PKG_VERSION").as_bytes());
+    field(format!("{normals:?}").as_bytes());
+    for p in [path, scene_folder] {
+        field(&path_bytes(p));
+        field(&std::fs::canonicalize(p).map_or_else(|_| Vec::new(), |c| path_bytes(&c)));
+    }
+    field(&obj_hash.to_le_bytes());
+    h.digest128()
+}
+
+/// Whether every material library reads as it did when the entry was written.
+fn unchanged(libraries: &[Library]) -> bool {
+    libraries
+        .iter()
+        .all(|l| obj::library_hash(&l.path) == l.hash)
+}
+
+#[cfg(unix)]
+fn path_bytes(p: &Path) -> Vec<u8> {
+    use std::os::unix::ffi::OsStrExt;
+    p.as_os_str().as_bytes().to_vec()
+}
+
+#[cfg(not(unix))]
+fn path_bytes(p: &Path) -> Vec<u8> {
+    p.to_string_lossy().as_bytes().to_vec()
+}
+
+#[cfg(unix)]
+fn bytes_path(b: &[u8]) -> PathBuf {
+    use std::os::unix::ffi::OsStrExt;
+    std::ffi::OsStr::from_bytes(b).into()
+}
+
+#[cfg(not(unix))]
+fn bytes_path(b: &[u8]) -> PathBuf {
+    String::from_utf8_lossy(b).into_owned().into()
+}
+
+/// The entry at `entry`: None if there is none; an error (the reason) if it is not a whole,
+/// valid entry for `key`.
+fn read_entry(
+    entry: &Path,
+    key: u128,
+) -> std::result::Result<Option<(LoadedObj, Vec<Library>)>, String> {
+    let data = match std::fs::read(entry) {
+        Ok(d) => d,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(format!("unreadable: {e}")),
+    };
+    if data.len() < HEADER_BYTES {
+        return Err(format!("{} bytes, shorter than its header", data.len()));
+    }
+    let mut r = Reader { data: &data, at: 0 };
+    if r.take(8)? != MAGIC {
+        return Err("not a mesh cache entry (wrong magic)".into());
+    }
+    let format = r.u32()?;
+    if format != FORMAT {
+        return Err(format!("format {format}, expected {FORMAT}"));
+    }
+    if r.u128()? != key {
+        return Err("its key does not match its name".into());
+    }
+    let length = r.u64()?;
+    let checksum = r.u128()?;
+    let payload = &data[HEADER_BYTES..];
+    if payload.len() as u64 != length {
+        return Err(format!(
+            "payload of {} bytes, its header says {length} (truncated?)",
+            payload.len()
+        ));
+    }
+    if digest(payload) != checksum {
+        return Err("checksum mismatch".into());
+    }
+    decode(payload).map(Some)
+}
+
+fn decode(payload: &[u8]) -> std::result::Result<(LoadedObj, Vec<Library>), String> {
+    let mut r = Reader {
+        data: payload,
+        at: 0,
+    };
+    let libraries = (0..r.u32()?)
+        .map(|_| {
+            let path = bytes_path(r.bytes()?);
+            let hash = match r.u8()? {
+                0 => None,
+                _ => Some(r.u64()?),
+            };
+            Ok(Library { path, hash })
+        })
+        .collect::<std::result::Result<Vec<_>, String>>()?;
+    let warnings = (0..r.u32()?)
+        .map(|_| r.string())
+        .collect::<std::result::Result<Vec<_>, String>>()?;
+    let parts = (0..r.u32()?)
+        .map(|_| {
+            let name = r.string()?;
+            let material = match r.u8()? {
+                0 => None,
+                _ => {
+                    let mut v = [0.0; 13];
+                    for x in &mut v {
+                        *x = f64::from_bits(r.u64()?);
+                    }
+                    let at = |i: usize| DVec3::new(v[i], v[i + 1], v[i + 2]);
+                    Some(Material {
+                        ka: at(0),
+                        kd: at(3),
+                        ks: at(6),
+                        ke: at(9),
+                        shininess: v[12],
+                    })
+                }
+            };
+            let mesh = Mesh {
+                positions: r.pods()?,
+                normals: r.pods()?,
+                indices: r.pods()?,
+            };
+            let count = mesh.positions.len();
+            if mesh.normals.len() != count || mesh.indices.len() % 3 != 0 {
+                return Err(format!("part `{name}` has inconsistent lengths"));
+            }
+            if mesh.indices.par_iter().any(|&i| i as usize >= count) {
+                return Err(format!("part `{name}` names a vertex it does not have"));
+            }
+            Ok(ObjPart {
+                name,
+                mesh,
+                material,
+            })
+        })
+        .collect::<std::result::Result<Vec<_>, String>>()?;
+    if r.at != payload.len() {
+        return Err("bytes after its end".into());
+    }
+    Ok((LoadedObj { parts, warnings }, libraries))
+}
+
+/// Write the entry for `obj` under `entry`, through a temporary file beside it.
+fn write_entry(
+    folder: &Path,
+    entry: &Path,
+    key: u128,
+    obj: &LoadedObj,
+    libraries: &[Library],
+) -> std::io::Result<()> {
+    use std::io::Write;
+    let payload = encode(obj, libraries);
+    let mut header = Vec::with_capacity(HEADER_BYTES);
+    header.extend(MAGIC);
+    header.extend(FORMAT.to_le_bytes());
+    header.extend(key.to_le_bytes());
+    header.extend((payload.len() as u64).to_le_bytes());
+    header.extend(digest(&payload).to_le_bytes());
+    std::fs::create_dir_all(folder)?;
+    let mut file = tempfile::Builder::new()
+        .prefix(".")
+        .suffix(".tmp")
+        .tempfile_in(folder)?;
+    file.write_all(&header)?;
+    file.write_all(&payload)?;
+    file.persist(entry).map_err(|e| e.error)?;
+    Ok(())
+}
+
+fn encode(obj: &LoadedObj, libraries: &[Library]) -> Vec<u8> {
+    let size: usize = obj
+        .parts
+        .iter()
+        .map(|p| 24 * p.mesh.positions.len() + 4 * p.mesh.indices.len() + 256)
+        .sum();
+    let mut w = Writer(Vec::with_capacity(size));
+    w.u32(libraries.len() as u32);
+    for l in libraries {
+        w.bytes(&path_bytes(&l.path));
+        match l.hash {
+            None => w.0.push(0),
+            Some(h) => {
+                w.0.push(1);
+                w.u64(h);
+            }
+        }
+    }
+    w.u32(obj.warnings.len() as u32);
+    for warning in &obj.warnings {
+        w.bytes(warning.as_bytes());
+    }
+    w.u32(obj.parts.len() as u32);
+    for p in &obj.parts {
+        w.bytes(p.name.as_bytes());
+        match &p.material {
+            None => w.0.push(0),
+            Some(m) => {
+                w.0.push(1);
+                for x in [m.ka, m.kd, m.ks, m.ke].iter().flat_map(|v| v.to_array()) {
+                    w.u64(x.to_bits());
+                }
+                w.u64(m.shininess.to_bits());
+            }
+        }
+        w.pods(&p.mesh.positions);
+        w.pods(&p.mesh.normals);
+        w.pods(&p.mesh.indices);
+    }
+    w.0
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn u32(&mut self, v: u32) {
+        self.0.extend(v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend(v.to_le_bytes());
+    }
+    fn bytes(&mut self, b: &[u8]) {
+        self.u64(b.len() as u64);
+        self.0.extend_from_slice(b);
+    }
+    /// A count, then the values' bytes (little-endian: the only byte order vkshade runs on).
+    fn pods<T: bytemuck::Pod>(&mut self, values: &[T]) {
+        self.u64(values.len() as u64);
+        self.0.extend_from_slice(bytemuck::cast_slice(values));
+    }
+}
+
+/// Reads what [`Writer`] wrote; every read is bounds-checked, so a corrupt payload is an error.
+struct Reader<'a> {
+    data: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: u64) -> std::result::Result<&'a [u8], String> {
+        let end = usize::try_from(n)
+            .ok()
+            .and_then(|n| self.at.checked_add(n))
+            .filter(|&end| end <= self.data.len())
+            .ok_or("a length runs past its end")?;
+        let out = &self.data[self.at..end];
+        self.at = end;
+        Ok(out)
+    }
+    fn array<const N: usize>(&mut self) -> std::result::Result<[u8; N], String> {
+        let mut out = [0; N];
+        out.copy_from_slice(self.take(N as u64)?);
+        Ok(out)
+    }
+    fn u8(&mut self) -> std::result::Result<u8, String> {
+        Ok(self.array::<1>()?[0])
+    }
+    fn u32(&mut self) -> std::result::Result<u32, String> {
+        self.array().map(u32::from_le_bytes)
+    }
+    fn u64(&mut self) -> std::result::Result<u64, String> {
+        self.array().map(u64::from_le_bytes)
+    }
+    fn u128(&mut self) -> std::result::Result<u128, String> {
+        self.array().map(u128::from_le_bytes)
+    }
+    fn bytes(&mut self) -> std::result::Result<&'a [u8], String> {
+        let n = self.u64()?;
+        self.take(n)
+    }
+    fn string(&mut self) -> std::result::Result<String, String> {
+        String::from_utf8(self.bytes()?.to_vec()).map_err(|_| "a name is not UTF-8".into())
+    }
+    fn pods<T: bytemuck::Pod + Default + Clone>(&mut self) -> std::result::Result<Vec<T>, String> {
+        let count = self.u64()?;
+        let size = std::mem::size_of::<T>() as u64;
+        let bytes = self.take(count.checked_mul(size).ok_or("a count overflows")?)?;
+        // Copied into a Vec of T (the file's bytes have no alignment to cast in place).
+        let mut out = vec![T::default(); count as usize];
+        bytemuck::cast_slice_mut::<T, u8>(&mut out).copy_from_slice(bytes);
+        Ok(out)
+    }
+}
