@@ -473,6 +473,7 @@ fn gnu_parallel_example_from_the_readme() {
         // parallel keeps its state (the citation notice) under $HOME.
         .env("HOME", &dir)
         .env("VKSHADE_VALIDATE", "1")
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .output()
         .expect("run parallel");
     let stdout = assert_ok(&o);

@@ -376,6 +376,7 @@ fn non_utf8_paths_work_or_fail_cleanly() {
     let name = std::ffi::OsStr::from_bytes(b"bad-\xff-name.toml");
     // A scene file that does not exist, named with invalid UTF-8: a clean error naming it.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .current_dir(&dir)
         .arg(name)
         .args(["-o", "x.png"])
@@ -386,6 +387,7 @@ fn non_utf8_paths_work_or_fail_cleanly() {
     // An output path with invalid UTF-8 is just a path: the image is written there.
     let out = std::ffi::OsStr::from_bytes(b"out-\xfe.png");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .current_dir(&dir)
         .args(["--width", "32", "--height", "24", "-o"])
         .arg(out)
@@ -400,6 +402,7 @@ fn non_utf8_paths_work_or_fail_cleanly() {
 fn render_env(cwd: &Path, env: &[(&str, &str)], args: &[&str]) -> Output {
     let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_render"));
     command.current_dir(cwd).args(args);
+    command.env("VKSHADE_CACHE_DIR", common::cache_dir());
     for (k, v) in env {
         command.env(k, v);
     }
@@ -441,6 +444,7 @@ fn missing_vulkan_pieces_name_the_package_to_install() {
 #[test]
 fn bench_times_one_scene_in_steady_state() {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .args([
             "--scene",
             "assets/scenes/default.toml",
@@ -483,6 +487,7 @@ fn bench_times_one_scene_in_steady_state() {
     assert!(line["triangles"].as_u64().unwrap() > 1000, "{out}");
     // A bad mode is a usage error that names the modes.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .args(["--scene", "assets/scenes/default.toml", "--mode", "toon"])
         .current_dir(common::manifest_dir())
         .output()

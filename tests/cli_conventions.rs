@@ -29,6 +29,7 @@ fn render_into(cwd: &Path, args: &[&str], stdout: Stdio) -> Output {
     Command::new(env!("CARGO_BIN_EXE_render"))
         .args(args)
         .current_dir(cwd)
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .env("VKSHADE_VALIDATE", "1")
         .stdout(stdout)
         .stderr(Stdio::piped())
@@ -168,6 +169,7 @@ fn output_names_keep_their_bytes_and_impossible_names_are_refused_first() {
     // A name that is not UTF-8, with an escape character: the files carry its bytes.
     let name = std::ffi::OsStr::from_bytes(b"\xff\x1b[31m.png");
     let o = Command::new(env!("CARGO_BIN_EXE_render"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .arg("scene.toml")
         .arg("--mode")
         .arg("flat,phong")

@@ -391,6 +391,7 @@ fn shell(copy: &Path, target: &Path, command: &str) -> std::process::Output {
         .env("PATH", path)
         .env("CARGO_TARGET_DIR", target)
         .env("VKSHADE_VALIDATE", "1")
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .output()
         .expect("run bash")
 }

@@ -202,6 +202,7 @@ fn batches_generated_normals_and_process_limits_count_too() {
     assert!(t.elapsed().as_secs() < 30);
     // Under `ulimit -v` the default budget is what the process may map, not the machine.
     let o = Command::new("sh")
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .arg("-c")
         .arg(format!(
             "ulimit -v 3000000 && exec {} {} --mode all --width 6000 --height 6000 -o x.png",

@@ -43,6 +43,7 @@ fn temporaries(dir: &Path) -> Vec<String> {
 /// `render` started with the pause marker `marker` set, its output captured.
 fn spawn_paused(dir: &Path, marker: &Path, args: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_render"))
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .args(args)
         .current_dir(dir)
         .env_remove("VKSHADE_VALIDATE")

@@ -177,12 +177,19 @@ pub fn assert_agrees(
     a
 }
 
+/// The mesh cache folder for the binaries the tests run (VKSHADE_CACHE_DIR), under the target
+/// folder: a test never writes into the user's cache.
+pub fn cache_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("mesh-cache")
+}
+
 /// Run the `render` binary with `args` in `cwd`, without inheriting VKSHADE_VALIDATE (a test
 /// that wants validation passes --validate).
 pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_render"))
         .args(args)
         .current_dir(cwd)
+        .env("VKSHADE_CACHE_DIR", cache_dir())
         .env_remove("VKSHADE_VALIDATE")
         .output()
         .expect("run the render binary")
