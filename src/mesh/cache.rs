@@ -305,7 +305,7 @@ fn decode(payload: &[u8]) -> std::result::Result<(LoadedObj, Vec<Library>), Stri
                 indices: r.pods()?,
             };
             let count = mesh.positions.len();
-            if mesh.normals.len() != count || mesh.indices.len() % 3 != 0 {
+            if mesh.normals.len() != count || !mesh.indices.len().is_multiple_of(3) {
                 return Err(format!("part `{name}` has inconsistent lengths"));
             }
             if mesh.indices.par_iter().any(|&i| i as usize >= count) {

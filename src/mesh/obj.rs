@@ -199,7 +199,7 @@ pub(super) fn load_text(
         })
     };
     if let Some((line, e)) = attribute_out_of_range(text) {
-        return Err(fail(at_line(Some(line), &describe(e, &text))));
+        return Err(fail(at_line(Some(line), &describe(e, text))));
     }
     stages.lap("index check");
     // single_index, triangulate, ignore_points and ignore_lines: one index buffer of triangles.
