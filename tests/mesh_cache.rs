@@ -132,7 +132,12 @@ fn a_corrupt_entry_is_found_and_rebuilt() {
         b[at] ^= 0x10;
         b
     };
-    let corruptions: [(&str, Vec<u8>); 7] = [
+    // 52 header bytes, then the libraries, warnings and the first part's name: byte 1000 is
+    // inside its first vertices, where a flipped low bit is still a valid float.
+    let mut vertex = whole.clone();
+    vertex[1000] ^= 0x01;
+    let corruptions: [(&str, Vec<u8>); 8] = [
+        ("a bit flipped in a vertex", vertex),
         ("empty", Vec::new()),
         ("truncated in the header", whole[..20].to_vec()),
         (
@@ -160,38 +165,44 @@ fn a_corrupt_entry_is_found_and_rebuilt() {
 fn concurrent_writers_leave_one_whole_entry() {
     let dir = temp_dir("concurrent");
     let obj = write_grid(&dir);
-    let cache = MeshCache::In(dir.join("cache"));
+    let folder = dir.join("cache");
+    let cache = MeshCache::In(folder.clone());
     let normals = NormalOptions::default();
     let expected = parsed(&obj, &normals);
-    let writers = 6;
-    let barrier = std::sync::Barrier::new(writers);
-    std::thread::scope(|s| {
-        let handles: Vec<_> = (0..writers)
-            .map(|_| {
-                s.spawn(|| {
-                    barrier.wait();
-                    load(&obj, &normals, &cache)
+    // Loads started 0 to 200 ms apart, from an empty cache: the first ones parse and write
+    // together, later ones read while those writes land. Three rounds.
+    let loads = 8;
+    for round in 0..3 {
+        let _ = std::fs::remove_dir_all(&folder);
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..loads)
+                .map(|k| {
+                    let (obj, normals, cache) = (&obj, &normals, &cache);
+                    s.spawn(move || {
+                        std::thread::sleep(std::time::Duration::from_millis(25 * k));
+                        load(obj, normals, cache)
+                    })
                 })
-            })
-            .collect();
-        for h in handles {
-            let (loaded, state) = h.join().unwrap();
-            assert_eq!(loaded, expected);
-            // Each either wrote its entry or read one another had renamed into place.
-            assert!(
-                matches!(state, Cached::Miss { written: true } | Cached::Hit),
-                "{state:?}"
-            );
-        }
-    });
-    let (entries, temporary) = cache_files(&dir.join("cache"));
-    assert_eq!(
-        (entries.len(), temporary.len()),
-        (1, 0),
-        "{entries:?} {temporary:?}"
-    );
-    let (loaded, state) = load(&obj, &normals, &cache);
-    assert_eq!((loaded, state), (expected, Cached::Hit));
+                .collect();
+            for h in handles {
+                let (loaded, state) = h.join().unwrap();
+                assert_eq!(loaded, expected, "round {round}");
+                // Each wrote its entry or read a whole one: none saw a partial entry.
+                assert!(
+                    matches!(state, Cached::Miss { written: true } | Cached::Hit),
+                    "round {round}: {state:?}"
+                );
+            }
+        });
+        let (entries, temporary) = cache_files(&folder);
+        assert_eq!(
+            (entries.len(), temporary.len()),
+            (1, 0),
+            "{entries:?} {temporary:?}"
+        );
+        let (loaded, state) = load(&obj, &normals, &cache);
+        assert_eq!((loaded, state), (expected.clone(), Cached::Hit));
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
