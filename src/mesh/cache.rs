@@ -136,12 +136,21 @@ pub fn load_obj_cached(
             state = Cached::Rebuilt(why);
         }
     }
+    let t = std::time::Instant::now();
     let bytes = obj::read_obj_bytes(path)?;
+    let read_ms = ms(t);
     // Keyed by the bytes parsed: the file may have changed since it was hashed.
     let written = key(path, normals, scene_folder, xxh3_128(&bytes));
     let (obj, libraries) = parse(bytes)?;
+    let parse_ms = ms(t) - read_ms;
     let entry = folder.join(format!("{written:032x}.mesh"));
-    match write_entry(folder, &entry, written, &obj, &libraries) {
+    let result = write_entry(folder, &entry, written, &obj, &libraries);
+    log::debug!(
+        "{}: mesh cache miss: OBJ hashed {hash_ms:.1} ms, read {read_ms:.1} ms, parsed {parse_ms:.1} ms, entry written {:.1} ms",
+        shown(path),
+        ms(t) - read_ms - parse_ms
+    );
+    match result {
         Ok(()) => {
             if let Cached::Miss { written } = &mut state {
                 *written = true;

@@ -1,21 +1,22 @@
-//! The check of an OBJ's face corners that tobj would overflow on, made before tobj reads the
-//! file, over all cores.
+//! The check of an OBJ's face corners that tobj would overflow on, run beside tobj: tobj reads
+//! the text only as far as the check has passed it, so it never sees a corner the check
+//! rejects, and the check costs little more than its first pass.
+
+use std::io::{BufRead, Read};
+use std::sync::{Condvar, Mutex};
 
 use rayon::prelude::*;
 
-/// The first face corner whose texture-coordinate or normal index lies outside the file's, as
-/// tobj resolves it (1-based, negative counting back, 0 or -(read so far + 1) meaning none;
-/// checked only where the file has such values at all). tobj bounds these indices with
-/// unchecked arithmetic (`vt * 2 + 1`, `vn * 3 + 2`), which overflows far out of range: a
-/// panic in debug builds; in release a wrapped bound that passes, then an out-of-bounds panic
-/// or the wrong normal. So they are rejected here first. Lines tobj fails to parse are left to
-/// it; `l` lines of three or more corners are faces to tobj.
-///
-/// It reads every line before tobj does, so it runs on all cores: the text cut into chunks of
-/// whole lines, each chunk's `vt` and `vn` lines counted, then each chunk checked knowing how
-/// many came before it.
-pub(super) fn attribute_out_of_range(text: &str) -> Option<(usize, tobj::LoadError)> {
-    let chunks = line_chunks(text, 4 * rayon::current_num_threads());
+/// `parse` (tobj) run on `text` while [`attribute_out_of_range`]'s check runs beside it:
+/// `parse` reads through a [`Gated`] reader that hands it only text the check has passed. The
+/// check's failure (the 1-based line and tobj's error for it), if any, wins over whatever
+/// `parse` made of the text before it.
+pub(super) fn parse_checked<T>(
+    text: &str,
+    parse: impl FnOnce(&mut Gated) -> T,
+) -> Result<T, (usize, tobj::LoadError)> {
+    // Pieces of about 1 MiB, so tobj waits little for the first.
+    let chunks = line_chunks(text, text.len() >> 20);
     let counts: Vec<[i128; 2]> = chunks
         .par_iter()
         .map(|&(_, c)| attribute_lines(c))
@@ -23,31 +24,159 @@ pub(super) fn attribute_out_of_range(text: &str) -> Option<(usize, tobj::LoadErr
     let totals = counts
         .iter()
         .fold([0, 0], |t, c| [t[0] + c[0], t[1] + c[1]]);
+    let gate = Gate {
+        state: Mutex::new(Frontier {
+            checked: 0,
+            failed: false,
+        }),
+        moved: Condvar::new(),
+    };
+    let mut reader = Gated {
+        text: text.as_bytes(),
+        at: 0,
+        gate: &gate,
+    };
     if totals == [0, 0] {
-        return None;
+        // Nothing to check: the whole text is open.
+        gate.open(text.len());
+        return Ok(parse(&mut reader));
     }
-    let mut before = Vec::with_capacity(counts.len());
-    counts.iter().fold([0, 0], |b, c| {
-        before.push(b);
-        [b[0] + c[0], b[1] + c[1]]
+    let (parsed, failed) = std::thread::scope(|s| {
+        let checker = s.spawn(|| {
+            // Closes the gate if the check ends any other way than through its end.
+            let mut guard = Closing {
+                gate: &gate,
+                through: false,
+            };
+            let mut before = [0, 0];
+            for (&(start, chunk), count) in chunks.iter().zip(&counts) {
+                if let Some((at, e)) = chunk_out_of_range(chunk, before, totals) {
+                    return Some((start + at, e));
+                }
+                before = [before[0] + count[0], before[1] + count[1]];
+                gate.open(start + chunk.len());
+            }
+            guard.through = true;
+            None
+        });
+        let parsed = parse(&mut reader);
+        (parsed, checker.join())
     });
-    let (at, error) =
-        chunks
-            .par_iter()
-            .zip(before)
-            .find_map_first(|(&(start, chunk), before)| {
-                let (at, e) = chunk_out_of_range(chunk, before, totals)?;
-                Some((start + at, e))
-            })?;
-    // 1-based: the newlines before the failing line's first byte, plus one.
-    Some((
-        text.as_bytes()[..at]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1,
-        error,
-    ))
+    match failed {
+        Ok(None) => Ok(parsed),
+        Ok(Some((at, error))) => Err((line_of(text, at), error)),
+        // The check panicked (a bug): tobj saw text only up to where it stopped.
+        Err(_) => Err((line_of(text, reader.at), tobj::LoadError::ReadError)),
+    }
+}
+
+/// The 1-based line of byte `at`: the newlines before it, plus one.
+fn line_of(text: &str, at: usize) -> usize {
+    text.as_bytes()[..at.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// How far the check has passed the text, shared between the checker and the reader.
+struct Gate {
+    state: Mutex<Frontier>,
+    moved: Condvar,
+}
+
+struct Frontier {
+    /// Bytes checked: the reader may hand out text up to here.
+    checked: usize,
+    /// The check failed or ended early: the reader ends where it is.
+    failed: bool,
+}
+
+impl Gate {
+    fn open(&self, checked: usize) {
+        // A poisoned lock only means the other side panicked; its data is still usable.
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        state.checked = checked;
+        self.moved.notify_all();
+    }
+
+    fn close(&self) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        state.failed = true;
+        self.moved.notify_all();
+    }
+
+    /// The end of the text the reader may hand out from `at`: past `at` once the check has
+    /// got there, `at` itself (the end) once the check has failed.
+    fn wait_past(&self, at: usize, len: usize) -> usize {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        while state.checked <= at && !state.failed && at < len {
+            state = self.moved.wait(state).unwrap_or_else(|e| e.into_inner());
+        }
+        if state.failed {
+            at
+        } else {
+            state.checked.max(at)
+        }
+    }
+}
+
+/// Closes its gate when dropped unless `through` (the check went through to the end), so a
+/// check that fails, or panics, never leaves tobj waiting.
+struct Closing<'a> {
+    gate: &'a Gate,
+    through: bool,
+}
+
+impl Drop for Closing<'_> {
+    fn drop(&mut self) {
+        if !self.through {
+            self.gate.close();
+        }
+    }
+}
+
+/// The text as far as the check has passed it, for tobj to read.
+pub(super) struct Gated<'a> {
+    text: &'a [u8],
+    at: usize,
+    gate: &'a Gate,
+}
+
+impl Read for Gated<'_> {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        let n = {
+            let open = self.fill_buf()?;
+            let n = open.len().min(out.len());
+            out[..n].copy_from_slice(&open[..n]);
+            n
+        };
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl BufRead for Gated<'_> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        let end = self.gate.wait_past(self.at, self.text.len());
+        Ok(&self.text[self.at..end.min(self.text.len())])
+    }
+
+    fn consume(&mut self, n: usize) {
+        self.at = (self.at + n).min(self.text.len());
+    }
+}
+
+/// The first face corner whose texture-coordinate or normal index lies outside the file's, as
+/// tobj resolves it (1-based, negative counting back, 0 or -(read so far + 1) meaning none;
+/// checked only where the file has such values at all). tobj bounds these indices with
+/// unchecked arithmetic (`vt * 2 + 1`, `vn * 3 + 2`), which overflows far out of range: a
+/// panic in debug builds; in release a wrapped bound that passes, then an out-of-bounds panic
+/// or the wrong normal. So they are rejected first ([`parse_checked`]). Lines tobj fails to
+/// parse are left to it; `l` lines of three or more corners are faces to tobj.
+#[cfg(test)]
+fn attribute_out_of_range(text: &str) -> Option<(usize, tobj::LoadError)> {
+    parse_checked(text, |r| std::io::copy(r, &mut std::io::sink())).err()
 }
 
 /// `text` cut into at most about `count` pieces of whole lines, each with its byte offset.
@@ -244,6 +373,44 @@ fn chunk_out_of_range(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_gated_check_finds_the_line_past_many_pieces() {
+        // About 3 MiB: tobj's reader waits on the check piece by piece.
+        let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n");
+        while text.len() < 3 << 20 {
+            text.push_str("f 1//1 2//1 3//1\n");
+        }
+        let lines = text.lines().count();
+        let mut read = Vec::new();
+        let whole = parse_checked(&text, |r| r.read_to_end(&mut read).map(|_| ()));
+        assert!(matches!(whole, Ok(Ok(()))));
+        assert_eq!(read, text.as_bytes());
+        for (corner, error) in [
+            ("f 1//1 2//2 3//1\n", tobj::LoadError::FaceNormalOutOfBounds),
+            (
+                "f 1//-3 2//1 3//1\n",
+                tobj::LoadError::FaceNormalOutOfBounds,
+            ),
+            (
+                "f 1/2/1 2//1 3//1\n",
+                tobj::LoadError::FaceTexCoordOutOfBounds,
+            ),
+        ] {
+            let bad = format!("vt 0 0\n{text}{corner}f 1//1 2//1 3//1\n");
+            assert_eq!(
+                attribute_out_of_range(&bad),
+                Some((lines + 2, error)),
+                "{corner}"
+            );
+        }
+        let mut read = Vec::new();
+        let bad = format!("{text}f 1//9 2//1 3//1\n{text}");
+        let cut = parse_checked(&bad, |r| r.read_to_end(&mut read).map(|_| ()));
+        assert!(cut.is_err());
+        // The reader stopped at the failing line's piece, never past it.
+        assert!(read.len() <= text.len() + (2 << 20), "{}", read.len());
+    }
 
     #[test]
     fn indices_read_as_str_parse_reads_them() {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::check::attribute_out_of_range;
+use super::check::parse_checked;
 use super::faces::whole_file_normals;
 use super::{Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
@@ -198,15 +198,14 @@ pub(super) fn load_text(
             tobj::LoadError::OpenFileFailed
         })
     };
-    if let Some((line, e)) = attribute_out_of_range(text) {
-        return Err(fail(at_line(Some(line), &describe(e, text))));
-    }
-    stages.lap("index check");
     // single_index, triangulate, ignore_points and ignore_lines: one index buffer of triangles.
     let options = tobj::GPU_LOAD_OPTIONS;
-    let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(text), &options, load_mtl)
-        .map_err(|e| fail(describe(e, text)))?;
-    stages.lap("tobj");
+    let parsed = parse_checked(text, |reader| {
+        tobj::load_obj_buf(reader, &options, load_mtl)
+    })
+    .map_err(|(line, e)| fail(at_line(Some(line), &describe(e, text))))?;
+    let (models, materials) = parsed.map_err(|e| fail(describe(e, text)))?;
+    stages.lap("index check and tobj");
     let mut warnings = warnings.into_inner();
     warnings.extend(unknown_materials(text, &libraries.into_inner(), path));
 
