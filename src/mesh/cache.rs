@@ -9,6 +9,7 @@
 //! lengths and indices: a truncated or corrupt entry is a warning and is rebuilt, never a crash.
 //! No fsync: a torn entry after a power cut fails its checksum and is rebuilt like any other.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
@@ -39,7 +40,7 @@ pub const CACHED_FROM_BYTES: u64 = 1 << 20;
 /// The entry layout's version: change it whenever the payload's encoding changes.
 const FORMAT: u32 = 1;
 const MAGIC: [u8; 8] = *b"VKSHMESH";
-/// Magic, format, key, payload length, payload checksum.
+/// Magic, format, key, payload length, payload checksum (XXH3-128 of the payload).
 const HEADER_BYTES: usize = 8 + 4 + 16 + 8 + 16;
 
 /// What the cache did for one load.
@@ -165,21 +166,6 @@ pub fn load_obj_cached(
     Ok((obj, state))
 }
 
-/// A 128-bit hash of `bytes`, over all cores: 8 MiB pieces hashed apart, then their hashes.
-fn digest(bytes: &[u8]) -> u128 {
-    const PIECE: usize = 8 << 20;
-    if bytes.len() <= PIECE {
-        return xxh3_128(bytes);
-    }
-    let pieces: Vec<u128> = bytes.par_chunks(PIECE).map(xxh3_128).collect();
-    let mut all = Xxh3::new();
-    for p in pieces {
-        all.update(&p.to_le_bytes());
-    }
-    all.update(&(bytes.len() as u64).to_le_bytes());
-    all.digest128()
-}
-
 /// The entry's name, from `obj_hash` (the OBJ's bytes' XXH3-128) and everything else the
 /// loaded result depends on but the material libraries
 /// (checked by their hashes in the entry). The paths are in because the warnings name them and
@@ -236,48 +222,62 @@ fn read_entry(
     entry: &Path,
     key: u128,
 ) -> std::result::Result<Option<(LoadedObj, Vec<Library>)>, String> {
-    let data = match std::fs::read(entry) {
-        Ok(d) => d,
+    let file = match std::fs::File::open(entry) {
+        Ok(f) => f,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(format!("unreadable: {e}")),
     };
-    if data.len() < HEADER_BYTES {
-        return Err(format!("{} bytes, shorter than its header", data.len()));
+    let size = file
+        .metadata()
+        .map_err(|e| format!("unreadable: {e}"))?
+        .len();
+    if size < HEADER_BYTES as u64 {
+        return Err(format!("{size} bytes, shorter than its header"));
     }
-    let mut r = Reader { data: &data, at: 0 };
-    if r.take(8)? != MAGIC {
+    let mut header = [0; HEADER_BYTES];
+    let mut file = std::io::BufReader::with_capacity(1 << 16, file);
+    file.read_exact(&mut header)
+        .map_err(|e| format!("unreadable: {e}"))?;
+    let field = |at: usize, n: usize| &header[at..at + n];
+    let le = |b: &[u8]| b.iter().rev().fold(0u128, |v, &x| v << 8 | u128::from(x));
+    if field(0, 8) != MAGIC {
         return Err("not a mesh cache entry (wrong magic)".into());
     }
-    let format = r.u32()?;
+    let format = le(field(8, 4)) as u32;
     if format != FORMAT {
         return Err(format!("format {format}, expected {FORMAT}"));
     }
-    if r.u128()? != key {
+    if le(field(12, 16)) != key {
         return Err("its key does not match its name".into());
     }
-    let length = r.u64()?;
-    let checksum = r.u128()?;
-    let payload = &data[HEADER_BYTES..];
-    if payload.len() as u64 != length {
+    let length = le(field(28, 8)) as u64;
+    let checksum = le(field(36, 16));
+    let payload = size - HEADER_BYTES as u64;
+    if payload != length {
         return Err(format!(
-            "payload of {} bytes, its header says {length} (truncated?)",
-            payload.len()
+            "payload of {payload} bytes, its header says {length} (truncated?)"
         ));
     }
-    if digest(payload) != checksum {
+    let mut r = Reader {
+        file,
+        hash: Xxh3::new(),
+        left: length,
+    };
+    let decoded = decode(&mut r)?;
+    if r.left != 0 {
+        return Err("bytes after its end".into());
+    }
+    if r.hash.digest128() != checksum {
         return Err("checksum mismatch".into());
     }
-    decode(payload).map(Some)
+    Ok(Some(decoded))
 }
 
-fn decode(payload: &[u8]) -> std::result::Result<(LoadedObj, Vec<Library>), String> {
-    let mut r = Reader {
-        data: payload,
-        at: 0,
-    };
+/// The payload, read straight into its vectors (no copy of the whole entry in between).
+fn decode(r: &mut Reader) -> std::result::Result<(LoadedObj, Vec<Library>), String> {
     let libraries = (0..r.u32()?)
         .map(|_| {
-            let path = bytes_path(r.bytes()?);
+            let path = bytes_path(&r.bytes()?);
             let hash = match r.u8()? {
                 0 => None,
                 _ => Some(r.u64()?),
@@ -327,9 +327,6 @@ fn decode(payload: &[u8]) -> std::result::Result<(LoadedObj, Vec<Library>), Stri
             })
         })
         .collect::<std::result::Result<Vec<_>, String>>()?;
-    if r.at != payload.len() {
-        return Err("bytes after its end".into());
-    }
     Ok((LoadedObj { parts, warnings }, libraries))
 }
 
@@ -348,7 +345,7 @@ fn write_entry(
     header.extend(FORMAT.to_le_bytes());
     header.extend(key.to_le_bytes());
     header.extend((payload.len() as u64).to_le_bytes());
-    header.extend(digest(&payload).to_le_bytes());
+    header.extend(xxh3_128(&payload).to_le_bytes());
     std::fs::create_dir_all(folder)?;
     let mut file = tempfile::Builder::new()
         .prefix(".")
@@ -422,26 +419,30 @@ impl Writer {
     }
 }
 
-/// Reads what [`Writer`] wrote; every read is bounds-checked, so a corrupt payload is an error.
-struct Reader<'a> {
-    data: &'a [u8],
-    at: usize,
+/// Reads what [`Writer`] wrote from the entry file, hashing every byte it reads; every read
+/// is bounded by what the header says is left, so a corrupt payload is an error, and never a
+/// huge allocation.
+struct Reader {
+    file: std::io::BufReader<std::fs::File>,
+    hash: Xxh3,
+    left: u64,
 }
 
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: u64) -> std::result::Result<&'a [u8], String> {
-        let end = usize::try_from(n)
-            .ok()
-            .and_then(|n| self.at.checked_add(n))
-            .filter(|&end| end <= self.data.len())
-            .ok_or("a length runs past its end")?;
-        let out = &self.data[self.at..end];
-        self.at = end;
-        Ok(out)
+impl Reader {
+    fn fill(&mut self, out: &mut [u8]) -> std::result::Result<(), String> {
+        if out.len() as u64 > self.left {
+            return Err("a length runs past its end".into());
+        }
+        self.file
+            .read_exact(out)
+            .map_err(|e| format!("unreadable: {e}"))?;
+        self.hash.update(out);
+        self.left -= out.len() as u64;
+        Ok(())
     }
     fn array<const N: usize>(&mut self) -> std::result::Result<[u8; N], String> {
         let mut out = [0; N];
-        out.copy_from_slice(self.take(N as u64)?);
+        self.fill(&mut out)?;
         Ok(out)
     }
     fn u8(&mut self) -> std::result::Result<u8, String> {
@@ -453,23 +454,26 @@ impl<'a> Reader<'a> {
     fn u64(&mut self) -> std::result::Result<u64, String> {
         self.array().map(u64::from_le_bytes)
     }
-    fn u128(&mut self) -> std::result::Result<u128, String> {
-        self.array().map(u128::from_le_bytes)
-    }
-    fn bytes(&mut self) -> std::result::Result<&'a [u8], String> {
+    fn bytes(&mut self) -> std::result::Result<Vec<u8>, String> {
         let n = self.u64()?;
-        self.take(n)
+        if n > self.left {
+            return Err("a length runs past its end".into());
+        }
+        let mut out = vec![0; n as usize];
+        self.fill(&mut out)?;
+        Ok(out)
     }
     fn string(&mut self) -> std::result::Result<String, String> {
-        String::from_utf8(self.bytes()?.to_vec()).map_err(|_| "a name is not UTF-8".into())
+        String::from_utf8(self.bytes()?).map_err(|_| "a name is not UTF-8".into())
     }
     fn pods<T: bytemuck::Pod + Default + Clone>(&mut self) -> std::result::Result<Vec<T>, String> {
         let count = self.u64()?;
         let size = std::mem::size_of::<T>() as u64;
-        let bytes = self.take(count.checked_mul(size).ok_or("a count overflows")?)?;
-        // Copied into a Vec of T (the file's bytes have no alignment to cast in place).
+        if count.checked_mul(size).is_none_or(|n| n > self.left) {
+            return Err("a length runs past its end".into());
+        }
         let mut out = vec![T::default(); count as usize];
-        bytemuck::cast_slice_mut::<T, u8>(&mut out).copy_from_slice(bytes);
+        self.fill(bytemuck::cast_slice_mut::<T, u8>(&mut out))?;
         Ok(out)
     }
 }
