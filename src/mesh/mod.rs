@@ -6,6 +6,7 @@ mod faces;
 mod normals;
 mod obj;
 mod shapes;
+mod stages;
 
 pub use cache::{load_obj_cached, Cached, MeshCache, CACHED_FROM_BYTES};
 pub use normals::{

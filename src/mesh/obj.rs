@@ -10,6 +10,7 @@ use rayon::prelude::*;
 
 use super::check::parse_checked;
 use super::faces::whole_file_normals;
+use super::stages::Stages;
 use super::{Mesh, NormalOptions, NormalSource};
 use crate::error::{Error, Result};
 use crate::input::{self, shown};
@@ -292,37 +293,6 @@ pub(super) fn load_text(
         ));
     }
     Ok((LoadedObj { parts, warnings }, read.into_inner()))
-}
-
-/// The milliseconds each stage of a load took, for `RUST_LOG=vkshade=debug`.
-struct Stages {
-    last: std::time::Instant,
-    laps: Vec<(&'static str, f64)>,
-}
-
-impl Stages {
-    fn start() -> Self {
-        Stages {
-            last: std::time::Instant::now(),
-            laps: Vec::new(),
-        }
-    }
-
-    fn lap(&mut self, stage: &'static str) {
-        let now = std::time::Instant::now();
-        self.laps
-            .push((stage, (now - self.last).as_secs_f64() * 1e3));
-        self.last = now;
-    }
-
-    fn log(&self, path: &Path) {
-        let laps: Vec<String> = self
-            .laps
-            .iter()
-            .map(|(stage, ms)| format!("{stage} {ms:.1} ms"))
-            .collect();
-        log::debug!("{}: loaded: {}", shown(path), laps.join(", "));
-    }
 }
 
 /// tobj panics on an MTL `Ka`, `Kd`, `Ks` or `Ke` line of fewer than three numbers; such a
