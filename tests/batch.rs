@@ -204,7 +204,7 @@ fn a_failed_write_stops_the_batch_with_the_images_before_it_written() {
         [[jobs]]\noutput = \"c.png\"\n\n[[jobs]]\noutput = \"d.png\"\n";
     let jobs = write_jobs(&dir, jobs);
     let marker = dir.join("paused");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_render"))
+    let child = Command::new(env!("CARGO_BIN_EXE_render"))
         .args(["--batch", jobs.to_str().unwrap(), "--validate"])
         .current_dir(&dir)
         .env(vkshade::output::TEST_PAUSE_VARIABLE, &marker)
