@@ -63,8 +63,9 @@ fn a_closed_standard_output_ends_the_run_quietly() {
         assert!(!err.contains("panicked"), "{args:?} panicked:\n{err}");
         assert!(err.is_empty(), "{args:?} said something:\n{err}");
     }
-    // The batch stopped at its first log line, after its first image: nothing half-written
-    // (`out/` is --explain's default output folder, empty).
+    // The batch stopped at its first log line, after its first image; the image rendered and
+    // queued for the writer behind it may be written too (src/batch/writer.rs). Nothing is
+    // half-written (`out/` is --explain's default output folder, empty).
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -72,11 +73,15 @@ fn a_closed_standard_output_ends_the_run_quietly() {
         .collect();
     names.sort();
     assert!(
-        names == ["a.png", "jobs.toml", "scene.toml"] || names == ["jobs.toml", "scene.toml"],
+        names == ["a.png", "b.png", "jobs.toml", "scene.toml"]
+            || names == ["a.png", "jobs.toml", "scene.toml"]
+            || names == ["jobs.toml", "scene.toml"],
         "{names:?}"
     );
-    if dir.join("a.png").exists() {
-        image::open(dir.join("a.png")).expect("a complete image");
+    for image in ["a.png", "b.png"] {
+        if dir.join(image).exists() {
+            image::open(dir.join(image)).expect("a complete image");
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
