@@ -57,15 +57,10 @@ pub struct Frame8 {
 impl Frame8 {
     /// The same image as linear float RGBA (exact: k/255 quantises back to k).
     pub fn to_frame(&self) -> Frame {
-        let value: [f32; 256] = std::array::from_fn(|i| i as f32 / 255.0);
         Frame {
             width: self.width,
             height: self.height,
-            pixels: self
-                .rgba
-                .chunks_exact(4)
-                .map(|t| [0, 1, 2, 3].map(|c| value[t[c] as usize]))
-                .collect(),
+            pixels: unorm8_to_float(&self.rgba),
             timings: self.timings,
         }
     }
@@ -103,4 +98,12 @@ impl AnyFrame {
             AnyFrame::Rgba8(f) => f.to_frame(),
         }
     }
+}
+
+/// 8-bit unorm RGBA texels as linear float RGBA, byte k as k/255 (which quantises back to k).
+pub(crate) fn unorm8_to_float(rgba: &[u8]) -> Vec<[f32; 4]> {
+    let value: [f32; 256] = std::array::from_fn(|i| i as f32 / 255.0);
+    rgba.chunks_exact(4)
+        .map(|t| [0, 1, 2, 3].map(|c| value[t[c] as usize]))
+        .collect()
 }

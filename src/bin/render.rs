@@ -275,11 +275,7 @@ fn run(args: &Args) -> Result<()> {
     let (mut scene, name) = match &args.scene {
         Some(path) => {
             let name = path.file_stem().unwrap_or("render".as_ref()).to_os_string();
-            let cache = if args.no_cache {
-                MeshCache::Off
-            } else {
-                MeshCache::from_env()
-            };
+            let cache = MeshCache::from_env_unless(args.no_cache);
             (scene::load_cached(path, budget, cache)?, name)
         }
         None => {
@@ -498,6 +494,16 @@ fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// The context the command line asks for (and `VKSHADE_VALIDATE`).
+fn context_options(args: &Args) -> ContextOptions {
+    ContextOptions {
+        validate: args.validate,
+        device_name: args.device.clone(),
+        gpu_assisted: false,
+    }
+    .validate_from_env()
+}
+
 /// A Vulkan context being made on a thread of its own. Dropped unwaited (an error before the
 /// device was needed), it still waits for the thread, so the process never exits while a
 /// driver is part-way through its setup.
@@ -505,12 +511,7 @@ struct EarlyContext(Option<std::thread::JoinHandle<(vkshade::Result<Context>, f6
 
 impl EarlyContext {
     fn start(args: &Args) -> EarlyContext {
-        let options = ContextOptions {
-            validate: args.validate,
-            device_name: args.device.clone(),
-            gpu_assisted: false,
-        }
-        .validate_from_env();
+        let options = context_options(args);
         EarlyContext(Some(std::thread::spawn(move || {
             let t = Instant::now();
             (Context::new(&options), ms(t))
@@ -539,12 +540,7 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
     let t = Instant::now();
     let mut batch = vkshade::batch::load(jobs)?;
     let options = vkshade::batch::Options {
-        context: ContextOptions {
-            validate: args.validate,
-            device_name: args.device.clone(),
-            gpu_assisted: false,
-        }
-        .validate_from_env(),
+        context: context_options(args),
         render: RenderOptions {
             generic: args.generic,
             depth_prepass: !args.no_depth_prepass,

@@ -58,20 +58,7 @@ impl ColorTarget {
                     })
                 })
                 .collect(),
-            ColorTarget::Unorm8 => {
-                let value: [f32; 256] = std::array::from_fn(|i| i as f32 / 255.0);
-                bytes
-                    .chunks_exact(4)
-                    .map(|t| {
-                        [
-                            value[t[0] as usize],
-                            value[t[1] as usize],
-                            value[t[2] as usize],
-                            value[t[3] as usize],
-                        ]
-                    })
-                    .collect()
-            }
+            ColorTarget::Unorm8 => crate::frame::unorm8_to_float(bytes),
         }
     }
 }

@@ -81,6 +81,15 @@ impl MeshCache {
         }
     }
 
+    /// As [`from_env`](Self::from_env), or off where the command line says `--no-cache`.
+    pub fn from_env_unless(no_cache: bool) -> MeshCache {
+        if no_cache {
+            MeshCache::Off
+        } else {
+            MeshCache::from_env()
+        }
+    }
+
     pub fn folder(&self) -> Option<&Path> {
         match self {
             MeshCache::Off => None,

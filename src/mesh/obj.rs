@@ -115,7 +115,12 @@ fn read_mtl(path: &Path) -> Result<String> {
 
 /// The hash [`Library`] records for the library at `path`, read as a load reads it.
 pub(super) fn library_hash(path: &Path) -> Option<u64> {
-    read_mtl(path)
+    mtl_hash(&read_mtl(path))
+}
+
+/// The hash of a library's text, as read (None where it could not be).
+fn mtl_hash(text: &Result<String>) -> Option<u64> {
+    text.as_ref()
         .ok()
         .map(|t| xxhash_rust::xxh3::xxh3_64(t.as_bytes()))
 }
@@ -154,10 +159,7 @@ pub(super) fn load_text(
         let text = read_mtl(&full);
         read.borrow_mut().push(Library {
             path: full.clone(),
-            hash: text
-                .as_ref()
-                .ok()
-                .map(|t| xxhash_rust::xxh3::xxh3_64(t.as_bytes())),
+            hash: mtl_hash(&text),
         });
         let result = text
             .map_err(|e| match e {

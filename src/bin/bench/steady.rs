@@ -56,11 +56,7 @@ fn round3(x: f64) -> f64 {
 pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
     let frames = args.frames.unwrap_or(50).max(1);
     let t = Instant::now();
-    let cache = if args.no_cache {
-        vkshade::mesh::MeshCache::Off
-    } else {
-        vkshade::mesh::MeshCache::from_env()
-    };
+    let cache = vkshade::mesh::MeshCache::from_env_unless(args.no_cache);
     let budget = vkshade::budget::Budget::from_machine();
     let scene = vkshade::scene::load_cached(path, budget, cache)?;
     let eye = EyeScene::new(&scene);
