@@ -23,5 +23,6 @@ void main() {
 #ifdef TWO_SIDED_VARYINGS
     out_back_color = IS_TWO_SIDED ? illuminate(P.xyz, -N, V, draw.material) : vec3(0.0);
 #endif
-    gl_Position = frame.projection * P;
+    // As Phong's (scene.glsl): the adaptive mode draws both, and their shared edges must meet.
+    gl_Position = clip_position(in_position);
 }

@@ -39,6 +39,7 @@ layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
     uvec4 params;          // x: light count, y: specular model, z: flat method, w: overflow
     uvec4 model;           // x: light ambient constant, y: two-sided, z: infinite viewer,
                            // w: orthographic camera
+    vec4 adaptive;         // x: the adaptive mode's tolerance, in color units
 } frame;
 
 // One slice of an object (src/gpu/slices.rs), in elements from the start of the storage

@@ -35,6 +35,8 @@ pub struct EyeScene<'a> {
     pub global_ambient: DVec3,
     pub model: ModelChoices,
     pub depth_cue: Option<DepthCue>,
+    /// The adaptive mode's tolerance, in 8-bit steps.
+    pub adaptive_tolerance: f64,
     /// Rotates eye-space vectors onto the world axes: with it, Warn's flaps (stored relative to
     /// the camera) are tested without leaving camera-relative coordinates.
     pub eye_to_world: DMat3,
@@ -76,6 +78,7 @@ impl<'a> EyeScene<'a> {
             global_ambient: scene.global_ambient,
             model: scene.model,
             depth_cue: scene.depth_cue,
+            adaptive_tolerance: scene.adaptive_tolerance,
             eye_to_world: DMat3::from_mat4(view).transpose(),
             lights,
             draws,

@@ -29,14 +29,20 @@ impl Program {
         matches!(self, Program::Shade(m) if m.spec().per_fragment)
     }
 
-    /// Pulls its triangles from the vertex and index storage buffers.
+    /// Pulls its triangles from the vertex and index storage buffers (its draw, or its
+    /// compute pass).
     pub fn pulls_vertices(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().fetch == Fetch::Pulled)
+        matches!(self, Program::Shade(m) if m.spec().fetch == Fetch::Pulled || m.spec().compute_pass)
     }
 
-    /// Flat's compute pass lights each triangle before the draw.
+    /// A compute pass over the triangles before the draw (flat lights them, adaptive sorts them).
     pub fn has_compute_pass(self) -> bool {
         matches!(self, Program::Shade(m) if m.spec().compute_pass)
+    }
+
+    /// Draws two index lists that its compute pass writes (adaptive).
+    pub fn splits(self) -> bool {
+        matches!(self, Program::Shade(m) if m.spec().split)
     }
 }
 
@@ -163,12 +169,21 @@ impl RenderPlan {
     /// Some program reads vertex attributes through the index buffer (the depth pre-pass does,
     /// for every mode).
     pub fn reads_attributes(&self) -> bool {
-        self.depth_prepass || self.programs.iter().any(|p| !p.pulls_vertices())
+        self.depth_prepass
+            || self.programs.iter().any(|p| match p {
+                Program::Shade(m) => m.spec().fetch == Fetch::Attributes,
+                Program::Floor => true,
+            })
     }
 
-    /// Flat's compute pass and its triangle-color buffer exist.
+    /// A compute pass and its per-triangle buffer exist.
     pub fn has_compute_pass(&self) -> bool {
         self.programs.iter().any(|p| p.has_compute_pass())
+    }
+
+    /// The adaptive mode's two index lists exist.
+    pub fn splits(&self) -> bool {
+        self.programs.iter().any(|p| p.splits())
     }
 
     /// The supersampling factor (1: none).

@@ -45,9 +45,9 @@ pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
     (stage("floor.vert"), stage("floor.frag"))
 }
 
-/// Flat mode's compute pre-pass: one color per triangle.
-pub fn flat_compute() -> &'static [u8] {
-    stage("flat.comp")
+/// A mode's compute pass (flat: one color per triangle; adaptive: the triangles sorted).
+pub fn compute(mode: ShadingMode) -> &'static [u8] {
+    stage(&format!("{}.comp", mode.spec().shaders))
 }
 
 #[cfg(test)]
@@ -57,6 +57,12 @@ mod tests {
     #[test]
     fn every_mode_has_its_stages() {
         for mode in ShadingMode::ALL {
+            if mode.spec().compute_pass {
+                assert_eq!(compute(mode)[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+            }
+            if mode.spec().split {
+                continue; // drawn with Gouraud's and Phong's stages
+            }
             for interpolation in [Interpolation::Perspective, Interpolation::ScreenLinear] {
                 for two_sided in [false, true] {
                     let (vert, frag) = stages(mode, interpolation, two_sided);
@@ -66,6 +72,6 @@ mod tests {
                 }
             }
         }
-        assert!(!flat_compute().is_empty() && !floor_stages().0.is_empty());
+        assert!(!floor_stages().0.is_empty());
     }
 }

@@ -14,6 +14,22 @@ pub enum ShadingMode {
     Phong,
     /// A quadratic normal field per triangle (van Overveld & Wyvill 1997), lighting per fragment.
     Quadratic,
+    /// Per triangle and frame, Gouraud where a bound on its error against Phong is within the
+    /// tolerance, Phong elsewhere (reference/criterion.rs, ADAPTIVE.md).
+    Adaptive,
+}
+
+/// The adaptive mode's tolerance where the scene gives none, in 8-bit steps (1/255).
+pub const DEFAULT_ADAPTIVE_TOLERANCE: f64 = 1.0;
+
+/// What is wrong with an adaptive tolerance of `steps` 8-bit steps, if anything.
+pub fn tolerance_problem(steps: f64) -> Option<String> {
+    (!(steps.is_finite() && (0.0..=255.0).contains(&steps))).then(|| {
+        format!(
+            "{steps} is not a tolerance: give 8-bit steps from 0 (every triangle per fragment) \
+             to 255 (every triangle per vertex), e.g. {DEFAULT_ADAPTIVE_TOLERANCE}"
+        )
+    })
 }
 
 /// How a mode's draw gets its triangles' corners.
@@ -45,10 +61,13 @@ pub struct ModeSpec {
     /// Needs varyings of its own for two-sided lighting (Gouraud's back colors), so its shaders
     /// have a two-sided variant (`#ifdef TWO_SIDED_VARYINGS`) and the one-sided one goes without.
     pub two_sided_varyings: bool,
+    /// Its compute pass sorts the triangles into two index lists, drawn with Gouraud's and
+    /// Phong's shaders (adaptive); `shaders` then names only the compute pass.
+    pub split: bool,
 }
 
 /// Every shading mode, in `ShadingMode::ALL` order.
-pub const MODES: [ModeSpec; 4] = [
+pub const MODES: [ModeSpec; 5] = [
     ModeSpec {
         mode: ShadingMode::Flat,
         name: "flat",
@@ -58,6 +77,7 @@ pub const MODES: [ModeSpec; 4] = [
         per_fragment: false,
         interpolates: false,
         two_sided_varyings: false,
+        split: false,
     },
     ModeSpec {
         mode: ShadingMode::Gouraud,
@@ -68,6 +88,7 @@ pub const MODES: [ModeSpec; 4] = [
         per_fragment: false,
         interpolates: true,
         two_sided_varyings: true,
+        split: false,
     },
     ModeSpec {
         mode: ShadingMode::Phong,
@@ -78,6 +99,7 @@ pub const MODES: [ModeSpec; 4] = [
         per_fragment: true,
         interpolates: true,
         two_sided_varyings: false,
+        split: false,
     },
     ModeSpec {
         mode: ShadingMode::Quadratic,
@@ -88,15 +110,30 @@ pub const MODES: [ModeSpec; 4] = [
         per_fragment: true,
         interpolates: true,
         two_sided_varyings: false,
+        split: false,
+    },
+    ModeSpec {
+        mode: ShadingMode::Adaptive,
+        name: "adaptive",
+        shaders: "adaptive",
+        fetch: Fetch::Attributes,
+        compute_pass: true,
+        // Gouraud's list is drawn first and lays down most of the depth; a pre-pass would cost
+        // a geometry pass to save the few hidden Phong fragments.
+        per_fragment: false,
+        interpolates: true,
+        two_sided_varyings: true,
+        split: true,
     },
 ];
 
 impl ShadingMode {
-    pub const ALL: [ShadingMode; 4] = [
+    pub const ALL: [ShadingMode; 5] = [
         ShadingMode::Flat,
         ShadingMode::Gouraud,
         ShadingMode::Phong,
         ShadingMode::Quadratic,
+        ShadingMode::Adaptive,
     ];
 
     /// This mode's row of `MODES`.

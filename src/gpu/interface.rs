@@ -16,8 +16,13 @@ pub mod binding {
     pub const VERTICES: u32 = 3;
     /// ...and their indices from this one.
     pub const INDICES: u32 = 4;
-    /// Flat's per-triangle colors, written by flat.comp, read by flat.vert.
+    /// Flat's per-triangle colors, written by flat.comp, read by flat.vert; the adaptive
+    /// mode's per-triangle bounds, written by adaptive.comp.
     pub const TRIANGLE_COLORS: u32 = 5;
+    /// The adaptive mode's index lists, written by adaptive.comp: Gouraud's triangles...
+    pub const GOURAUD_INDICES: u32 = 6;
+    /// ...and Phong's.
+    pub const PHONG_INDICES: u32 = 7;
 }
 
 /// `Light.position.w`: what kind of light it is (the generic light loop branches on it).
@@ -38,7 +43,7 @@ pub mod params {
     pub const OVERFLOW_SCALE: u32 = 1;
 }
 
-/// `local_size_x` of glsl/flat.comp: triangles lit per workgroup.
+/// `local_size_x` of glsl/flat.comp and glsl/adaptive.comp: triangles per workgroup.
 pub const FLAT_GROUP_SIZE: u32 = 64;
 
 /// One specialization constant: its GLSL type and the generic path's default (every feature on,
@@ -105,6 +110,8 @@ pub fn glsl_header() -> String {
     define("BINDING_VERTICES", binding::VERTICES);
     define("BINDING_INDICES", binding::INDICES);
     define("BINDING_TRIANGLE_COLORS", binding::TRIANGLE_COLORS);
+    define("BINDING_GOURAUD_INDICES", binding::GOURAUD_INDICES);
+    define("BINDING_PHONG_INDICES", binding::PHONG_INDICES);
     define("FLAT_GROUP_SIZE", FLAT_GROUP_SIZE);
     s.push('\n');
     let mut uint = |name: &str, value: u32| s.push_str(&format!("const uint {name} = {value}u;\n"));

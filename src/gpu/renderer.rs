@@ -16,7 +16,9 @@ use std::time::{Duration, Instant};
 
 use ash::vk;
 
-use self::bindings::{Descriptors, SceneBuffers, DRAWS_BUFFER, FRAME_BUFFER, LIGHTS_BUFFER};
+use self::bindings::{
+    Descriptors, SceneBuffers, COLORS_BUFFER, DRAWS_BUFFER, FRAME_BUFFER, LIGHTS_BUFFER,
+};
 use self::fit::Shape;
 use self::pipelines::Pipelines;
 use self::record::Commands;
@@ -44,6 +46,8 @@ pub struct Renderer<'c> {
     /// What the plan came to on this device.
     shape: Shape,
     clear_color: [f32; 4],
+    /// The last frame was drawn in the adaptive mode: its bounds can be read back.
+    sorted: bool,
     // The Vulkan objects, in the order they are destroyed: fields drop in declaration order,
     // after `Drop::drop` has waited for the device. Each part only refers to the ones below it.
     commands: Commands<'c>,
@@ -103,6 +107,7 @@ impl<'c> Renderer<'c> {
             shape,
             // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
             clear_color: [bg.x, bg.y, bg.z, 0.0],
+            sorted: false,
             commands,
             pipelines,
             descriptors,
@@ -255,6 +260,28 @@ impl<'c> Renderer<'c> {
         self.render_program(program).map(AnyFrame::Float)
     }
 
+    /// After a frame in the adaptive mode: for each object (in scene order), each triangle's
+    /// bound on |Gouraud − Phong| and whether it was shaded per fragment, as the GPU decided.
+    pub fn adaptive_sort(&self) -> Result<Vec<Vec<TriangleSort>>> {
+        if !self.sorted {
+            return Err(Error::Usage(
+                "the adaptive sort is read after a frame rendered in the adaptive mode".into(),
+            ));
+        }
+        let bytes = self.scene.buffers[COLORS_BUFFER].mapped("triangle bounds")?;
+        let values: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..bytes.len() / 16 * 16]);
+        let mut rows = values.iter().map(|v| TriangleSort {
+            bound: v[0],
+            per_fragment: v[1] != 0.0,
+        });
+        Ok(self
+            .scene
+            .index_counts
+            .iter()
+            .map(|&n| rows.by_ref().take(n / 3).collect())
+            .collect())
+    }
+
     /// The target's texels in the readback buffer, tightly packed, after a frame.
     fn readback_bytes(&self) -> Result<&[u8]> {
         let (extent, target) = (self.shape.extent, self.shape.target);
@@ -270,6 +297,7 @@ impl<'c> Renderer<'c> {
             .for_program(program)
             .ok_or_else(|| Error::Usage(format!("no pipeline was built for {}", program.name())))?;
         self.record(pipeline, program)?;
+        self.sorted = false;
         let device = self.ctx.device.clone();
         let command_buffers = [self.commands.buffer];
         let fence = self.commands.fence.raw();
@@ -294,6 +322,7 @@ impl<'c> Renderer<'c> {
             }
         }
         let submit_to_fence_ms = start.elapsed().as_secs_f64() * 1e3;
+        self.sorted = program.splits();
         unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
         Ok(FrameTimings {
             gpu_draw_ms: self.gpu_draw_ms()?,
@@ -329,6 +358,16 @@ impl<'c> Renderer<'c> {
             elapsed as f64 * self.ctx.properties.limits.timestamp_period as f64 * 1e-6,
         ))
     }
+}
+
+/// How the adaptive mode's compute pass sorted one triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleSort {
+    /// The criterion's bound on |Gouraud − Phong| inside it, in color units (1 = 255 steps);
+    /// very large where the criterion does not cover the triangle.
+    pub bound: f32,
+    /// Shaded per fragment (Phong's list), not per vertex.
+    pub per_fragment: bool,
 }
 
 impl Drop for Renderer<'_> {

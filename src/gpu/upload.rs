@@ -25,6 +25,8 @@ pub struct GpuFrame {
     /// x: light ambient attenuated (0) or constant (1), y: two-sided lighting, z: infinite
     /// viewer, w: orthographic camera.
     pub model: [u32; 4],
+    /// x: the adaptive mode's tolerance, in color units.
+    pub adaptive: [f32; 4],
 }
 
 /// `struct Light` (std140, which for vec4 members is the same as std430).
@@ -190,6 +192,7 @@ pub fn pack_uniforms(scene: &EyeScene) -> Uniforms {
             (scene.model.viewer == Viewer::Infinite) as u32,
             scene.orthographic as u32,
         ],
+        adaptive: [(scene.adaptive_tolerance / 255.0) as f32, 0.0, 0.0, 0.0],
     };
     // Sorted by kind (points, directional, spots, Warn's): the specialised light loops rely on it.
     let mut sorted: Vec<_> = scene.lights.iter().collect();

@@ -3,6 +3,7 @@
 mod agreement;
 mod analytic;
 mod bvh;
+pub mod criterion;
 mod lighting;
 mod quadratic;
 mod raycast;

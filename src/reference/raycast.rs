@@ -5,10 +5,12 @@ use glam::{DMat4, DVec3, DVec4};
 
 use super::bvh::{Bvh, Hit, Triangle};
 use super::lighting::{unit_or, Lighting};
-use super::quadratic;
+use super::{criterion, quadratic};
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
 use crate::shading::{Cull, FlatMethod, Interpolation, ShadingMode};
+use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// One mesh in eye space: vertex positions and unit normals.
 struct EyeMesh {
@@ -52,6 +54,8 @@ pub struct Reference<'a> {
     inverse_projection: DMat4,
     near: f64,
     far: f64,
+    /// The adaptive criterion's bound per draw and triangle, made when first asked for.
+    bounds: OnceLock<Vec<Vec<f64>>>,
 }
 
 impl<'a> Reference<'a> {
@@ -88,6 +92,7 @@ impl<'a> Reference<'a> {
             // Reversed Z: depth 1 is the near plane, 0 the far plane.
             near: unproject_z(1.0),
             far: unproject_z(0.0),
+            bounds: OnceLock::new(),
         }
     }
 
@@ -208,6 +213,16 @@ impl<'a> Reference<'a> {
                 .zip(b)
                 .map(|(&i, w)| vertex_color(i) * w)
                 .sum(),
+            ShadingMode::Adaptive => {
+                let per_vertex = self.gouraud_error_bounds()[hit.draw][hit.triangle]
+                    <= self.scene.adaptive_tolerance / 255.0;
+                let mode = if per_vertex {
+                    ShadingMode::Gouraud
+                } else {
+                    ShadingMode::Phong
+                };
+                self.shade_with(hit, mode, interpolation)
+            }
             ShadingMode::Flat => match self.scene.model.flat_method {
                 FlatMethod::VertexAverage => {
                     corners.iter().map(|&i| vertex_color(i)).sum::<DVec3>() / 3.0
@@ -230,6 +245,40 @@ impl<'a> Reference<'a> {
                 }
             },
         }
+    }
+
+    /// The adaptive criterion's bound on |Gouraud − Phong| (color units) for every triangle,
+    /// by draw: what the GPU's classification pass computes in f32.
+    pub fn gouraud_error_bounds(&self) -> &[Vec<f64>] {
+        self.bounds.get_or_init(|| {
+            let lighting = self.lighting();
+            (0..self.scene.draws.len())
+                .map(|d| {
+                    let draw = &self.scene.draws[d];
+                    let mesh = &self.meshes[d];
+                    (0..draw.mesh.triangle_count())
+                        .into_par_iter()
+                        .map(|t| {
+                            let corners = draw.mesh.triangle(t);
+                            let behind = self.scene.model.two_sided
+                                && self.seen_from_behind(&Hit {
+                                    draw: d,
+                                    triangle: t,
+                                    barycentric: [1.0 / 3.0; 3],
+                                    distance: 0.0,
+                                });
+                            let side = if behind { -1.0 } else { 1.0 };
+                            criterion::gouraud_error_bound(
+                                &lighting,
+                                corners.map(|i| mesh.positions[i]),
+                                corners.map(|i| side * mesh.normals[i]),
+                                &draw.material,
+                            )
+                        })
+                        .collect()
+                })
+                .collect()
+        })
     }
 
     /// A whole image in `mode`, sampled at pixel centers, background where nothing is hit.

@@ -245,6 +245,13 @@ impl Validator<'_> {
         }
     }
 
+    fn tolerance(&self, steps: f64) -> Result<f64> {
+        match crate::shading::tolerance_problem(steps) {
+            Some(m) => Err(self.err("shading.adaptive_tolerance", m)),
+            None => Ok(steps),
+        }
+    }
+
     fn positive(&self, field: &str, x: f64) -> Result<f64> {
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -330,6 +337,7 @@ impl Validator<'_> {
             },
             global_ambient,
             depth_cue,
+            adaptive_tolerance: self.tolerance(raw.shading.adaptive_tolerance)?,
             objects,
             lights,
             loading_bytes: self.geometry.get(),

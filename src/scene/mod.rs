@@ -43,6 +43,8 @@ pub struct Scene {
     /// The scene-wide ambient intensity Ia (the ka·Ia term outside the light sum).
     pub global_ambient: DVec3,
     pub depth_cue: Option<DepthCue>,
+    /// The adaptive mode's tolerance, in 8-bit steps.
+    pub adaptive_tolerance: f64,
     pub objects: Vec<Object>,
     pub lights: Vec<Light>,
     /// The memory budget's estimate of what loading the geometry held (OBJ parsing and

@@ -210,6 +210,7 @@ pub fn scene(case: &Case) -> Scene {
         },
         global_ambient: DVec3::splat(0.1),
         depth_cue: None,
+        adaptive_tolerance: vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE,
         objects: vec![Object {
             name: case.geometry.name(),
             parts: vec![Part {

@@ -22,6 +22,8 @@ pub(super) const DRAWS_BUFFER: usize = binding::DRAWS as usize;
 pub(super) const COLORS_BUFFER: usize = binding::TRIANGLE_COLORS as usize;
 pub(super) const VERTEX_BUFFER: usize = binding::VERTICES as usize;
 pub(super) const INDEX_BUFFER: usize = binding::INDICES as usize;
+pub(super) const GOURAUD_LIST: usize = binding::GOURAUD_INDICES as usize;
+pub(super) const PHONG_LIST: usize = binding::PHONG_INDICES as usize;
 /// Bytes of one `Draw` block (glsl/scene.glsl).
 const DRAW_SIZE: u64 = size_of::<GpuDraw>() as u64;
 
@@ -111,14 +113,32 @@ impl<'c> SceneBuffers<'c> {
             buffers.push(Buffer::with_bytes(ctx, name, bytes, usage)?);
         }
         if plan.has_compute_pass() {
-            // One color per triangle, written by flat.comp, read by flat.vert.
+            // One color per triangle, written by flat.comp, read by flat.vert; or the adaptive
+            // mode's bound per triangle, which the host may read back.
+            let location = if plan.splits() {
+                MemoryLocation::GpuToCpu
+            } else {
+                MemoryLocation::GpuOnly
+            };
             buffers.push(Buffer::new(
                 ctx,
                 "triangle colors",
                 (packed.indices.len() / 3 * 16) as u64,
                 storage,
-                MemoryLocation::GpuOnly,
+                location,
             )?);
+        }
+        if plan.splits() {
+            // The adaptive mode's index lists, laid out as the index buffer.
+            for name in ["Gouraud's triangles", "Phong's triangles"] {
+                buffers.push(Buffer::new(
+                    ctx,
+                    name,
+                    packed.indices.len() as u64 * 4,
+                    storage | vk::BufferUsageFlags::INDEX_BUFFER,
+                    MemoryLocation::GpuOnly,
+                )?);
+            }
         }
         let (windows, slice_windows) = slices::windows(&packed.slices, window_sizes);
         let mut index_counts = vec![0; packed.draws.len()];
@@ -177,7 +197,7 @@ impl<'c> Descriptors<'c> {
         let ssbo = vk::DescriptorType::STORAGE_BUFFER;
         let ubo = vk::DescriptorType::UNIFORM_BUFFER;
         let dynamic = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
-        let types = [ubo, ubo, dynamic, ssbo, ssbo, ssbo];
+        let types = [ubo, ubo, dynamic, ssbo, ssbo, ssbo, ssbo, ssbo];
         let all_bindings = [
             layout_binding(binding::FRAME, ubo, shaded),
             layout_binding(binding::LIGHTS, ubo, shaded),
@@ -185,13 +205,21 @@ impl<'c> Descriptors<'c> {
             layout_binding(binding::VERTICES, ssbo, pulled),
             layout_binding(binding::INDICES, ssbo, pulled),
             layout_binding(binding::TRIANGLE_COLORS, ssbo, pulled),
+            layout_binding(binding::GOURAUD_INDICES, ssbo, compute),
+            layout_binding(binding::PHONG_INDICES, ssbo, compute),
         ];
         // Bindings 3 and 4 (vertices, indices) exist only for the modes that pull vertices,
-        // binding 5 (triangle colors) only for flat mode.
-        let used = match (plan.pulls_vertices(), plan.has_compute_pass()) {
-            (_, true) => 6,
-            (true, false) => 5,
-            (false, false) => 3,
+        // binding 5 (triangle colors or bounds) only for a compute pass, 6 and 7 (the index
+        // lists) only for the adaptive mode.
+        let used = match (
+            plan.pulls_vertices(),
+            plan.has_compute_pass(),
+            plan.splits(),
+        ) {
+            (_, _, true) => 8,
+            (_, true, false) => 6,
+            (true, false, false) => 5,
+            (false, false, false) => 3,
         };
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&all_bindings[..used]);
         // SAFETY (this and the calls below): plain creation on a live device.
@@ -293,7 +321,7 @@ fn buffer_info(
             window.first_vertex,
             size_of::<GpuVertex>() as u64,
         ),
-        INDEX_BUFFER => storage(sizes.indices, window.first_index, 4),
+        INDEX_BUFFER | GOURAUD_LIST | PHONG_LIST => storage(sizes.indices, window.first_index, 4),
         COLORS_BUFFER => storage(sizes.colors, window.first_triangle, 16),
         _ => vk::DescriptorBufferInfo {
             buffer: buffer.raw(),

@@ -189,6 +189,14 @@ impl Shape {
             ("vertices", packed.vertices.len() as u64 * VERTEX_BYTES),
             ("indices", packed.indices.len() as u64 * 4),
             (
+                "adaptive index lists",
+                if plan.splits() {
+                    packed.indices.len() as u64 * 4
+                } else {
+                    0
+                },
+            ),
+            (
                 "triangle colors",
                 if plan.has_compute_pass() {
                     triangles * COLOR_BYTES
@@ -310,9 +318,10 @@ fn slicing(
 fn check_interface(ctx: &Context, plan: &RenderPlan, limits: &DeviceLimits) -> Result<()> {
     let pulls = plan.pulls_vertices();
     let compute = plan.has_compute_pass();
-    // frame, lights, draws; vertices and indices where pulled; triangle colors for flat.
+    // frame, lights, draws; vertices and indices where pulled; triangle colors for flat (the
+    // bounds for adaptive), and adaptive's two index lists.
     let uniform_buffers = 3;
-    let storage_buffers = 2 * u32::from(pulls) + u32::from(compute);
+    let storage_buffers = 2 * u32::from(pulls) + u32::from(compute) + 2 * u32::from(plan.splits());
     let uniform_block = size_of::<GpuFrame>().max(size_of::<GpuDraw>()) as u32;
     let needs = [
         (

@@ -1,5 +1,6 @@
-//! The pipelines a plan asks for: one per program, each specialised for the scene, plus flat's
-//! per-triangle compute pass and the depth pre-pass where used.
+//! The pipelines a plan asks for: one per program, each specialised for the scene (two for the
+//! adaptive mode: Gouraud's and Phong's shaders), plus the compute passes (flat's, adaptive's)
+//! and the depth pre-pass where used.
 
 use crate::shading::Cull;
 use ash::vk;
@@ -13,7 +14,7 @@ use crate::gpu::pipeline::{
 };
 use crate::plan::{Program, RenderPlan};
 use crate::shaders;
-use crate::shading::{Fetch, Interpolation};
+use crate::shading::{Fetch, Interpolation, ShadingMode};
 
 /// The Vulkan side of a program: its shaders and how its vertices arrive.
 impl Program {
@@ -40,10 +41,12 @@ impl Program {
 }
 
 pub(super) struct Pipelines<'c> {
-    /// One per program, in the plan's order.
+    /// One per program, in the plan's order (for adaptive: its Gouraud list's).
     pub shading: Vec<(Program, Owned<'c, vk::Pipeline>)>,
-    /// Flat mode's per-triangle lighting pass (None unless flat is asked for).
-    pub flat_compute: Option<Owned<'c, vk::Pipeline>>,
+    /// The adaptive mode's pipeline for its Phong list (None unless adaptive is asked for).
+    pub per_fragment_part: Option<Owned<'c, vk::Pipeline>>,
+    /// The modes' compute passes: flat's lighting per triangle, adaptive's sorting.
+    pub compute: Vec<(ShadingMode, Owned<'c, vk::Pipeline>)>,
     /// Depth-only pass before per-fragment shading (None unless used).
     pub depth_prepass: Option<Owned<'c, vk::Pipeline>>,
 }
@@ -87,9 +90,32 @@ impl<'c> Pipelines<'c> {
             })
             .transpose()?;
         let mut shading = Vec::with_capacity(plan.programs.len());
+        let mut per_fragment_part = None;
+        let mut compute = Vec::new();
+        // The generic path decides two-sided lighting at run time: it needs the varyings.
+        let two_sided = plan.generic || plan.features.two_sided;
         for &program in &plan.programs {
-            // The generic path decides two-sided lighting at run time: it needs the varyings.
-            let two_sided = plan.generic || plan.features.two_sided;
+            if let Program::Shade(mode) = program {
+                if mode.spec().compute_pass {
+                    let spirv = shaders::compute(mode);
+                    compute.push((
+                        mode,
+                        create_compute_pipeline(ctx, spirv, layout, &constants)?,
+                    ));
+                }
+                if mode.spec().split {
+                    // Gouraud's list first, then Phong's, each testing and writing depth.
+                    let part = |m: ShadingMode| {
+                        let (vertex, fragment) =
+                            shaders::stages(m, plan.features.interpolation, two_sided);
+                        let input = Program::Shade(m).vertex_input();
+                        graphics(vertex, Some(fragment), DepthUse::TestAndWrite, input)
+                    };
+                    shading.push((program, part(ShadingMode::Gouraud)?));
+                    per_fragment_part = Some(part(ShadingMode::Phong)?);
+                    continue;
+                }
+            }
             let (vertex, fragment) = program.stages(plan.features.interpolation, two_sided);
             let depth = if prepass && program.shades_per_fragment() {
                 DepthUse::AfterPrepass
@@ -99,15 +125,20 @@ impl<'c> Pipelines<'c> {
             let pipeline = graphics(vertex, Some(fragment), depth, program.vertex_input())?;
             shading.push((program, pipeline));
         }
-        let flat_compute = plan
-            .has_compute_pass()
-            .then(|| create_compute_pipeline(ctx, shaders::flat_compute(), layout, &constants))
-            .transpose()?;
         Ok(Pipelines {
             shading,
-            flat_compute,
+            per_fragment_part,
+            compute,
             depth_prepass,
         })
+    }
+
+    /// The compute pass built for `program`, if it has one.
+    pub fn compute_for(&self, program: Program) -> Option<vk::Pipeline> {
+        self.compute
+            .iter()
+            .find(|(m, _)| Program::Shade(*m) == program)
+            .map(|(_, pipeline)| pipeline.raw())
     }
 
     /// The pipeline built for `program`, if it was asked for.

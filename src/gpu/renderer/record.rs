@@ -1,10 +1,10 @@
-//! Recording a frame into the renderer's command buffer: flat's compute pass, the optional
+//! Recording a frame into the renderer's command buffer: a mode's compute pass, the optional
 //! depth pre-pass, the draw of every object with its push constants, and the copy into the
 //! readback buffer.
 
 use ash::vk;
 
-use super::bindings::{push_stages, COLORS_BUFFER, INDEX_BUFFER, VERTEX_BUFFER};
+use super::bindings::{push_stages, GOURAUD_LIST, INDEX_BUFFER, PHONG_LIST, VERTEX_BUFFER};
 use super::Renderer;
 use crate::error::{Result, VkContext};
 use crate::gpu::context::Context;
@@ -125,19 +125,15 @@ impl Renderer<'_> {
         slice
     }
 
-    /// Flat mode's first step: light every triangle once into the triangle-color buffer.
-    pub(super) fn record_flat_colors(&self, cb: vk::CommandBuffer, compute: vk::Pipeline) {
+    /// A mode's compute pass over every slice: flat lights each triangle into the
+    /// triangle-color buffer; adaptive writes each triangle's bound and sorts it into one of its
+    /// two index lists.
+    pub(super) fn record_compute(&self, cb: vk::CommandBuffer, compute: vk::Pipeline) {
         let device = self.device();
-        let colors = self.scene.buffers[COLORS_BUFFER].raw();
         let barrier = |src_stage, src_access, dst_stage, dst_access| {
-            let b = vk::BufferMemoryBarrier::default()
+            let b = vk::MemoryBarrier::default()
                 .src_access_mask(src_access)
-                .dst_access_mask(dst_access)
-                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(colors)
-                .offset(0)
-                .size(vk::WHOLE_SIZE);
+                .dst_access_mask(dst_access);
             // SAFETY: recording into an idle command buffer, outside a render pass.
             unsafe {
                 device.cmd_pipeline_barrier(
@@ -145,15 +141,17 @@ impl Renderer<'_> {
                     src_stage,
                     dst_stage,
                     vk::DependencyFlags::empty(),
-                    &[],
                     &[b],
+                    &[],
                     &[],
                 )
             };
         };
-        // The previous frame's vertex shader reads finish before this frame overwrites.
+        let readers = vk::PipelineStageFlags::VERTEX_INPUT | vk::PipelineStageFlags::VERTEX_SHADER;
+        // The previous frame's reads (flat's colors, adaptive's index lists) finish before this
+        // frame overwrites them.
         barrier(
-            vk::PipelineStageFlags::VERTEX_SHADER,
+            readers,
             vk::AccessFlags::empty(),
             vk::PipelineStageFlags::COMPUTE_SHADER,
             vk::AccessFlags::empty(),
@@ -169,13 +167,40 @@ impl Renderer<'_> {
                 device.cmd_dispatch(cb, groups, 1, 1);
             }
         }
-        // The colors are written before the vertex shader reads them.
+        // Written before the vertex stages read them, as storage or as indices.
         barrier(
             vk::PipelineStageFlags::COMPUTE_SHADER,
             vk::AccessFlags::SHADER_WRITE,
-            vk::PipelineStageFlags::VERTEX_SHADER,
-            vk::AccessFlags::SHADER_READ,
+            readers,
+            vk::AccessFlags::SHADER_READ | vk::AccessFlags::INDEX_READ,
         );
+    }
+
+    /// The adaptive mode's draw: Gouraud's list, then Phong's, each through its own pipeline.
+    fn draw_split(&self, cb: vk::CommandBuffer, per_vertex: vk::Pipeline) {
+        let device = self.device();
+        let lists = [
+            (GOURAUD_LIST, Some(per_vertex)),
+            (
+                PHONG_LIST,
+                self.pipelines.per_fragment_part.as_ref().map(Owned::raw),
+            ),
+        ];
+        for (list, pipeline) in lists {
+            let Some(pipeline) = pipeline else { continue };
+            // SAFETY: recording inside the render pass; the list has INDEX_BUFFER usage and
+            // the index buffer's layout.
+            unsafe {
+                device.cmd_bind_index_buffer(
+                    cb,
+                    self.scene.buffers[list].raw(),
+                    0,
+                    vk::IndexType::UINT32,
+                );
+                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            }
+            self.draw_all(cb, true);
+        }
     }
 
     pub(super) fn record(&self, pipeline: vk::Pipeline, program: Program) -> Result<()> {
@@ -230,10 +255,8 @@ impl Renderer<'_> {
                 device.cmd_reset_query_pool(cb, queries, 0, 2);
                 device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, queries, 0);
             }
-            if let (true, Some(compute)) =
-                (program.has_compute_pass(), &self.pipelines.flat_compute)
-            {
-                self.record_flat_colors(cb, compute.raw());
+            if let Some(compute) = self.pipelines.compute_for(program) {
+                self.record_compute(cb, compute);
             }
             device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
             device.cmd_set_viewport(cb, 0, &[viewport]);
@@ -257,8 +280,12 @@ impl Renderer<'_> {
                 device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, prepass);
                 self.draw_all(cb, true);
             }
-            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            self.draw_all(cb, indexed);
+            if program.splits() {
+                self.draw_split(cb, pipeline);
+            } else {
+                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                self.draw_all(cb, indexed);
+            }
             device.cmd_end_render_pass(cb);
             if let Some(queries) = queries {
                 device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, queries, 1);
@@ -295,12 +322,24 @@ impl Renderer<'_> {
                 .buffer(targets.readback.raw())
                 .offset(0)
                 .size(vk::WHOLE_SIZE);
+            // The adaptive mode's bounds are read back too (Renderer::adaptive_bounds).
+            let bounds_to_host = vk::MemoryBarrier::default()
+                .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+                .dst_access_mask(vk::AccessFlags::HOST_READ);
+            let (stages, memory) = if program.splits() {
+                (
+                    vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
+                    &[bounds_to_host][..],
+                )
+            } else {
+                (vk::PipelineStageFlags::TRANSFER, &[][..])
+            };
             device.cmd_pipeline_barrier(
                 cb,
-                vk::PipelineStageFlags::TRANSFER,
+                stages,
                 vk::PipelineStageFlags::HOST,
                 vk::DependencyFlags::empty(),
-                &[],
+                memory,
                 &[to_host],
                 &[],
             );

@@ -131,6 +131,8 @@ pub(super) struct ShadingFile {
     pub(super) cull: Cull,
     /// Local for a perspective camera, infinite for an orthographic one, where not given.
     pub(super) viewer: Option<Viewer>,
+    /// The adaptive mode's tolerance, in 8-bit steps.
+    pub(super) adaptive_tolerance: f64,
 }
 
 impl Default for ShadingFile {
@@ -147,6 +149,7 @@ impl Default for ShadingFile {
             two_sided: false,
             cull: Cull::None,
             viewer: None,
+            adaptive_tolerance: crate::shading::DEFAULT_ADAPTIVE_TOLERANCE,
         }
     }
 }

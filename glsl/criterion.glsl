@@ -1,0 +1,295 @@
+// The adaptive mode's criterion: an upper bound on |Gouraud − Phong| anywhere inside one
+// triangle. Mirrors src/reference/criterion.rs line by line (its comments and ADAPTIVE.md give
+// the derivation); keep the two in step. Needs scene.glsl and lighting.glsl first.
+//
+// A Jet bounds a term's value (v) and its first (d1) and second (d2) derivatives along any
+// segment from a point of the triangle to a corner; the error of interpolating it linearly is
+// at most min(d2/2, d1, v).
+
+// An unbounded derivative (a kink or step inside): large, finite when squared in f32.
+const float BIG = 1e18;
+const float MIN_NORMAL_COS = 0.1;
+const float MIN_HALF_LENGTH = 0.1;
+const float UNBOUNDED = 3.0e38;  // the bound of a triangle the criterion does not cover
+
+struct Jet {
+    float v;
+    float d1;
+    float d2;
+};
+
+Jet jet_constant(float v) { return Jet(v, 0.0, 0.0); }
+Jet jet_step(float v) { return Jet(v, BIG, BIG); }
+
+Jet jet_mul(Jet a, Jet b) {
+    return Jet(a.v * b.v, min(a.d1 * b.v + a.v * b.d1, BIG),
+               min(a.d2 * b.v + 2.0 * a.d1 * b.d1 + a.v * b.d2, BIG));
+}
+
+Jet jet_add(Jet a, Jet b) { return Jet(a.v + b.v, min(a.d1 + b.d1, BIG), min(a.d2 + b.d2, BIG)); }
+
+Jet jet_scale(Jet a, float k) { return Jet(a.v * k, min(a.d1 * k, BIG), min(a.d2 * k, BIG)); }
+
+float jet_error(Jet a) { return min(min(0.5 * a.d2, a.d1), a.v); }
+
+// φ(x) = max(x, 0)^e for x in [lo, hi] with derivative bounds x1, x2 (the chain rule).
+Jet power_jet(float lo, float hi, float x1, float x2, float e) {
+    if (e == 0.0) return jet_constant(1.0);
+    if (hi <= 0.0) return jet_constant(0.0);
+    float p1;
+    float p2;
+    if (e >= 2.0) {
+        p1 = e * pow(hi, e - 1.0);
+        p2 = e * (e - 1.0) * pow(hi, e - 2.0);
+    } else if (e >= 1.0) {
+        p1 = e * pow(hi, e - 1.0);
+        p2 = lo > 0.0 ? e * (e - 1.0) * pow(lo, e - 2.0) : BIG;
+    } else if (lo > 0.0) {
+        p1 = e * pow(lo, e - 1.0);
+        p2 = e * (1.0 - e) * pow(lo, e - 2.0);
+    } else {
+        p1 = BIG;
+        p2 = BIG;
+    }
+    return Jet(pow(hi, e), min(p1 * x1, BIG), min(p2 * x1 * x1 + p1 * x2, BIG));
+}
+
+// The range a cosine takes inside the triangle: every point is within d1 of each corner's value.
+vec2 cosine_range(vec3 c, float d1) {
+    return vec2(max(max(max(c.x, c.y), c.z) - d1, -1.0), min(min(min(c.x, c.y), c.z) + d1, 1.0));
+}
+
+// max(c, 0) for a cosine with corner values c: a kink where its range crosses zero.
+Jet clipped_cosine(vec3 c, float c1, float c2) {
+    vec2 range = cosine_range(c, c1);
+    if (range.y <= 0.0) return jet_constant(0.0);
+    return Jet(range.y, min(c1, BIG), range.x >= 0.0 ? min(c2, BIG) : BIG);
+}
+
+float largest(vec3 v) { return max(max(max(v.x, v.y), v.z), 0.0); }
+
+float plane_distance(vec3 p[3], vec3 q) {
+    vec3 f = cross(p[1] - p[0], p[2] - p[0]);
+    float len = length(f);
+    return len > 0.0 ? abs(dot(f / len, q - p[0])) : 0.0;
+}
+
+// ω = diameter / near, near a lower bound on the distance from q to the triangle: how fast a
+// unit vector toward q turns along a segment in it. Negative where q may touch the triangle.
+float turn_rate(vec3 p[3], float diam, vec3 q, out float near) {
+    float far = max(max(length(q - p[0]), length(q - p[1])), length(q - p[2]));
+    near = max(far - diam, plane_distance(p, q));
+    return near > 1e-9 * max(far, 1e-30) ? diam / near : -1.0;
+}
+
+Jet attenuation_jet(Light light, vec3 d, float near, float diam) {
+    vec4 k = light.attenuation;
+    float cap = k.w;
+    float far = min(min(d.x, d.y), d.z) + diam;
+    float q_near = max(k.x + k.y * near + k.z * near * near, ATTENUATION_MIN_DENOMINATOR);
+    float q_far = max(k.x + k.y * far + k.z * far * far, ATTENUATION_MIN_DENOMINATOR);
+    if (1.0 / q_far >= cap) return jet_constant(cap);
+    float q1 = k.y + 2.0 * k.z * far;
+    float f1 = q1 / (q_near * q_near);
+    float f2 = 2.0 * q1 * q1 / (q_near * q_near * q_near) + 2.0 * k.z / (q_near * q_near);
+    float d2 = 1.0 / q_near > cap ? BIG : min(f2 * diam * diam + f1 * diam * diam / near, BIG);
+    return Jet(min(1.0 / q_near, cap), min(f1 * diam, BIG), d2);
+}
+
+Jet spot_edge_jet(vec2 range, float x1, float cos_outer, float cos_inner) {
+    if (USE_SOFT_SPOT && cos_inner > cos_outer) {
+        float w = cos_inner - cos_outer;
+        if (range.y <= cos_outer) return jet_constant(0.0);
+        if (range.x >= cos_inner) return jet_constant(1.0);
+        float t = clamp((range.y - cos_outer) / w, 0.0, 1.0);
+        return Jet(t * t * (3.0 - 2.0 * t), min(1.5 / w * x1, BIG),
+                   min(6.0 / (w * w) * x1 * x1 + 1.5 / w * 3.0 * x1 * x1, BIG));
+    }
+    if (range.x >= cos_outer) return jet_constant(1.0);
+    if (range.y < cos_outer) return jet_constant(0.0);
+    return jet_step(1.0);
+}
+
+// One light's term as a jet (false where the light may touch the triangle); `constant` gets
+// the part that does not vary (the unattenuated ambient part).
+bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float diam, float wn,
+               float wv, vec3 view[3], out Jet term, out float constant) {
+    Jet f_att = jet_constant(1.0);
+    Jet spot = jet_constant(1.0);
+    vec3 l[3];
+    float wl = 0.0;
+    if (kind == LIGHT_DIRECTIONAL) {
+        l[0] = -light.direction.xyz;
+        l[1] = l[0];
+        l[2] = l[0];
+    } else {
+        vec3 q = light.position.xyz;
+        float near;
+        wl = turn_rate(p, diam, q, near);
+        if (wl < 0.0) return false;
+        vec3 d = vec3(length(q - p[0]), length(q - p[1]), length(q - p[2]));
+        for (uint k = 0u; k < 3u; ++k) l[k] = (q - p[k]) / d[k];
+        if (USE_ATTENUATION) f_att = attenuation_jet(light, d, near, diam);
+        if (kind == LIGHT_SPOT || kind == LIGHT_WARN) {
+            vec3 axis = light.direction.xyz;
+            vec2 range = cosine_range(vec3(dot(-l[0], axis), dot(-l[1], axis), dot(-l[2], axis)), wl);
+            Jet falloff = USE_SPOT_FALLOFF
+                ? power_jet(range.x, range.y, wl, 3.0 * wl * wl, light.ambient.w)
+                : jet_constant(1.0);
+            if (kind == LIGHT_SPOT) {
+                spot = jet_mul(falloff, spot_edge_jet(range, wl, light.direction.w, light.diffuse.w));
+            } else {
+                float c = light.direction.w;
+                spot = USE_WARN_CONES ? jet_mul(falloff, spot_edge_jet(range, wl, c, c)) : falloff;
+            }
+        }
+        if (kind == LIGHT_WARN && USE_WARN_FLAPS) {
+            // The flaps' box is convex: a triangle inside at its corners is inside.
+            bool inside = true;
+            bvec3 below = bvec3(true);
+            bvec3 above = bvec3(true);
+            for (uint k = 0u; k < 3u; ++k) {
+                vec3 w = mat3(frame.eye_to_world) * p[k];
+                inside = inside && all(greaterThanEqual(w, light.flap_lo.xyz))
+                                && all(lessThanEqual(w, light.flap_hi.xyz));
+                below = bvec3(ivec3(below) & ivec3(lessThan(w, light.flap_lo.xyz)));
+                above = bvec3(ivec3(above) & ivec3(greaterThan(w, light.flap_hi.xyz)));
+            }
+            Jet box = inside ? jet_constant(1.0)
+                : (any(below) || any(above)) ? jet_constant(0.0) : jet_step(1.0);
+            spot = jet_mul(spot, box);
+        }
+    }
+    vec3 nl = vec3(dot(n[0], l[0]), dot(n[1], l[1]), dot(n[2], l[2]));
+    float nl1 = wn + wl;
+    float nl2 = 3.0 * wn * wn + 2.0 * wn * wl + 3.0 * wl * wl;
+    Jet diffuse = clipped_cosine(nl, nl1, nl2);
+    float ks = largest(m.ks.rgb * light.specular.rgb);
+    Jet specular = jet_constant(0.0);
+    vec2 nl_range = cosine_range(nl, nl1);
+    if (USE_SPECULAR && ks > 0.0 && nl_range.y > 0.0) {
+        bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
+        vec3 c;
+        float c1;
+        float c2;
+        bool bounded = true;
+        if (blinn) {
+            vec3 w0 = l[0] + view[0];
+            vec3 w1 = l[1] + view[1];
+            vec3 w2 = l[2] + view[2];
+            float shortest = min(min(length(w0), length(w1)), length(w2)) - (wl + wv);
+            bounded = shortest >= MIN_HALF_LENGTH;
+            float wh = (wl + wv) / max(shortest, MIN_HALF_LENGTH);
+            float h2 = 3.0 * (wl * wl + wv * wv) / max(shortest, MIN_HALF_LENGTH) + 3.0 * wh * wh;
+            c = vec3(dot(n[0], normalize(w0)), dot(n[1], normalize(w1)), dot(n[2], normalize(w2)));
+            c1 = wn + wh;
+            c2 = 3.0 * wn * wn + 2.0 * wn * wh + h2;
+        } else {
+            float r1 = 2.0 * wn + wl;
+            float r2 = 16.0 * wn * wn + 8.0 * wn * wl + 9.0 * wl * wl;
+            for (uint k = 0u; k < 3u; ++k) c[k] = dot(2.0 * nl[k] * n[k] - l[k], view[k]);
+            c1 = r1 + wv;
+            c2 = r2 + 2.0 * r1 * wv + 3.0 * wv * wv;
+        }
+        if (bounded) {
+            vec2 range = cosine_range(c, c1);
+            specular = power_jet(range.x, range.y, c1, c2, m.ka.w);
+        } else {
+            specular = jet_step(1.0);
+        }
+        // The highlight is switched off where N·L ≤ 0: a step, where that may happen inside.
+        if (nl_range.x <= 0.0) specular = jet_step(specular.v);
+    }
+    float ambient = USE_AMBIENT ? largest(m.ka.rgb * light.ambient.rgb) : 0.0;
+    Jet lit = jet_add(jet_scale(diffuse, largest(m.kd.rgb * light.diffuse.rgb)), jet_scale(specular, ks));
+    Jet reach = jet_mul(f_att, spot);
+    if (LIGHT_AMBIENT_IS_CONSTANT) {
+        term = jet_mul(reach, lit);
+        constant = ambient;
+    } else {
+        term = jet_mul(reach, jet_add(lit, jet_constant(ambient)));
+        constant = 0.0;
+    }
+    return true;
+}
+
+// Adds one light's bound to `error` and its largest value to `brightest`; false where the
+// triangle is outside what the bound covers.
+bool add_light(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float diam, float wn,
+               float wv, vec3 view[3], inout float error, inout float brightest) {
+    Jet term;
+    float constant;
+    if (!light_jet(light, kind, p, n, m, diam, wn, wv, view, term, constant)) return false;
+    error += jet_error(term);
+    brightest += term.v + constant;
+    return true;
+}
+
+// The bound, in [0, 1] color units, on |Gouraud − Phong| over the triangle with eye-space
+// corners p and unit normals n (reversed for a back face under two-sided lighting).
+float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
+    float diam = max(max(length(p[1] - p[0]), length(p[2] - p[1])), length(p[0] - p[2]));
+    float min_cos = min(min(dot(n[0], n[1]), dot(n[1], n[2])), dot(n[2], n[0]));
+    if (min_cos < MIN_NORMAL_COS) return UNBOUNDED;
+    float chord = max(max(length(n[0] - n[1]), length(n[1] - n[2])), length(n[2] - n[0]));
+    float wn = chord / sqrt(min_cos);
+    float wv = 0.0;
+    vec3 view[3];
+    for (uint k = 0u; k < 3u; ++k) view[k] = view_vector(p[k]);
+    if (!IS_INFINITE_VIEWER) {
+        float near;
+        wv = turn_rate(p, diam, vec3(0.0), near);
+        if (wv < 0.0) return UNBOUNDED;
+    }
+    float error = 0.0;
+    float brightest = (USE_EMISSION ? largest(m.ke.rgb) : 0.0)
+        + (USE_AMBIENT ? largest(m.ka.rgb * frame.global_ambient.rgb) : 0.0);
+    bool covered = true;
+    if (GENERIC) {
+        for (uint i = 0u; i < frame.params.x; ++i) {
+            covered = covered && add_light(lights[i], uint(lights[i].position.w), p, n, m, diam,
+                                           wn, wv, view, error, brightest);
+        }
+    } else {
+        [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
+            covered = covered && add_light(lights[i], LIGHT_POINT, p, n, m, diam, wn, wv, view,
+                                           error, brightest);
+        }
+        [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
+            covered = covered && add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, n, m,
+                                           diam, wn, wv, view, error, brightest);
+        }
+        [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
+            covered = covered && add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i],
+                                           LIGHT_SPOT, p, n, m, diam, wn, wv, view, error,
+                                           brightest);
+        }
+        [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
+            uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
+            covered = covered && add_light(lights[first + i], LIGHT_WARN, p, n, m, diam, wn, wv,
+                                           view, error, brightest);
+        }
+    }
+    if (!covered) return UNBOUNDED;
+    if (brightest > 1.0) {
+        bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;
+        // Clamping is 1-Lipschitz; interpolating clamped corners adds at most their excess.
+        if (scales) return UNBOUNDED;
+        error += brightest - 1.0;
+    }
+    if (USE_DEPTH_CUE) {
+        vec4 cue = frame.depth_cue;
+        vec3 depth = -vec3(p[0].z, p[1].z, p[2].z);
+        vec3 t = clamp((depth - cue.x) / (cue.y - cue.x), 0.0, 1.0);
+        vec3 s = cue.z + t * (cue.w - cue.z);
+        float s_min = min(min(s.x, s.y), s.z);
+        float s_max = max(max(s.x, s.y), s.z);
+        float spread = s_max - s_min;
+        float nearest = min(min(depth.x, depth.y), depth.z);
+        float farthest = max(max(depth.x, depth.y), depth.z);
+        bool crosses = (nearest < cue.x && farthest > cue.x) || (nearest < cue.y && farthest > cue.y);
+        error = s_max * error + spread / 4.0;
+        if (crosses) error += spread * (1.0 + largest(frame.depth_cue_color.rgb));
+    }
+    return error;
+}

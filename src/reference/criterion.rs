@@ -1,0 +1,677 @@
+//! The adaptive mode's criterion in f64: an upper bound on how far Gouraud's color can be from
+//! Phong's anywhere inside one triangle, from the lighting across it. A triangle whose bound is
+//! within the tolerance is shaded per vertex, any other per fragment. Mirrors
+//! glsl/criterion.glsl line by line; keep the two in step. ADAPTIVE.md has the derivation.
+//!
+//! In short: along the segment from any point x of the triangle to a corner, a light's term g
+//! satisfies Σ b_k g(x_k) − g(x) = Σ b_k ½ g''(ξ_k) (the first-order terms cancel, as
+//! Σ b_k (x_k − x) = 0), so |Gouraud − Phong| ≤ ½ sup|g''|; also ≤ sup|g'| and ≤ sup g. A
+//! [`Jet`] carries those three bounds through the model's factors (product and chain rules),
+//! from the rates at which the unit normal, light and view vectors can turn across the
+//! triangle.
+
+use glam::DVec3;
+
+use super::lighting::Lighting;
+use crate::scene::{cone_cos, Light, LightKind, Material};
+use crate::shading::{AttenuationForm, LightAmbient, Overflow, SpecularModel, Viewer};
+
+/// Stands for an unbounded derivative (a kink or a step may lie inside): large, yet finite in
+/// f32 when squared, so that 0 · BIG is 0 rather than NaN.
+pub const BIG: f64 = 1e18;
+/// Normals further apart than this (cosine) are not bounded: the interpolated normal may
+/// nearly cancel. Such triangles are always promoted.
+pub const MIN_NORMAL_COS: f64 = 0.1;
+/// |L + V| below this leaves H too unsteady to bound (the light nearly behind the point).
+pub const MIN_HALF_LENGTH: f64 = 0.1;
+
+/// Bounds over one triangle on a term's value, and on its first and second derivatives along
+/// any segment from a point of the triangle to one of its corners (parameter 0 to 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jet {
+    pub v: f64,
+    pub d1: f64,
+    pub d2: f64,
+}
+
+fn capped(x: f64) -> f64 {
+    x.min(BIG)
+}
+
+impl Jet {
+    pub const ZERO: Jet = Jet::constant(0.0);
+    pub const ONE: Jet = Jet::constant(1.0);
+
+    pub const fn constant(v: f64) -> Jet {
+        Jet {
+            v,
+            d1: 0.0,
+            d2: 0.0,
+        }
+    }
+
+    /// A factor that may step inside the triangle: only its size is known.
+    pub const fn step(v: f64) -> Jet {
+        Jet {
+            v,
+            d1: BIG,
+            d2: BIG,
+        }
+    }
+
+    pub fn times(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v * o.v,
+            d1: capped(self.d1 * o.v + self.v * o.d1),
+            d2: capped(self.d2 * o.v + 2.0 * self.d1 * o.d1 + self.v * o.d2),
+        }
+    }
+
+    pub fn plus(self, o: Jet) -> Jet {
+        Jet {
+            v: self.v + o.v,
+            d1: capped(self.d1 + o.d1),
+            d2: capped(self.d2 + o.d2),
+        }
+    }
+
+    pub fn scale(self, k: f64) -> Jet {
+        Jet {
+            v: self.v * k,
+            d1: capped(self.d1 * k),
+            d2: capped(self.d2 * k),
+        }
+    }
+
+    /// The most linear interpolation of a term in [0, v] can differ from the term itself.
+    pub fn error(self) -> f64 {
+        (0.5 * self.d2).min(self.d1).min(self.v)
+    }
+}
+
+/// φ(x) = max(x, 0)^e of a quantity x in [lo, hi] whose first and second derivatives are
+/// bounded by x1 and x2: the chain rule, with φ' and φ'' at their largest over [lo, hi].
+pub fn power_jet(lo: f64, hi: f64, x1: f64, x2: f64, e: f64) -> Jet {
+    if e == 0.0 {
+        return Jet::ONE; // power_near_one's convention: x^0 = 1
+    }
+    if hi <= 0.0 {
+        return Jet::ZERO;
+    }
+    let (p1, p2) = if e >= 2.0 {
+        // φ' and φ'' grow with x.
+        (e * hi.powf(e - 1.0), e * (e - 1.0) * hi.powf(e - 2.0))
+    } else if e >= 1.0 {
+        // φ'' grows without bound towards x = 0.
+        let p2 = if lo > 0.0 {
+            e * (e - 1.0) * lo.powf(e - 2.0)
+        } else {
+            BIG
+        };
+        (e * hi.powf(e - 1.0), p2)
+    } else if lo > 0.0 {
+        (e * lo.powf(e - 1.0), e * (1.0 - e) * lo.powf(e - 2.0))
+    } else {
+        (BIG, BIG)
+    };
+    Jet {
+        v: hi.powf(e),
+        d1: capped(p1 * x1),
+        d2: capped(p2 * x1 * x1 + p1 * x2),
+    }
+}
+
+/// The range [lo, hi] a quantity can take inside the triangle, from its corner values and a
+/// bound `d1` on its change along a segment to a corner (every point is within d1 of each
+/// corner's value), within [-1, 1] (every quantity here is a cosine).
+fn cosine_range(corners: [f64; 3], d1: f64) -> (f64, f64) {
+    let max = corners[0].max(corners[1]).max(corners[2]);
+    let min = corners[0].min(corners[1]).min(corners[2]);
+    ((max - d1).max(-1.0), (min + d1).min(1.0))
+}
+
+/// A cosine with corner values `c` and derivative bounds `c1`, `c2`, clipped at zero: a jet that
+/// has a kink (no second-derivative bound) where the range crosses zero.
+fn clipped_cosine(c: [f64; 3], c1: f64, c2: f64) -> Jet {
+    let (lo, hi) = cosine_range(c, c1);
+    if hi <= 0.0 {
+        Jet::ZERO
+    } else if lo >= 0.0 {
+        Jet {
+            v: hi,
+            d1: capped(c1),
+            d2: capped(c2),
+        }
+    } else {
+        Jet {
+            v: hi,
+            d1: capped(c1),
+            d2: BIG,
+        }
+    }
+}
+
+fn largest(v: DVec3) -> f64 {
+    v.max_element().max(0.0)
+}
+
+/// The distance from `q` to the plane of the triangle (0 for a degenerate one).
+fn plane_distance(p: [DVec3; 3], q: DVec3) -> f64 {
+    let f = (p[1] - p[0]).cross(p[2] - p[0]);
+    let len = f.length();
+    if len > 0.0 {
+        (f / len).dot(q - p[0]).abs()
+    } else {
+        0.0
+    }
+}
+
+/// How fast a unit vector toward or away from `q` turns along a segment in the triangle: the
+/// lower bound on the distance from `q` to the triangle, and ω = diameter / that distance.
+/// None where `q` may touch the triangle.
+fn turn_rate(p: [DVec3; 3], diam: f64, q: DVec3) -> Option<(f64, f64)> {
+    let far = (0..3).map(|k| (q - p[k]).length()).fold(0.0, f64::max);
+    let near = (far - diam).max(plane_distance(p, q));
+    (near > 1e-9 * far.max(1e-30)).then(|| (near, diam / near))
+}
+
+/// The bound, in [0, 1] color units, on |Gouraud − Phong| over the triangle with eye-space
+/// corners `p` and unit normals `n` (already reversed for a back face under two-sided lighting),
+/// under `lighting`. Infinite where the triangle is outside what the bound covers.
+pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m: &Material) -> f64 {
+    let diam = (p[1] - p[0])
+        .length()
+        .max((p[2] - p[1]).length())
+        .max((p[0] - p[2]).length());
+    let min_cos = n[0].dot(n[1]).min(n[1].dot(n[2])).min(n[2].dot(n[0]));
+    if min_cos < MIN_NORMAL_COS {
+        return f64::INFINITY;
+    }
+    let chord = (n[0] - n[1])
+        .length()
+        .max((n[1] - n[2]).length())
+        .max((n[2] - n[0]).length());
+    // |Σ b N| ≥ √(min N_j·N_k): the interpolated normal's shortest length.
+    let wn = chord / min_cos.sqrt();
+    let (wv, view) = match lighting.model.viewer {
+        Viewer::Infinite => (0.0, [DVec3::Z; 3]),
+        Viewer::Local => match turn_rate(p, diam, DVec3::ZERO) {
+            Some((_, w)) => (w, p.map(|q| (-q).normalize())),
+            None => return f64::INFINITY,
+        },
+    };
+    let mut error = 0.0;
+    let mut brightest = largest(m.ke) + largest(m.ka * lighting.global_ambient);
+    for light in lighting.lights {
+        match light_jet(lighting, light, p, n, m, diam, wn, wv, view) {
+            Some((jet, constant)) => {
+                error += jet.error();
+                brightest += jet.v + constant;
+            }
+            None => return f64::INFINITY,
+        }
+    }
+    if brightest > 1.0 {
+        match lighting.model.overflow {
+            // Clamping is 1-Lipschitz; interpolating clamped corners adds at most their excess.
+            Overflow::Clamp => error += brightest - 1.0,
+            Overflow::Scale => return f64::INFINITY,
+        }
+    }
+    if let Some(cue) = lighting.depth_cue {
+        let s = p.map(|q| cue.scale(-q.z));
+        let (s_min, s_max) = (s[0].min(s[1]).min(s[2]), s[0].max(s[1]).max(s[2]));
+        let spread = s_max - s_min;
+        let depths = p.map(|q| -q.z);
+        let crosses =
+            |plane: f64| depths.iter().any(|&d| d < plane) && depths.iter().any(|&d| d > plane);
+        // s is linear in depth, as the interpolated depth is: the product s·C interpolates with
+        // at most the covariance of s and C (|C| ≤ 1); where s clamps inside, its kink costs
+        // at most its spread, through C and through the cue color.
+        error = s_max * error + spread / 4.0;
+        if crosses(cue.front) || crosses(cue.back) {
+            error += spread * (1.0 + largest(cue.color));
+        }
+    }
+    error
+}
+
+/// One light's term as a jet, and the part of it that is constant over the triangle (the
+/// unattenuated ambient part); None where the light may touch the triangle.
+#[allow(clippy::too_many_arguments)]
+fn light_jet(
+    lighting: &Lighting,
+    light: &Light,
+    p: [DVec3; 3],
+    n: [DVec3; 3],
+    m: &Material,
+    diam: f64,
+    wn: f64,
+    wv: f64,
+    view: [DVec3; 3],
+) -> Option<(Jet, f64)> {
+    let mut f_att = Jet::ONE;
+    let mut spot = Jet::ONE;
+    let (l, wl) = match light.kind {
+        LightKind::Directional { direction } => ([-direction; 3], 0.0),
+        LightKind::Point { position }
+        | LightKind::Spot { position, .. }
+        | LightKind::Warn { position, .. } => {
+            let (near, wl) = turn_rate(p, diam, position)?;
+            let d = p.map(|q| (position - q).length());
+            let l = std::array::from_fn(|k| (position - p[k]) / d[k]);
+            f_att = attenuation_jet(lighting, light, d, near, diam);
+            if let LightKind::Spot {
+                direction,
+                cutoff_deg,
+                inner_cutoff_deg,
+                exponent,
+                ..
+            } = light.kind
+            {
+                let x = l.map(|v: DVec3| (-v).dot(direction));
+                let (lo, hi) = cosine_range(x, wl);
+                let falloff = power_jet(lo, hi, wl, 3.0 * wl * wl, exponent);
+                let edge =
+                    spot_edge_jet(lo, hi, wl, cone_cos(cutoff_deg), cone_cos(inner_cutoff_deg));
+                spot = falloff.times(edge);
+            }
+            if let LightKind::Warn {
+                direction,
+                cutoff_deg,
+                exponent,
+                flaps,
+                ..
+            } = light.kind
+            {
+                let x = l.map(|v: DVec3| (-v).dot(direction));
+                let (lo, hi) = cosine_range(x, wl);
+                let falloff = power_jet(lo, hi, wl, 3.0 * wl * wl, exponent);
+                let c = cone_cos(cutoff_deg);
+                let edge = spot_edge_jet(lo, hi, wl, c, c);
+                // The flaps' box is convex: a triangle inside at its corners is inside.
+                let q = p.map(|v| lighting.eye_to_world * v);
+                let inside = q.iter().all(|&v| flaps.contains(v));
+                let outside = (0..3).any(|a| {
+                    q.iter().all(|v| v[a] < flaps.lo[a]) || q.iter().all(|v| v[a] > flaps.hi[a])
+                });
+                let box_jet = if inside {
+                    Jet::ONE
+                } else if outside {
+                    Jet::ZERO
+                } else {
+                    Jet::step(1.0)
+                };
+                spot = falloff.times(edge).times(box_jet);
+            }
+            (l, wl)
+        }
+    };
+    let nl = [n[0].dot(l[0]), n[1].dot(l[1]), n[2].dot(l[2])];
+    let nl1 = wn + wl;
+    let nl2 = 3.0 * wn * wn + 2.0 * wn * wl + 3.0 * wl * wl;
+    let diffuse = clipped_cosine(nl, nl1, nl2);
+    let ks = largest(m.ks * light.specular);
+    let mut specular = Jet::ZERO;
+    let (nl_lo, nl_hi) = cosine_range(nl, nl1);
+    if ks > 0.0 && nl_hi > 0.0 {
+        let (c, c1, c2) = match lighting.model.specular {
+            SpecularModel::Blinn => {
+                let w = [l[0] + view[0], l[1] + view[1], l[2] + view[2]];
+                let shortest = w[0].length().min(w[1].length()).min(w[2].length()) - (wl + wv);
+                if shortest < MIN_HALF_LENGTH {
+                    (None, 0.0, 0.0)
+                } else {
+                    let wh = (wl + wv) / shortest;
+                    let h2 = 3.0 * (wl * wl + wv * wv) / shortest + 3.0 * wh * wh;
+                    let c = std::array::from_fn(|k| n[k].dot(w[k].normalize()));
+                    (Some(c), wn + wh, 3.0 * wn * wn + 2.0 * wn * wh + h2)
+                }
+            }
+            SpecularModel::Phong => {
+                let r1 = 2.0 * wn + wl;
+                let r2 = 16.0 * wn * wn + 8.0 * wn * wl + 9.0 * wl * wl;
+                let c = std::array::from_fn(|k| (2.0 * nl[k] * n[k] - l[k]).dot(view[k]));
+                (Some(c), r1 + wv, r2 + 2.0 * r1 * wv + 3.0 * wv * wv)
+            }
+        };
+        specular = match c {
+            Some(c) => {
+                let (lo, hi) = cosine_range(c, c1);
+                power_jet(lo, hi, c1, c2, m.shininess)
+            }
+            None => Jet::step(1.0),
+        };
+        // The highlight is switched off where N·L ≤ 0: a step, where that may happen inside.
+        if nl_lo <= 0.0 {
+            specular = Jet::step(specular.v);
+        }
+    }
+    let ambient = largest(m.ka * light.ambient);
+    let lit = diffuse
+        .scale(largest(m.kd * light.diffuse))
+        .plus(specular.scale(ks));
+    let reach = f_att.times(spot);
+    Some(match lighting.model.light_ambient {
+        LightAmbient::Attenuated => (reach.times(lit.plus(Jet::constant(ambient))), 0.0),
+        LightAmbient::Constant => (reach.times(lit), ambient),
+    })
+}
+
+/// f_att = min(1/(a + b·d + c·d²), cap) for d in [near, max d_k + diam]; d' ≤ diam and
+/// d'' ≤ diam²/near along a segment.
+fn attenuation_jet(lighting: &Lighting, light: &Light, d: [f64; 3], near: f64, diam: f64) -> Jet {
+    let k = light.attenuation;
+    let cap = match lighting.model.attenuation_form {
+        AttenuationForm::Clamped => 1.0,
+        AttenuationForm::Plain => f64::INFINITY,
+    };
+    let far = d[0].min(d[1]).min(d[2]) + diam;
+    let q =
+        |d: f64| (k.a + k.b * d + k.c * d * d).max(super::lighting::ATTENUATION_MIN_DENOMINATOR);
+    let (q_near, q_far) = (q(near), q(far));
+    if 1.0 / q_far >= cap {
+        return Jet::constant(cap);
+    }
+    let q1 = k.b + 2.0 * k.c * far;
+    let f1 = q1 / (q_near * q_near);
+    let f2 = 2.0 * q1 * q1 / (q_near * q_near * q_near) + 2.0 * k.c / (q_near * q_near);
+    let d2 = if 1.0 / q_near > cap {
+        BIG // the cap's kink may lie inside
+    } else {
+        capped(f2 * diam * diam + f1 * diam * diam / near)
+    };
+    Jet {
+        v: (1.0 / q_near).min(cap),
+        d1: capped(f1 * diam),
+        d2,
+    }
+}
+
+/// A spot's edge factor (`scene::spot_edge`) over cos γ in [lo, hi], with cos γ's derivative
+/// bounds `x1` and 3·x1².
+fn spot_edge_jet(lo: f64, hi: f64, x1: f64, cos_outer: f64, cos_inner: f64) -> Jet {
+    if cos_inner > cos_outer {
+        let w = cos_inner - cos_outer;
+        if hi <= cos_outer {
+            return Jet::ZERO;
+        }
+        if lo >= cos_inner {
+            return Jet::ONE;
+        }
+        let t = ((hi - cos_outer) / w).clamp(0.0, 1.0);
+        // smoothstep: |s'| ≤ 1.5/w, |s''| ≤ 6/w² in cos γ.
+        return Jet {
+            v: t * t * (3.0 - 2.0 * t),
+            d1: capped(1.5 / w * x1),
+            d2: capped(6.0 / (w * w) * x1 * x1 + 1.5 / w * 3.0 * x1 * x1),
+        };
+    }
+    if lo >= cos_outer {
+        Jet::ONE
+    } else if hi < cos_outer {
+        Jet::ZERO
+    } else {
+        Jet::step(1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::lighting::unit_or;
+    use crate::scene::{Attenuation, Flaps};
+    use crate::shading::ModelChoices;
+
+    /// Gouraud's and Phong's colors at barycentrics `b`, as the reference evaluates them.
+    fn both(
+        l: &Lighting,
+        p: [DVec3; 3],
+        n: [DVec3; 3],
+        m: &Material,
+        b: [f64; 3],
+    ) -> (DVec3, DVec3) {
+        let gouraud: DVec3 = (0..3)
+            .map(|k| l.illuminate(p[k], n[k], l.view(p[k]), m) * b[k])
+            .sum();
+        let x = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
+        let v = l.view(x);
+        let normal = unit_or(n[0] * b[0] + n[1] * b[1] + n[2] * b[2], v);
+        (gouraud, l.illuminate(x, normal, v, m))
+    }
+
+    /// The largest |Gouraud − Phong| over a fine grid of the triangle's barycentrics.
+    fn measured(l: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m: &Material) -> f64 {
+        let steps = 24;
+        let mut worst: f64 = 0.0;
+        for i in 0..=steps {
+            for j in 0..=steps - i {
+                let b = [i as f64 / steps as f64, j as f64 / steps as f64, 0.0];
+                let b = [b[0], b[1], 1.0 - b[0] - b[1]];
+                let (g, ph) = both(l, p, n, m, b);
+                worst = worst.max((g - ph).abs().max_element());
+            }
+        }
+        worst
+    }
+
+    /// A small deterministic generator, so the sweep is the same on every run.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn unit(&mut self) -> DVec3 {
+            loop {
+                let v = DVec3::new(self.next(), self.next(), self.next()) * 2.0 - 1.0;
+                if v.length_squared() > 0.01 && v.length_squared() < 1.0 {
+                    return v.normalize();
+                }
+            }
+        }
+    }
+
+    fn light(kind: LightKind, attenuation: Attenuation) -> Light {
+        Light {
+            kind,
+            ambient: DVec3::splat(0.1),
+            diffuse: DVec3::new(0.9, 0.7, 0.5),
+            specular: DVec3::ONE,
+            attenuation,
+        }
+    }
+
+    /// A triangle cut from a unit sphere at (0, 0, −4): corners near `center` at angular size
+    /// `size`, with the sphere's normals.
+    fn sphere_triangle(rng: &mut Lcg, size: f64) -> ([DVec3; 3], [DVec3; 3]) {
+        let c = rng.unit();
+        let c = DVec3::new(c.x, c.y, c.z.abs()); // facing the eye
+        let tangent = c.any_orthonormal_vector();
+        let bitangent = c.cross(tangent);
+        let n: [DVec3; 3] = std::array::from_fn(|k| {
+            let a = k as f64 * 2.1 + rng.next();
+            (c + size * (a.cos() * tangent + a.sin() * bitangent)).normalize()
+        });
+        (n.map(|v| v + DVec3::new(0.0, 0.0, -4.0)), n)
+    }
+
+    /// The bound holds on a sweep: triangle sizes, exponents, light kinds, both specular
+    /// models, the model's choices; sampled at 325 points of each triangle.
+    #[test]
+    fn the_bound_holds_on_a_sweep() {
+        let mut rng = Lcg(7);
+        let mut checked = 0;
+        let mut tight = 0.0f64;
+        for case in 0..1200 {
+            let size = [0.02, 0.05, 0.1, 0.2, 0.4][case % 5];
+            let (p, n) = sphere_triangle(&mut rng, size);
+            let position = rng.unit() * (1.5 + 4.0 * rng.next()) + DVec3::new(0.0, 0.0, -4.0);
+            let direction = (DVec3::new(0.0, 0.0, -4.0) - position).normalize();
+            let attenuation = if case % 3 == 0 {
+                Attenuation::NONE
+            } else {
+                Attenuation {
+                    a: 0.5,
+                    b: 0.2,
+                    c: 0.05,
+                }
+            };
+            let kind = match case % 4 {
+                0 => LightKind::Directional {
+                    direction: -rng.unit(),
+                },
+                1 => LightKind::Point { position },
+                2 => LightKind::Spot {
+                    position,
+                    direction,
+                    cutoff_deg: 20.0,
+                    inner_cutoff_deg: if case % 8 == 2 { 20.0 } else { 12.0 },
+                    exponent: 4.0,
+                },
+                _ => LightKind::Warn {
+                    position,
+                    direction,
+                    cutoff_deg: 30.0,
+                    exponent: 2.0,
+                    flaps: Flaps {
+                        lo: DVec3::splat(-0.3),
+                        hi: DVec3::splat(f64::INFINITY),
+                    },
+                },
+            };
+            let lights = [
+                light(kind, attenuation),
+                light(
+                    LightKind::Point {
+                        position: DVec3::new(2.0, 3.0, 1.0),
+                    },
+                    attenuation,
+                ),
+            ];
+            let model = ModelChoices {
+                specular: if case % 2 == 0 {
+                    SpecularModel::Phong
+                } else {
+                    SpecularModel::Blinn
+                },
+                viewer: if case % 7 == 0 {
+                    Viewer::Infinite
+                } else {
+                    Viewer::Local
+                },
+                attenuation_form: if case % 5 == 1 {
+                    AttenuationForm::Clamped
+                } else {
+                    AttenuationForm::Plain
+                },
+                light_ambient: if case % 6 == 5 {
+                    LightAmbient::Constant
+                } else {
+                    LightAmbient::Attenuated
+                },
+                ..ModelChoices::default()
+            };
+            let lighting = Lighting {
+                global_ambient: DVec3::splat(0.1),
+                lights: &lights,
+                model,
+                depth_cue: None,
+                eye_to_world: glam::DMat3::IDENTITY,
+            };
+            let m = Material {
+                ka: DVec3::splat(0.2),
+                kd: DVec3::new(0.3, 0.5, 0.6),
+                ks: DVec3::splat(0.5),
+                ke: DVec3::ZERO,
+                shininess: [1.0, 1.5, 8.0, 32.0, 128.0, 1000.0][case % 6],
+            };
+            let bound = gouraud_error_bound(&lighting, p, n, &m);
+            let worst = measured(&lighting, p, n, &m);
+            assert!(
+                worst <= bound + 1e-12,
+                "case {case}: measured {worst} > bound {bound} (size {size}, e {})",
+                m.shininess
+            );
+            if bound.is_finite() && bound > 0.0 {
+                checked += 1;
+                tight = tight.max(worst / bound);
+            }
+        }
+        // The sweep reaches triangles the bound covers, and the bound is not vacuous there.
+        eprintln!("checked {checked} tight {tight}");
+        assert!(checked > 800, "{checked}");
+        assert!(
+            tight > 0.1,
+            "the bound is never within 10× of the measured error: {tight}"
+        );
+    }
+
+    fn plane_lighting(lights: &[Light], viewer: Viewer) -> Lighting<'_> {
+        Lighting {
+            global_ambient: DVec3::splat(0.1),
+            lights,
+            model: ModelChoices {
+                viewer,
+                ..ModelChoices::default()
+            },
+            depth_cue: None,
+            eye_to_world: glam::DMat3::IDENTITY,
+        }
+    }
+
+    /// A flat-lit triangle (planar, one normal, a directional light, the viewer at infinity)
+    /// is lit the same everywhere: its bound is exactly zero.
+    #[test]
+    fn a_flat_lit_triangle_has_no_error() {
+        let lights = [light(
+            LightKind::Directional {
+                direction: DVec3::new(0.3, -0.5, -0.8).normalize(),
+            },
+            Attenuation::NONE,
+        )];
+        let lighting = plane_lighting(&lights, Viewer::Infinite);
+        let p = [
+            DVec3::new(-1.0, -1.0, -5.0),
+            DVec3::new(1.0, -1.0, -5.0),
+            DVec3::new(0.0, 1.0, -5.0),
+        ];
+        let n = [DVec3::Z; 3];
+        assert_eq!(
+            gouraud_error_bound(&lighting, p, n, &Material::default()),
+            0.0
+        );
+    }
+
+    /// A highlight peaked inside a triangle whose corners see little of it: Gouraud misses it,
+    /// and the bound says so (at 8-bit scale).
+    #[test]
+    fn a_highlight_inside_is_caught() {
+        let lights = [light(
+            LightKind::Directional {
+                direction: DVec3::NEG_Z,
+            },
+            Attenuation::NONE,
+        )];
+        let lighting = plane_lighting(&lights, Viewer::Infinite);
+        let p = [
+            DVec3::new(-1.0, -1.0, -5.0),
+            DVec3::new(1.0, -1.0, -5.0),
+            DVec3::new(0.0, 1.0, -5.0),
+        ];
+        // Normals tilted outwards: the interpolated normal faces the light near the centroid.
+        let n = p.map(|q| (DVec3::new(q.x, q.y, 0.0) * 0.25 + DVec3::Z).normalize());
+        let m = Material {
+            shininess: 64.0,
+            ks: DVec3::ONE,
+            ..Material::default()
+        };
+        let worst = measured(&lighting, p, n, &m);
+        let bound = gouraud_error_bound(&lighting, p, n, &m);
+        assert!(worst > 0.3, "the test's highlight is real: {worst}");
+        assert!(bound >= worst && bound > 1.0 / 255.0, "{bound}");
+    }
+}
