@@ -4,7 +4,9 @@
 //
 // A Jet bounds a term's value (v) and its first (d1) and second (d2) derivatives along any
 // segment from a point of the triangle to a corner; the error of interpolating it linearly is
-// at most min(d2/2, d1, v).
+// at most min(d2/2, d1, v). Rates are vec2: x their reach (over the triangle's diameter, for
+// the ranges quantities take), y their spread (over the radius of the smallest ball around the
+// corners, for the error bounds).
 
 // An unbounded derivative (a kink or step inside): large, finite when squared in f32.
 const float BIG = 1e18;
@@ -54,16 +56,19 @@ Jet power_jet(float lo, float hi, float x1, float x2, float e) {
     return Jet(pow(hi, e), min(p1 * x1, BIG), min(p2 * x1 * x1 + p1 * x2, BIG));
 }
 
-// The range a cosine takes inside the triangle: every point is within d1 of each corner's value.
-vec2 cosine_range(vec3 c, float d1) {
-    return vec2(max(max(max(c.x, c.y), c.z) - d1, -1.0), min(min(min(c.x, c.y), c.z) + d1, 1.0));
+// The range a cosine takes inside the triangle: every point is within d1 of each corner's value
+// and within d2/2 of the corners' interpolation.
+vec2 cosine_range(vec3 c, float d1, float d2) {
+    float hi = max(max(c.x, c.y), c.z);
+    float lo = min(min(c.x, c.y), c.z);
+    return vec2(max(max(hi - d1, lo - 0.5 * d2), -1.0), min(min(lo + d1, hi + 0.5 * d2), 1.0));
 }
 
 // max(c, 0) for a cosine with corner values c: a kink where its range crosses zero.
-Jet clipped_cosine(vec3 c, float c1, float c2) {
-    vec2 range = cosine_range(c, c1);
+Jet clipped_cosine(vec3 c, vec2 c1, float c2) {
+    vec2 range = cosine_range(c, c1.x, c2);
     if (range.y <= 0.0) return jet_constant(0.0);
-    return Jet(range.y, min(c1, BIG), range.x >= 0.0 ? min(c2, BIG) : BIG);
+    return Jet(range.y, min(c1.y, BIG), range.x >= 0.0 ? min(c2, BIG) : BIG);
 }
 
 float largest(vec3 v) { return max(max(max(v.x, v.y), v.z), 0.0); }
@@ -74,15 +79,29 @@ float plane_distance(vec3 p[3], vec3 q) {
     return len > 0.0 ? abs(dot(f / len, q - p[0])) : 0.0;
 }
 
-// ω = diameter / near, near a lower bound on the distance from q to the triangle: how fast a
-// unit vector toward q turns along a segment in it. Negative where q may touch the triangle.
-float turn_rate(vec3 p[3], float diam, vec3 q, out float near) {
-    float far = max(max(length(q - p[0]), length(q - p[1])), length(q - p[2]));
-    near = max(far - diam, plane_distance(p, q));
-    return near > 1e-9 * max(far, 1e-30) ? diam / near : -1.0;
+// The radius of the smallest ball around three points: half the longest side where the
+// triangle is right or obtuse, its circumradius otherwise.
+float enclosing_radius(vec3 p[3]) {
+    vec3 e = vec3(dot(p[1] - p[2], p[1] - p[2]), dot(p[2] - p[0], p[2] - p[0]),
+                  dot(p[0] - p[1], p[0] - p[1]));
+    float longest = max(max(e.x, e.y), e.z);
+    float area2 = length(cross(p[1] - p[0], p[2] - p[0]));
+    if (2.0 * longest >= e.x + e.y + e.z || area2 == 0.0) return 0.5 * sqrt(longest);
+    return max(sqrt(e.x * e.y * e.z) / (2.0 * area2), 0.5 * sqrt(longest));
 }
 
-Jet attenuation_jet(Light light, vec3 d, float near, float diam) {
+// The rates (size / near) at which a unit vector toward q turns across the triangle, near a
+// lower bound on the distance from q to it; size: its diameter and spread radius. x negative
+// where q may touch the triangle.
+vec2 turn_rate(vec3 p[3], vec2 size, vec3 q, out float near) {
+    float far = max(max(length(q - p[0]), length(q - p[1])), length(q - p[2]));
+    near = max(far - size.x, plane_distance(p, q));
+    return near > 1e-9 * max(far, 1e-30) ? size / near : vec2(-1.0);
+}
+
+Jet attenuation_jet(Light light, vec3 d, float near, vec2 size) {
+    float diam = size.x;
+    float spread = size.y;
     vec4 k = light.attenuation;
     float cap = k.w;
     float far = min(min(d.x, d.y), d.z) + diam;
@@ -92,8 +111,8 @@ Jet attenuation_jet(Light light, vec3 d, float near, float diam) {
     float q1 = k.y + 2.0 * k.z * far;
     float f1 = q1 / (q_near * q_near);
     float f2 = 2.0 * q1 * q1 / (q_near * q_near * q_near) + 2.0 * k.z / (q_near * q_near);
-    float d2 = 1.0 / q_near > cap ? BIG : min(f2 * diam * diam + f1 * diam * diam / near, BIG);
-    return Jet(min(1.0 / q_near, cap), min(f1 * diam, BIG), d2);
+    float d2 = 1.0 / q_near > cap ? BIG : min(f2 * spread * spread + f1 * spread * spread / near, BIG);
+    return Jet(min(1.0 / q_near, cap), min(f1 * spread, BIG), d2);
 }
 
 Jet spot_edge_jet(vec2 range, float x1, float cos_outer, float cos_inner) {
@@ -111,13 +130,14 @@ Jet spot_edge_jet(vec2 range, float x1, float cos_outer, float cos_inner) {
 }
 
 // One light's term as a jet (false where the light may touch the triangle); `constant` gets
-// the part that does not vary (the unattenuated ambient part).
-bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float diam, float wn,
-               float wv, vec3 view[3], out Jet term, out float constant) {
+// the part that does not vary (the unattenuated ambient part). size: the triangle's diameter and
+// spread radius; wn, n2: the normal's rates and second-derivative bound; wv: the view's rates.
+bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 size, vec2 wn,
+               float n2, vec2 wv, vec3 view[3], out Jet term, out float constant) {
     Jet f_att = jet_constant(1.0);
     Jet spot = jet_constant(1.0);
     vec3 l[3];
-    float wl = 0.0;
+    vec2 wl = vec2(0.0);
     if (kind == LIGHT_DIRECTIONAL) {
         l[0] = -light.direction.xyz;
         l[1] = l[0];
@@ -125,22 +145,23 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float d
     } else {
         vec3 q = light.position.xyz;
         float near;
-        wl = turn_rate(p, diam, q, near);
-        if (wl < 0.0) return false;
+        wl = turn_rate(p, size, q, near);
+        if (wl.x < 0.0) return false;
         vec3 d = vec3(length(q - p[0]), length(q - p[1]), length(q - p[2]));
         for (uint k = 0u; k < 3u; ++k) l[k] = (q - p[k]) / d[k];
-        if (USE_ATTENUATION) f_att = attenuation_jet(light, d, near, diam);
+        if (USE_ATTENUATION) f_att = attenuation_jet(light, d, near, size);
         if (kind == LIGHT_SPOT || kind == LIGHT_WARN) {
             vec3 axis = light.direction.xyz;
-            vec2 range = cosine_range(vec3(dot(-l[0], axis), dot(-l[1], axis), dot(-l[2], axis)), wl);
+            vec3 x = vec3(dot(-l[0], axis), dot(-l[1], axis), dot(-l[2], axis));
+            vec2 range = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
             Jet falloff = USE_SPOT_FALLOFF
-                ? power_jet(range.x, range.y, wl, 3.0 * wl * wl, light.ambient.w)
+                ? power_jet(range.x, range.y, wl.y, 3.0 * wl.y * wl.y, light.ambient.w)
                 : jet_constant(1.0);
             if (kind == LIGHT_SPOT) {
-                spot = jet_mul(falloff, spot_edge_jet(range, wl, light.direction.w, light.diffuse.w));
+                spot = jet_mul(falloff, spot_edge_jet(range, wl.y, light.direction.w, light.diffuse.w));
             } else {
                 float c = light.direction.w;
-                spot = USE_WARN_CONES ? jet_mul(falloff, spot_edge_jet(range, wl, c, c)) : falloff;
+                spot = USE_WARN_CONES ? jet_mul(falloff, spot_edge_jet(range, wl.y, c, c)) : falloff;
             }
         }
         if (kind == LIGHT_WARN && USE_WARN_FLAPS) {
@@ -161,39 +182,40 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float d
         }
     }
     vec3 nl = vec3(dot(n[0], l[0]), dot(n[1], l[1]), dot(n[2], l[2]));
-    float nl1 = wn + wl;
-    float nl2 = 3.0 * wn * wn + 2.0 * wn * wl + 3.0 * wl * wl;
+    vec2 nl1 = wn + wl;
+    float nl2 = n2 + 2.0 * wn.y * wl.y + 3.0 * wl.y * wl.y;
     Jet diffuse = clipped_cosine(nl, nl1, nl2);
     float ks = largest(m.ks.rgb * light.specular.rgb);
     Jet specular = jet_constant(0.0);
-    vec2 nl_range = cosine_range(nl, nl1);
+    vec2 nl_range = cosine_range(nl, nl1.x, nl2);
     if (USE_SPECULAR && ks > 0.0 && nl_range.y > 0.0) {
         bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
         vec3 c;
-        float c1;
+        vec2 c1;
         float c2;
         bool bounded = true;
         if (blinn) {
             vec3 w0 = l[0] + view[0];
             vec3 w1 = l[1] + view[1];
             vec3 w2 = l[2] + view[2];
-            float shortest = min(min(length(w0), length(w1)), length(w2)) - (wl + wv);
+            float shortest = min(min(length(w0), length(w1)), length(w2)) - (wl.x + wv.x);
             bounded = shortest >= MIN_HALF_LENGTH;
-            float wh = (wl + wv) / max(shortest, MIN_HALF_LENGTH);
-            float h2 = 3.0 * (wl * wl + wv * wv) / max(shortest, MIN_HALF_LENGTH) + 3.0 * wh * wh;
+            shortest = max(shortest, MIN_HALF_LENGTH);
+            vec2 wh = (wl + wv) / shortest;
+            float h2 = 3.0 * (wl.y * wl.y + wv.y * wv.y) / shortest + 3.0 * wh.y * wh.y;
             c = vec3(dot(n[0], normalize(w0)), dot(n[1], normalize(w1)), dot(n[2], normalize(w2)));
             c1 = wn + wh;
-            c2 = 3.0 * wn * wn + 2.0 * wn * wh + h2;
+            c2 = n2 + 2.0 * wn.y * wh.y + h2;
         } else {
-            float r1 = 2.0 * wn + wl;
-            float r2 = 16.0 * wn * wn + 8.0 * wn * wl + 9.0 * wl * wl;
+            vec2 r1 = 2.0 * wn + wl;
+            float r2 = 4.0 * n2 + 4.0 * wn.y * wn.y + 8.0 * wn.y * wl.y + 9.0 * wl.y * wl.y;
             for (uint k = 0u; k < 3u; ++k) c[k] = dot(2.0 * nl[k] * n[k] - l[k], view[k]);
             c1 = r1 + wv;
-            c2 = r2 + 2.0 * r1 * wv + 3.0 * wv * wv;
+            c2 = r2 + 2.0 * r1.y * wv.y + 3.0 * wv.y * wv.y;
         }
         if (bounded) {
-            vec2 range = cosine_range(c, c1);
-            specular = power_jet(range.x, range.y, c1, c2, m.ka.w);
+            vec2 range = cosine_range(c, c1.x, c2);
+            specular = power_jet(range.x, range.y, c1.y, c2, m.ka.w);
         } else {
             specular = jet_step(1.0);
         }
@@ -215,11 +237,11 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float d
 
 // Adds one light's bound to `error` and its largest value to `brightest`; false where the
 // triangle is outside what the bound covers.
-bool add_light(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float diam, float wn,
-               float wv, vec3 view[3], inout float error, inout float brightest) {
+bool add_light(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 size, vec2 wn,
+               float n2, vec2 wv, vec3 view[3], inout float error, inout float brightest) {
     Jet term;
     float constant;
-    if (!light_jet(light, kind, p, n, m, diam, wn, wv, view, term, constant)) return false;
+    if (!light_jet(light, kind, p, n, m, size, wn, n2, wv, view, term, constant)) return false;
     error += jet_error(term);
     brightest += term.v + constant;
     return true;
@@ -229,17 +251,21 @@ bool add_light(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, float d
 // corners p and unit normals n (reversed for a back face under two-sided lighting).
 float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
     float diam = max(max(length(p[1] - p[0]), length(p[2] - p[1])), length(p[0] - p[2]));
+    vec2 size = vec2(diam, enclosing_radius(p));
     float min_cos = min(min(dot(n[0], n[1]), dot(n[1], n[2])), dot(n[2], n[0]));
     if (min_cos < MIN_NORMAL_COS) return UNBOUNDED;
     float chord = max(max(length(n[0] - n[1]), length(n[1] - n[2])), length(n[2] - n[0]));
-    float wn = chord / sqrt(min_cos);
-    float wv = 0.0;
+    // |Σ b N| ≥ √(min N_j·N_k): the interpolated normal's shortest length.
+    vec2 wn = vec2(chord, enclosing_radius(n)) / sqrt(min_cos);
+    // |N̂''| ≤ |N̂'|² + 2|r'/r||N̂'| with r = |N|, |r'| ≤ 1 − min N_j·N_k (ADAPTIVE.md).
+    float n2 = wn.y * wn.y + 2.0 * (1.0 - min_cos) / sqrt(min_cos) * wn.y;
+    vec2 wv = vec2(0.0);
     vec3 view[3];
     for (uint k = 0u; k < 3u; ++k) view[k] = view_vector(p[k]);
     if (!IS_INFINITE_VIEWER) {
         float near;
-        wv = turn_rate(p, diam, vec3(0.0), near);
-        if (wv < 0.0) return UNBOUNDED;
+        wv = turn_rate(p, size, vec3(0.0), near);
+        if (wv.x < 0.0) return UNBOUNDED;
     }
     float error = 0.0;
     float brightest = (USE_EMISSION ? largest(m.ke.rgb) : 0.0)
@@ -247,27 +273,27 @@ float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
     bool covered = true;
     if (GENERIC) {
         for (uint i = 0u; i < frame.params.x; ++i) {
-            covered = covered && add_light(lights[i], uint(lights[i].position.w), p, n, m, diam,
-                                           wn, wv, view, error, brightest);
+            covered = covered && add_light(lights[i], uint(lights[i].position.w), p, n, m, size,
+                                           wn, n2, wv, view, error, brightest);
         }
     } else {
         [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
-            covered = covered && add_light(lights[i], LIGHT_POINT, p, n, m, diam, wn, wv, view,
+            covered = covered && add_light(lights[i], LIGHT_POINT, p, n, m, size, wn, n2, wv, view,
                                            error, brightest);
         }
         [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
             covered = covered && add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, n, m,
-                                           diam, wn, wv, view, error, brightest);
+                                           size, wn, n2, wv, view, error, brightest);
         }
         [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
             covered = covered && add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i],
-                                           LIGHT_SPOT, p, n, m, diam, wn, wv, view, error,
+                                           LIGHT_SPOT, p, n, m, size, wn, n2, wv, view, error,
                                            brightest);
         }
         [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
             uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
-            covered = covered && add_light(lights[first + i], LIGHT_WARN, p, n, m, diam, wn, wv,
-                                           view, error, brightest);
+            covered = covered && add_light(lights[first + i], LIGHT_WARN, p, n, m, size, wn, n2,
+                                           wv, view, error, brightest);
         }
     }
     if (!covered) return UNBOUNDED;

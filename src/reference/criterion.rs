@@ -9,8 +9,14 @@
 //! [`Jet`] carries those three bounds through the model's factors (product and chain rules),
 //! from the rates at which the unit normal, light and view vectors can turn across the
 //! triangle.
+//!
+//! Every rate comes twice (a [`DVec2`]): `x`, its *reach*, over the longest segment in the
+//! triangle (its diameter; the ranges a quantity can take come from it), and `y`, its *spread*,
+//! from the radius of the smallest ball around the corners, which bounds Σ b_k |x_k − x|² (the
+//! weighted spread of the corners about any point of the triangle): the error bounds come
+//! from it, as they are weighted sums over the corners.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 use super::lighting::Lighting;
 use crate::scene::{cone_cos, Light, LightKind, Material};
@@ -121,19 +127,24 @@ pub fn power_jet(lo: f64, hi: f64, x1: f64, x2: f64, e: f64) -> Jet {
     }
 }
 
-/// The range [lo, hi] a quantity can take inside the triangle, from its corner values and a
-/// bound `d1` on its change along a segment to a corner (every point is within d1 of each
-/// corner's value), within [-1, 1] (every quantity here is a cosine).
-fn cosine_range(corners: [f64; 3], d1: f64) -> (f64, f64) {
+/// The range [lo, hi] a quantity can take inside the triangle, from its corner values, a bound
+/// `d1` on its change along a segment to a corner (every point is within d1 of each corner's
+/// value) and a spread bound `d2` on its second derivative (every point is within d2/2 of the
+/// corners' interpolation), within [-1, 1] (every quantity here is a cosine).
+fn cosine_range(corners: [f64; 3], d1: f64, d2: f64) -> (f64, f64) {
     let max = corners[0].max(corners[1]).max(corners[2]);
     let min = corners[0].min(corners[1]).min(corners[2]);
-    ((max - d1).max(-1.0), (min + d1).min(1.0))
+    let lo = (max - d1).max(min - 0.5 * d2);
+    let hi = (min + d1).min(max + 0.5 * d2);
+    (lo.max(-1.0), hi.min(1.0))
 }
 
-/// A cosine with corner values `c` and derivative bounds `c1`, `c2`, clipped at zero: a jet that
-/// has a kink (no second-derivative bound) where the range crosses zero.
-fn clipped_cosine(c: [f64; 3], c1: f64, c2: f64) -> Jet {
-    let (lo, hi) = cosine_range(c, c1);
+/// A cosine with corner values `c`, first-derivative rates `c1` (reach, spread) and spread
+/// second-derivative bound `c2`, clipped at zero: a jet with a kink (no second-derivative
+/// bound) where the range crosses zero.
+fn clipped_cosine(c: [f64; 3], c1: DVec2, c2: f64) -> Jet {
+    let (lo, hi) = cosine_range(c, c1.x, c2);
+    let c1 = c1.y;
     if hi <= 0.0 {
         Jet::ZERO
     } else if lo >= 0.0 {
@@ -166,13 +177,31 @@ fn plane_distance(p: [DVec3; 3], q: DVec3) -> f64 {
     }
 }
 
-/// How fast a unit vector toward or away from `q` turns along a segment in the triangle: the
-/// lower bound on the distance from `q` to the triangle, and ω = diameter / that distance.
-/// None where `q` may touch the triangle.
-fn turn_rate(p: [DVec3; 3], diam: f64, q: DVec3) -> Option<(f64, f64)> {
+/// The radius of the smallest ball around three points: half the longest side where the
+/// triangle is right or obtuse, its circumradius otherwise.
+fn enclosing_radius(p: [DVec3; 3]) -> f64 {
+    let e = [
+        (p[1] - p[2]).length_squared(),
+        (p[2] - p[0]).length_squared(),
+        (p[0] - p[1]).length_squared(),
+    ];
+    let longest = e[0].max(e[1]).max(e[2]);
+    let area2 = (p[1] - p[0]).cross(p[2] - p[0]).length(); // twice the area
+    if 2.0 * longest >= e[0] + e[1] + e[2] || area2 == 0.0 {
+        0.5 * longest.sqrt()
+    } else {
+        // R = abc / (4 · area)
+        ((e[0] * e[1] * e[2]).sqrt() / (2.0 * area2)).max(0.5 * longest.sqrt())
+    }
+}
+
+/// How fast a unit vector toward or away from `q` turns across the triangle: the lower bound
+/// on the distance from `q` to the triangle, and the rates (diameter, spread radius) / that
+/// distance. None where `q` may touch the triangle.
+fn turn_rate(p: [DVec3; 3], size: DVec2, q: DVec3) -> Option<(f64, DVec2)> {
     let far = (0..3).map(|k| (q - p[k]).length()).fold(0.0, f64::max);
-    let near = (far - diam).max(plane_distance(p, q));
-    (near > 1e-9 * far.max(1e-30)).then(|| (near, diam / near))
+    let near = (far - size.x).max(plane_distance(p, q));
+    (near > 1e-9 * far.max(1e-30)).then(|| (near, size / near))
 }
 
 /// The bound, in [0, 1] color units, on |Gouraud − Phong| over the triangle with eye-space
@@ -183,6 +212,7 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
         .length()
         .max((p[2] - p[1]).length())
         .max((p[0] - p[2]).length());
+    let size = DVec2::new(diam, enclosing_radius(p));
     let min_cos = n[0].dot(n[1]).min(n[1].dot(n[2])).min(n[2].dot(n[0]));
     if min_cos < MIN_NORMAL_COS {
         return f64::INFINITY;
@@ -192,10 +222,12 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
         .max((n[1] - n[2]).length())
         .max((n[2] - n[0]).length());
     // |Σ b N| ≥ √(min N_j·N_k): the interpolated normal's shortest length.
-    let wn = chord / min_cos.sqrt();
+    let wn = DVec2::new(chord, enclosing_radius(n)) / min_cos.sqrt();
+    // |N̂''| ≤ |N̂'|² + 2|r'/r||N̂'| with r = |N|, |r'| ≤ 1 − min N_j·N_k (ADAPTIVE.md).
+    let n2 = wn.y * wn.y + 2.0 * (1.0 - min_cos) / min_cos.sqrt() * wn.y;
     let (wv, view) = match lighting.model.viewer {
-        Viewer::Infinite => (0.0, [DVec3::Z; 3]),
-        Viewer::Local => match turn_rate(p, diam, DVec3::ZERO) {
+        Viewer::Infinite => (DVec2::ZERO, [DVec3::Z; 3]),
+        Viewer::Local => match turn_rate(p, size, DVec3::ZERO) {
             Some((_, w)) => (w, p.map(|q| (-q).normalize())),
             None => return f64::INFINITY,
         },
@@ -203,7 +235,7 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
     let mut error = 0.0;
     let mut brightest = largest(m.ke) + largest(m.ka * lighting.global_ambient);
     for light in lighting.lights {
-        match light_jet(lighting, light, p, n, m, diam, wn, wv, view) {
+        match light_jet(lighting, light, p, n, m, size, (wn, n2), wv, view) {
             Some((jet, constant)) => {
                 error += jet.error();
                 brightest += jet.v + constant;
@@ -237,7 +269,9 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
 }
 
 /// One light's term as a jet, and the part of it that is constant over the triangle (the
-/// unattenuated ambient part); None where the light may touch the triangle.
+/// unattenuated ambient part); None where the light may touch the triangle. `size`: the
+/// triangle's diameter and spread radius; `normal`: the normal's rates and its second-derivative
+/// bound; `wv`: the view vector's rates.
 #[allow(clippy::too_many_arguments)]
 fn light_jet(
     lighting: &Lighting,
@@ -245,22 +279,28 @@ fn light_jet(
     p: [DVec3; 3],
     n: [DVec3; 3],
     m: &Material,
-    diam: f64,
-    wn: f64,
-    wv: f64,
+    size: DVec2,
+    (wn, n2): (DVec2, f64),
+    wv: DVec2,
     view: [DVec3; 3],
 ) -> Option<(Jet, f64)> {
     let mut f_att = Jet::ONE;
     let mut spot = Jet::ONE;
     let (l, wl) = match light.kind {
-        LightKind::Directional { direction } => ([-direction; 3], 0.0),
+        LightKind::Directional { direction } => ([-direction; 3], DVec2::ZERO),
         LightKind::Point { position }
         | LightKind::Spot { position, .. }
         | LightKind::Warn { position, .. } => {
-            let (near, wl) = turn_rate(p, diam, position)?;
+            let (near, wl) = turn_rate(p, size, position)?;
             let d = p.map(|q| (position - q).length());
             let l = std::array::from_fn(|k| (position - p[k]) / d[k]);
-            f_att = attenuation_jet(lighting, light, d, near, diam);
+            f_att = attenuation_jet(lighting, light, d, near, size);
+            let cone = |direction: DVec3, exponent: f64, cos_outer: f64, cos_inner: f64| {
+                let x = l.map(|v: DVec3| (-v).dot(direction));
+                let (lo, hi) = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
+                let falloff = power_jet(lo, hi, wl.y, 3.0 * wl.y * wl.y, exponent);
+                falloff.times(spot_edge_jet(lo, hi, wl.y, cos_outer, cos_inner))
+            };
             if let LightKind::Spot {
                 direction,
                 cutoff_deg,
@@ -269,12 +309,12 @@ fn light_jet(
                 ..
             } = light.kind
             {
-                let x = l.map(|v: DVec3| (-v).dot(direction));
-                let (lo, hi) = cosine_range(x, wl);
-                let falloff = power_jet(lo, hi, wl, 3.0 * wl * wl, exponent);
-                let edge =
-                    spot_edge_jet(lo, hi, wl, cone_cos(cutoff_deg), cone_cos(inner_cutoff_deg));
-                spot = falloff.times(edge);
+                spot = cone(
+                    direction,
+                    exponent,
+                    cone_cos(cutoff_deg),
+                    cone_cos(inner_cutoff_deg),
+                );
             }
             if let LightKind::Warn {
                 direction,
@@ -284,11 +324,7 @@ fn light_jet(
                 ..
             } = light.kind
             {
-                let x = l.map(|v: DVec3| (-v).dot(direction));
-                let (lo, hi) = cosine_range(x, wl);
-                let falloff = power_jet(lo, hi, wl, 3.0 * wl * wl, exponent);
                 let c = cone_cos(cutoff_deg);
-                let edge = spot_edge_jet(lo, hi, wl, c, c);
                 // The flaps' box is convex: a triangle inside at its corners is inside.
                 let q = p.map(|v| lighting.eye_to_world * v);
                 let inside = q.iter().all(|&v| flaps.contains(v));
@@ -302,43 +338,43 @@ fn light_jet(
                 } else {
                     Jet::step(1.0)
                 };
-                spot = falloff.times(edge).times(box_jet);
+                spot = cone(direction, exponent, c, c).times(box_jet);
             }
             (l, wl)
         }
     };
     let nl = [n[0].dot(l[0]), n[1].dot(l[1]), n[2].dot(l[2])];
     let nl1 = wn + wl;
-    let nl2 = 3.0 * wn * wn + 2.0 * wn * wl + 3.0 * wl * wl;
+    let nl2 = n2 + 2.0 * wn.y * wl.y + 3.0 * wl.y * wl.y;
     let diffuse = clipped_cosine(nl, nl1, nl2);
     let ks = largest(m.ks * light.specular);
     let mut specular = Jet::ZERO;
-    let (nl_lo, nl_hi) = cosine_range(nl, nl1);
+    let (nl_lo, nl_hi) = cosine_range(nl, nl1.x, nl2);
     if ks > 0.0 && nl_hi > 0.0 {
         let (c, c1, c2) = match lighting.model.specular {
             SpecularModel::Blinn => {
                 let w = [l[0] + view[0], l[1] + view[1], l[2] + view[2]];
-                let shortest = w[0].length().min(w[1].length()).min(w[2].length()) - (wl + wv);
+                let shortest = w[0].length().min(w[1].length()).min(w[2].length()) - (wl.x + wv.x);
                 if shortest < MIN_HALF_LENGTH {
-                    (None, 0.0, 0.0)
+                    (None, DVec2::ZERO, 0.0)
                 } else {
                     let wh = (wl + wv) / shortest;
-                    let h2 = 3.0 * (wl * wl + wv * wv) / shortest + 3.0 * wh * wh;
+                    let h2 = 3.0 * (wl.y * wl.y + wv.y * wv.y) / shortest + 3.0 * wh.y * wh.y;
                     let c = std::array::from_fn(|k| n[k].dot(w[k].normalize()));
-                    (Some(c), wn + wh, 3.0 * wn * wn + 2.0 * wn * wh + h2)
+                    (Some(c), wn + wh, n2 + 2.0 * wn.y * wh.y + h2)
                 }
             }
             SpecularModel::Phong => {
                 let r1 = 2.0 * wn + wl;
-                let r2 = 16.0 * wn * wn + 8.0 * wn * wl + 9.0 * wl * wl;
+                let r2 = 4.0 * n2 + 4.0 * wn.y * wn.y + 8.0 * wn.y * wl.y + 9.0 * wl.y * wl.y;
                 let c = std::array::from_fn(|k| (2.0 * nl[k] * n[k] - l[k]).dot(view[k]));
-                (Some(c), r1 + wv, r2 + 2.0 * r1 * wv + 3.0 * wv * wv)
+                (Some(c), r1 + wv, r2 + 2.0 * r1.y * wv.y + 3.0 * wv.y * wv.y)
             }
         };
         specular = match c {
             Some(c) => {
-                let (lo, hi) = cosine_range(c, c1);
-                power_jet(lo, hi, c1, c2, m.shininess)
+                let (lo, hi) = cosine_range(c, c1.x, c2);
+                power_jet(lo, hi, c1.y, c2, m.shininess)
             }
             None => Jet::step(1.0),
         };
@@ -358,9 +394,10 @@ fn light_jet(
     })
 }
 
-/// f_att = min(1/(a + b·d + c·d²), cap) for d in [near, max d_k + diam]; d' ≤ diam and
-/// d'' ≤ diam²/near along a segment.
-fn attenuation_jet(lighting: &Lighting, light: &Light, d: [f64; 3], near: f64, diam: f64) -> Jet {
+/// f_att = min(1/(a + b·d + c·d²), cap) for d in [near, min d_k + diameter]; d's rate is the
+/// triangle's size, d'' ≤ spread²/near.
+fn attenuation_jet(lighting: &Lighting, light: &Light, d: [f64; 3], near: f64, size: DVec2) -> Jet {
+    let (diam, spread) = (size.x, size.y);
     let k = light.attenuation;
     let cap = match lighting.model.attenuation_form {
         AttenuationForm::Clamped => 1.0,
@@ -379,11 +416,11 @@ fn attenuation_jet(lighting: &Lighting, light: &Light, d: [f64; 3], near: f64, d
     let d2 = if 1.0 / q_near > cap {
         BIG // the cap's kink may lie inside
     } else {
-        capped(f2 * diam * diam + f1 * diam * diam / near)
+        capped(f2 * spread * spread + f1 * spread * spread / near)
     };
     Jet {
         v: (1.0 / q_near).min(cap),
-        d1: capped(f1 * diam),
+        d1: capped(f1 * spread),
         d2,
     }
 }
@@ -506,6 +543,7 @@ mod tests {
         let mut rng = Lcg(7);
         let mut checked = 0;
         let mut tight = 0.0f64;
+        let mut ratios = Vec::new();
         for case in 0..1200 {
             let size = [0.02, 0.05, 0.1, 0.2, 0.4][case % 5];
             let (p, n) = sphere_triangle(&mut rng, size);
@@ -599,10 +637,15 @@ mod tests {
             if bound.is_finite() && bound > 0.0 {
                 checked += 1;
                 tight = tight.max(worst / bound);
+                ratios.push(worst / bound);
             }
         }
         // The sweep reaches triangles the bound covers, and the bound is not vacuous there.
-        eprintln!("checked {checked} tight {tight}");
+        ratios.sort_by(f64::total_cmp);
+        eprintln!(
+            "{checked} triangles, measured / bound: largest {tight:.2}, median {:.2}",
+            ratios[ratios.len() / 2]
+        );
         assert!(checked > 800, "{checked}");
         assert!(
             tight > 0.1,
@@ -673,5 +716,95 @@ mod tests {
         let bound = gouraud_error_bound(&lighting, p, n, &m);
         assert!(worst > 0.3, "the test's highlight is real: {worst}");
         assert!(bound >= worst && bound > 1.0 / 255.0, "{bound}");
+    }
+
+    /// The bound is close to the error on smooth cases (a sphere's triangles of 0.05 rad, one
+    /// light): within 2.5× on the median triangle, so it promotes little that Gouraud would
+    /// shade well.
+    #[test]
+    fn the_bound_is_tight_on_smooth_triangles() {
+        for (name, ks, e, viewer, dir) in [
+            ("diffuse", 0.0, 1.0, Viewer::Infinite, true),
+            ("spec32", 0.5, 32.0, Viewer::Infinite, true),
+            ("spec32 local point", 0.5, 32.0, Viewer::Local, false),
+            ("spec200 local point", 0.5, 200.0, Viewer::Local, false),
+        ] {
+            let kind = if dir {
+                LightKind::Directional {
+                    direction: DVec3::new(-0.3, -0.2, -1.0).normalize(),
+                }
+            } else {
+                LightKind::Point {
+                    position: DVec3::new(1.0, 1.5, 0.0),
+                }
+            };
+            let lights = [Light {
+                kind,
+                ambient: DVec3::ZERO,
+                diffuse: DVec3::splat(0.8),
+                specular: DVec3::ONE,
+                attenuation: Attenuation::NONE,
+            }];
+            let l = Lighting {
+                global_ambient: DVec3::ZERO,
+                lights: &lights,
+                model: ModelChoices {
+                    viewer,
+                    ..ModelChoices::default()
+                },
+                depth_cue: None,
+                eye_to_world: glam::DMat3::IDENTITY,
+            };
+            let m = Material {
+                ka: DVec3::ZERO,
+                kd: DVec3::splat(0.6),
+                ks: DVec3::splat(ks),
+                ke: DVec3::ZERO,
+                shininess: e,
+            };
+            let mut ratios = vec![];
+            for i in 0..200 {
+                let a = i as f64 * 0.0314;
+                let c = DVec3::new(0.6 * a.cos(), 0.6 * a.sin() * 0.5, 1.0).normalize();
+                let t = c.any_orthonormal_vector();
+                let b = c.cross(t);
+                let n: [DVec3; 3] = std::array::from_fn(|k| {
+                    let g = k as f64 * 2.094 + 0.3;
+                    (c + 0.05 * (g.cos() * t + g.sin() * b)).normalize()
+                });
+                let p = n.map(|v| v + DVec3::new(0.0, 0.0, -4.0));
+                let bound = gouraud_error_bound(&l, p, n, &m);
+                let mut worst: f64 = 0.0;
+                for u in 0..=20 {
+                    for w in 0..=20 - u {
+                        let bb = [
+                            u as f64 / 20.0,
+                            w as f64 / 20.0,
+                            1.0 - (u + w) as f64 / 20.0,
+                        ];
+                        let g: DVec3 = (0..3)
+                            .map(|k| l.illuminate(p[k], n[k], l.view(p[k]), &m) * bb[k])
+                            .sum();
+                        let x = p[0] * bb[0] + p[1] * bb[1] + p[2] * bb[2];
+                        let v = l.view(x);
+                        let nn = (n[0] * bb[0] + n[1] * bb[1] + n[2] * bb[2]).normalize();
+                        worst = worst.max((g - l.illuminate(x, nn, v, &m)).abs().max_element());
+                    }
+                }
+                if bound > 1e-6 {
+                    ratios.push(bound / worst.max(1e-12));
+                }
+            }
+            ratios.sort_by(f64::total_cmp);
+            let median = ratios[ratios.len() / 2];
+            eprintln!(
+                "{name}: bound / measured: median {median:.1}, p90 {:.1}",
+                ratios[ratios.len() * 9 / 10]
+            );
+            assert!(
+                median < 2.5,
+                "{name}: the bound is {median:.1}× the error on a typical triangle"
+            );
+        }
     }
 }
