@@ -7,6 +7,7 @@ pub mod scene;
 pub mod shading;
 
 pub use error::{Error, Result};
+pub mod adaptive;
 pub mod antialias;
 pub mod batch;
 pub mod budget;

@@ -118,9 +118,9 @@ pub const MODES: [ModeSpec; 5] = [
         shaders: "adaptive",
         fetch: Fetch::Attributes,
         compute_pass: true,
-        // Gouraud's list is drawn first and lays down most of the depth; a pre-pass would cost
-        // a geometry pass to save the few hidden Phong fragments.
-        per_fragment: false,
+        // Its Phong list does: without the depth pre-pass it shades hidden surfaces too
+        // (measured 1.5× Phong's frame on spheres at tolerance 0).
+        per_fragment: true,
         interpolates: true,
         two_sided_varyings: true,
         split: true,

@@ -22,6 +22,7 @@ const RUN: RunOptions = RunOptions {
     warmup: 0,
     frames: 1,
     depth_prepass: true,
+    adaptive_tolerance: vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE,
 };
 
 fn case(segments: u32, lights: usize) -> Case {

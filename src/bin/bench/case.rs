@@ -282,11 +282,15 @@ pub struct RunOptions {
     pub frames: usize,
     /// Phong's depth pre-pass (see `RenderOptions`).
     pub depth_prepass: bool,
+    /// The adaptive mode's tolerance, in 8-bit steps.
+    pub adaptive_tolerance: f64,
 }
 
-/// The last frame of each mode in a case, kept for heat maps.
+/// The last frame of each mode in a case, kept for heat maps, and the adaptive mode's sort of
+/// its last frame.
 pub struct Images {
     pub frames: Vec<(ShadingMode, Frame)>,
+    pub sort: Option<Vec<Vec<vkshade::gpu::TriangleSort>>>,
 }
 
 /// The f64 truth of a case. For the sphere and torus it is the exact surface, the same at every
@@ -304,7 +308,8 @@ pub fn run_case(
     truth: &Truth,
     options: &RunOptions,
 ) -> Result<(CaseResult, Images)> {
-    let scene = scene(case);
+    let mut scene = scene(case);
+    scene.adaptive_tolerance = options.adaptive_tolerance;
     let eye = EyeScene::new(&scene);
     let programs: Vec<Program> = std::iter::once(Program::Floor)
         .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
@@ -339,6 +344,13 @@ pub fn run_case(
             last[i] = Some(frame);
         }
     }
+    let adaptive = Program::Shade(ShadingMode::Adaptive);
+    let sort = if programs.contains(&adaptive) {
+        renderer.render_program(adaptive)?;
+        Some(renderer.adaptive_sort()?)
+    } else {
+        None
+    };
     drop(renderer);
 
     let mut timings = Vec::new();
@@ -383,7 +395,7 @@ pub fn run_case(
         floor: timings[0],
         modes,
     };
-    Ok((result, Images { frames }))
+    Ok((result, Images { frames, sort }))
 }
 
 /// The four scenes the specialisation is measured on (issue: one directional light without

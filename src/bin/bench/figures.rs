@@ -40,11 +40,12 @@ pub fn antialias_plot(aa_results: &[CaseResult], geometry: &str) -> Plot {
     }
 }
 
-pub const MODE_COLORS: [(ShadingMode, [u8; 3]); 4] = [
+pub const MODE_COLORS: [(ShadingMode, [u8; 3]); 5] = [
     (ShadingMode::Flat, [214, 96, 77]),
     (ShadingMode::Gouraud, [67, 147, 195]),
     (ShadingMode::Phong, [77, 172, 38]),
     (ShadingMode::Quadratic, [152, 78, 163]),
+    (ShadingMode::Adaptive, [230, 159, 0]),
 ];
 
 /// Interior RMSE against median frame time over the sphere tessellations, one curve per mode.

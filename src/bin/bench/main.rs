@@ -5,6 +5,7 @@
 //! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
 //! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
 
+mod adaptive;
 mod batch_cost;
 mod case;
 mod figures;
@@ -72,9 +73,19 @@ struct Args {
     /// specialisation comparison runs at the last).
     #[arg(long, value_delimiter = ',', value_parser = sweep::parse_size)]
     size: Option<Vec<(u32, u32)>>,
+    /// Instead of the sweep: the adaptive mode against Gouraud and Phong, every mode timed side
+    /// by side, on the sphere sweep and the meshes at 1920x1080 (--size), 1, 8 and 64 lights
+    /// (--lights): its targets, predicted against measured error, its error-against-time curve
+    /// and promotion maps. Writes <out>/adaptive.md; with --report, also assets/bench/adaptive.md
+    /// (BENCHMARKS.md includes it)
+    #[arg(long)]
+    adaptive: bool,
     /// Shade Phong and quadratic without their depth pre-pass.
     #[arg(long)]
     no_depth_prepass: bool,
+    /// The adaptive mode's tolerance in 8-bit steps (0 to 255) [default: 1]
+    #[arg(long, value_name = "STEPS", value_parser = parse_tolerance)]
+    adaptive_tolerance: Option<f64>,
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]
     no_meshes: bool,
@@ -135,6 +146,8 @@ fn run(args: &Args) -> Result<()> {
         batch_cost::run_batch_cost(args)
     } else if args.specialization {
         specialization::run_specialization(args)
+    } else if args.adaptive {
+        adaptive::run_adaptive(args)
     } else {
         sweep::run(args)
     }
@@ -201,4 +214,23 @@ fn cpu_model() -> String {
                 .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
         })
         .unwrap_or_else(|| "unknown CPU".into())
+}
+
+impl Args {
+    /// The adaptive mode's tolerance for every case, in 8-bit steps.
+    fn adaptive_tolerance(&self) -> f64 {
+        self.adaptive_tolerance
+            .unwrap_or(vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE)
+    }
+}
+
+/// An adaptive tolerance from the command line, held to the scene file's range.
+fn parse_tolerance(text: &str) -> Result<f64, String> {
+    let steps: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of 8-bit steps, e.g. 1 or 0.5"))?;
+    match vkshade::shading::tolerance_problem(steps) {
+        Some(m) => Err(m),
+        None => Ok(steps),
+    }
 }

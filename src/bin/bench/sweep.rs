@@ -117,11 +117,13 @@ pub fn default_sweep(args: &Args) -> Sweep {
                 warmup: 1,
                 frames: args.frames.unwrap_or(5),
                 depth_prepass: !args.no_depth_prepass,
+                adaptive_tolerance: args.adaptive_tolerance(),
             },
             special: RunOptions {
                 warmup: 1,
                 frames: args.frames.unwrap_or(5),
                 depth_prepass: !args.no_depth_prepass,
+                adaptive_tolerance: args.adaptive_tolerance(),
             },
             truth_samples: 4,
             aa: vec![msaa(4), supersample(2, Filter::Box)],
@@ -138,11 +140,13 @@ pub fn default_sweep(args: &Args) -> Sweep {
                 warmup: 3,
                 frames: args.frames.unwrap_or(15),
                 depth_prepass: !args.no_depth_prepass,
+                adaptive_tolerance: args.adaptive_tolerance(),
             },
             special: RunOptions {
                 warmup: 5,
                 frames: args.frames.unwrap_or(40),
                 depth_prepass: !args.no_depth_prepass,
+                adaptive_tolerance: args.adaptive_tolerance(),
             },
             truth_samples: 4,
             aa: vec![

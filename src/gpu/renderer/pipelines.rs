@@ -104,15 +104,22 @@ impl<'c> Pipelines<'c> {
                     ));
                 }
                 if mode.spec().split {
-                    // Gouraud's list first, then Phong's, each testing and writing depth.
-                    let part = |m: ShadingMode| {
+                    // Gouraud's list first, laying down depth; then the pre-pass over Phong's
+                    // list alone, so each of its pixels is shaded once (all three compute
+                    // bit-identical depths: clip_position).
+                    let part = |m: ShadingMode, depth| {
                         let (vertex, fragment) =
                             shaders::stages(m, plan.features.interpolation, two_sided);
                         let input = Program::Shade(m).vertex_input();
-                        graphics(vertex, Some(fragment), DepthUse::TestAndWrite, input)
+                        graphics(vertex, Some(fragment), depth, input)
                     };
-                    shading.push((program, part(ShadingMode::Gouraud)?));
-                    per_fragment_part = Some(part(ShadingMode::Phong)?);
+                    let after = if prepass {
+                        DepthUse::AfterPrepass
+                    } else {
+                        DepthUse::TestAndWrite
+                    };
+                    shading.push((program, part(ShadingMode::Gouraud, DepthUse::TestAndWrite)?));
+                    per_fragment_part = Some(part(ShadingMode::Phong, after)?);
                     continue;
                 }
             }

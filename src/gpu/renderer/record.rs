@@ -176,11 +176,14 @@ impl Renderer<'_> {
         );
     }
 
-    /// The adaptive mode's draw: Gouraud's list, then Phong's, each through its own pipeline.
+    /// The adaptive mode's draw: Gouraud's list, writing depth; the depth pre-pass over Phong's
+    /// list alone (where there is one), so its pixels are shaded once; then Phong's list.
     fn draw_split(&self, cb: vk::CommandBuffer, per_vertex: vk::Pipeline) {
         let device = self.device();
+        let prepass = self.pipelines.depth_prepass.as_ref().map(Owned::raw);
         let lists = [
             (GOURAUD_LIST, Some(per_vertex)),
+            (PHONG_LIST, prepass),
             (
                 PHONG_LIST,
                 self.pipelines.per_fragment_part.as_ref().map(Owned::raw),
@@ -262,8 +265,9 @@ impl Renderer<'_> {
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
             let indexed = program.vertex_input() != VertexInput::None;
+            // The adaptive mode runs its own, over Phong's list alone (draw_split).
             let prepass = match &self.pipelines.depth_prepass {
-                Some(p) if program.shades_per_fragment() => Some(p.raw()),
+                Some(p) if program.shades_per_fragment() && !program.splits() => Some(p.raw()),
                 _ => None,
             };
             if indexed || prepass.is_some() {
