@@ -47,14 +47,18 @@ pub struct Features {
     pub modes: Vec<ShadingMode>,
 }
 
-/// "flat and quadratic modes": the modes that pull their triangles from storage buffers.
+/// "flat, quadratic and adaptive modes": the modes that pull triangles from storage buffers
+/// (in their draw or their compute pass).
 fn pulled_modes() -> String {
     let names: Vec<_> = MODES
         .iter()
-        .filter(|m| m.fetch == Fetch::Pulled)
+        .filter(|m| m.fetch == Fetch::Pulled || m.compute_pass)
         .map(|m| m.name)
         .collect();
-    format!("{} modes", names.join(" and "))
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last} modes", rest.join(", ")),
+        _ => format!("{} mode", names.join("")),
+    }
 }
 
 impl Features {
@@ -160,10 +164,12 @@ impl Features {
         })
     }
 
-    /// Modes that pull their triangles (flat, quadratic) read vertices and indices from
-    /// storage buffers.
+    /// Modes that pull their triangles (flat, quadratic, adaptive's compute pass) read vertices
+    /// and indices from storage buffers.
     pub fn needs_vertex_storage(&self) -> bool {
-        self.modes.iter().any(|m| m.spec().fetch == Fetch::Pulled)
+        self.modes
+            .iter()
+            .any(|m| m.spec().fetch == Fetch::Pulled || m.spec().compute_pass)
     }
 
     /// Modes drawn from vertex attributes (Gouraud, Phong), and the depth pre-pass of the
@@ -172,6 +178,57 @@ impl Features {
         self.modes
             .iter()
             .any(|m| m.spec().fetch == Fetch::Attributes || m.spec().per_fragment)
+    }
+
+    /// The terms the adaptive mode's criterion bounds for this scene (glsl/criterion.glsl is
+    /// specialised like the pipelines, so the others are not evaluated).
+    fn explain_criterion(&self) -> String {
+        let mut terms = vec!["diffuse max(N·L, 0) across each triangle (the normal's and the light's turn)"];
+        if self.specular {
+            terms.push(match self.specular_model {
+                SpecularModel::Phong => "the specular lobe (R·V)^e: its curvature, and a highlight peak inside",
+                SpecularModel::Blinn => "the specular lobe (N·H)^e: its curvature, and a highlight peak inside",
+            });
+        }
+        if self.attenuation {
+            terms.push("attenuation 1/(a + b·d + c·d²) as d changes across a triangle");
+        }
+        if self.spot_lights > 0 {
+            terms.push(if self.soft_spot {
+                "the spot cone: its soft edge's curvature (a hard edge crossing a triangle bounds it by the light's size)"
+            } else {
+                "the spot cone: a hard edge crossing a triangle bounds it by the light's size"
+            });
+        }
+        if self.spot_lights + self.warn_lights > 0 && self.spot_falloff {
+            terms.push("the spot falloff cos^s γ");
+        }
+        if self.warn_lights > 0 {
+            terms.push("Warn's cone and flaps: a boundary crossing a triangle bounds it by the light's size");
+        }
+        if self.viewer == Viewer::Local {
+            terms.push("the view vector's turn (local viewer)");
+        }
+        terms.push(match self.overflow {
+            Overflow::Clamp => "clamping: where the lights may sum above 1, the excess",
+            Overflow::Scale => "scaling: a triangle whose lights may sum above 1 is shaded per fragment",
+        });
+        if self.depth_cue {
+            terms.push("depth cueing: the cue's change across a triangle");
+        }
+        let mut s = String::from(
+            "adaptive:     a triangle is shaded per vertex where the bound on |Gouraud − Phong| \
+             is within the tolerance; the bound's terms:\n",
+        );
+        for t in terms {
+            let _ = writeln!(s, "                - {t}");
+        }
+        if !self.specular {
+            s.push_str(
+                "                (no specular: per vertex is exact up to the diffuse term)\n",
+            );
+        }
+        s
     }
 
     /// The features and what the pipelines leave out, in plain words (`render --explain`).
@@ -262,6 +319,9 @@ impl Features {
                     "screen-linear (noperspective; flat mode is unaffected)",
             }
         );
+        if self.modes.contains(&ShadingMode::Adaptive) {
+            s.push_str(&self.explain_criterion());
+        }
         s.push_str("left out:\n");
         let mut out = Vec::new();
         for (n, kind) in [

@@ -22,6 +22,17 @@ pub enum ShadingMode {
 /// The adaptive mode's tolerance where the scene gives none, in 8-bit steps (1/255).
 pub const DEFAULT_ADAPTIVE_TOLERANCE: f64 = 1.0;
 
+/// An adaptive tolerance from a command line, in 8-bit steps, held to the scene file's range.
+pub fn parse_tolerance(text: &str) -> Result<f64, String> {
+    let steps: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of 8-bit steps, e.g. 1 or 0.5"))?;
+    match tolerance_problem(steps) {
+        Some(m) => Err(m),
+        None => Ok(steps),
+    }
+}
+
 /// What is wrong with an adaptive tolerance of `steps` 8-bit steps, if anything.
 pub fn tolerance_problem(steps: f64) -> Option<String> {
     (!(steps.is_finite() && (0.0..=255.0).contains(&steps))).then(|| {

@@ -271,8 +271,18 @@ fn wrong_type_scale() {
 fn unknown_shading_mode() {
     assert_error(
         &with_camera("[shading]\nmode = \"toon\"\n"),
-        &["line 5", "toon", "flat", "gouraud", "phong", "quadratic"],
+        &["line 5", "toon", "flat", "gouraud", "phong", "quadratic", "adaptive"],
     );
+}
+
+#[test]
+fn adaptive_tolerance_out_of_range() {
+    for value in ["-1.0", "256.0", "nan"] {
+        assert_error(
+            &with_camera(&format!("[shading]\nadaptive_tolerance = {value}\n")),
+            &["shading.adaptive_tolerance", "8-bit steps from 0", "255"],
+        );
+    }
 }
 
 #[test]

@@ -55,7 +55,7 @@ struct Args {
     /// such as /dev/null or a folder is refused). Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Shading mode: flat, gouraud, phong or quadratic (default: the scene's); a
+    /// Shading mode: flat, gouraud, phong, quadratic or adaptive (default: the scene's); a
     /// comma-separated list (e.g. phong,quadratic) or all renders each and a side-by-side sheet.
     #[arg(long, value_parser = parse_modes)]
     mode: Option<Modes>,
@@ -75,10 +75,15 @@ struct Args {
     /// specialised for the scene: for comparison.
     #[arg(long)]
     generic: bool,
-    /// Shade Phong and quadratic modes without the depth pre-pass (hidden surfaces are then
-    /// shaded too).
+    /// Shade Phong, quadratic and adaptive modes without the depth pre-pass (hidden surfaces
+    /// are then shaded too).
     #[arg(long)]
     no_depth_prepass: bool,
+    /// The adaptive mode's tolerance in 8-bit steps (0 to 255): a triangle is shaded per vertex
+    /// only where the bound on its Gouraud error is within it. Overrides the scene's
+    /// shading.adaptive_tolerance (default 1).
+    #[arg(long, value_name = "STEPS", value_parser = vkshade::shading::parse_tolerance)]
+    adaptive_tolerance: Option<f64>,
     /// Parse every OBJ file, neither reading nor writing the mesh cache (large OBJ files are
     /// otherwise kept, parsed, in $XDG_CACHE_HOME/vkshade or ~/.cache/vkshade, or
     /// $VKSHADE_CACHE_DIR; VKSHADE_NO_CACHE=1 also turns it off).
@@ -91,7 +96,7 @@ struct Args {
     /// outputs that are already whole images (an empty or truncated one is rendered again).
     /// Each output's format follows its name, as with -o. Image options (anti-aliasing, encoding) come from each
     /// job's scene file, not from the command line.
-    #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16"])]
+    #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16", "adaptive_tolerance"])]
     batch: Option<PathBuf>,
     /// With --batch: render only shard I of N (images k with k mod N = I), e.g. 0/4.
     #[arg(long, value_name = "I/N", requires = "batch")]
@@ -633,6 +638,9 @@ fn apply_overrides(scene: &mut Scene, args: &Args) {
     }
     if let Some(h) = args.height {
         scene.height = h;
+    }
+    if let Some(t) = args.adaptive_tolerance {
+        scene.adaptive_tolerance = t;
     }
 }
 

@@ -84,7 +84,7 @@ struct Args {
     #[arg(long)]
     no_depth_prepass: bool,
     /// The adaptive mode's tolerance in 8-bit steps (0 to 255) [default: 1]
-    #[arg(long, value_name = "STEPS", value_parser = parse_tolerance)]
+    #[arg(long, value_name = "STEPS", value_parser = vkshade::shading::parse_tolerance)]
     adaptive_tolerance: Option<f64>,
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]
@@ -221,16 +221,5 @@ impl Args {
     fn adaptive_tolerance(&self) -> f64 {
         self.adaptive_tolerance
             .unwrap_or(vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE)
-    }
-}
-
-/// An adaptive tolerance from the command line, held to the scene file's range.
-fn parse_tolerance(text: &str) -> Result<f64, String> {
-    let steps: f64 = text
-        .parse()
-        .map_err(|_| format!("{text:?} is not a number of 8-bit steps, e.g. 1 or 0.5"))?;
-    match vkshade::shading::tolerance_problem(steps) {
-        Some(m) => Err(m),
-        None => Ok(steps),
     }
 }
