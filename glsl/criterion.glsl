@@ -41,8 +41,11 @@ Jet power_jet(float lo, float hi, float x1, float x2, float e) {
     float p1;
     float p2;
     if (e >= 2.0) {
-        p1 = e * pow(hi, e - 1.0);
-        p2 = e * (e - 1.0) * pow(hi, e - 2.0);
+        // One pow: hi^(e−2), then hi^(e−1) and hi^e from it.
+        float h = pow(hi, e - 2.0);
+        p2 = e * (e - 1.0) * h;
+        p1 = e * h * hi;
+        return Jet(h * hi * hi, min(p1 * x1, BIG), min(p2 * x1 * x1 + p1 * x2, BIG));
     } else if (e >= 1.0) {
         p1 = e * pow(hi, e - 1.0);
         p2 = lo > 0.0 ? e * (e - 1.0) * pow(lo, e - 2.0) : BIG;
@@ -56,27 +59,41 @@ Jet power_jet(float lo, float hi, float x1, float x2, float e) {
     return Jet(pow(hi, e), min(p1 * x1, BIG), min(p2 * x1 * x1 + p1 * x2, BIG));
 }
 
-// The range a cosine takes inside the triangle: every point is within d1 of each corner's value
-// and within d2/2 of the corners' interpolation.
-vec2 cosine_range(vec3 c, float d1, float d2) {
+// The range (x, y) a cosine of two unit vectors takes inside the triangle: every point is within
+// d1 (the vectors' turn) times the angle's sine of each corner's value, and within d2/2 of the
+// corners' interpolation; z: the largest sine over the range, which callers scale their
+// first-derivative rates by ((A·B)' = A'·B⊥ + A·B'⊥).
+vec2 range_within(vec3 c, float d1, float d2) {
     float hi = max(max(c.x, c.y), c.z);
     float lo = min(min(c.x, c.y), c.z);
     return vec2(max(max(hi - d1, lo - 0.5 * d2), -1.0), min(min(lo + d1, hi + 0.5 * d2), 1.0));
 }
 
+float largest_sine(vec2 range) {
+    if (range.x <= 0.0 && range.y >= 0.0) return 1.0;
+    float nearest = min(abs(range.x), abs(range.y));
+    return sqrt(max(1.0 - nearest * nearest, 0.0));
+}
+
+vec3 cosine_range(vec3 c, float d1, float d2) {
+    float sine = largest_sine(range_within(c, d1, d2));
+    return vec3(range_within(c, d1 * sine, d2), sine);
+}
+
 // max(c, 0) for a cosine with corner values c: a kink where its range crosses zero.
 Jet clipped_cosine(vec3 c, vec2 c1, float c2) {
-    vec2 range = cosine_range(c, c1.x, c2);
+    vec3 range = cosine_range(c, c1.x, c2);
     if (range.y <= 0.0) return jet_constant(0.0);
-    return Jet(range.y, min(c1.y, BIG), range.x >= 0.0 ? min(c2, BIG) : BIG);
+    return Jet(range.y, min(c1.y * range.z, BIG), range.x >= 0.0 ? min(c2, BIG) : BIG);
 }
 
 float largest(vec3 v) { return max(max(max(v.x, v.y), v.z), 0.0); }
 
-float plane_distance(vec3 p[3], vec3 q) {
+// The triangle's unit normal (zero for a degenerate one), for distances to its plane.
+vec3 unit_face(vec3 p[3]) {
     vec3 f = cross(p[1] - p[0], p[2] - p[0]);
     float len = length(f);
-    return len > 0.0 ? abs(dot(f / len, q - p[0])) : 0.0;
+    return len > 0.0 ? f / len : vec3(0.0);
 }
 
 // The radius of the smallest ball around three points: half the longest side where the
@@ -91,11 +108,12 @@ float enclosing_radius(vec3 p[3]) {
 }
 
 // The rates (size / near) at which a unit vector toward q turns across the triangle, near a
-// lower bound on the distance from q to it; size: its diameter and spread radius. x negative
-// where q may touch the triangle.
-vec2 turn_rate(vec3 p[3], vec2 size, vec3 q, out float near) {
-    float far = max(max(length(q - p[0]), length(q - p[1])), length(q - p[2]));
-    near = max(far - size.x, plane_distance(p, q));
+// lower bound on the distance from q to it, from the corners' distances d to q, the triangle's
+// corner p0 and unit normal face; size: its diameter and spread radius. x negative where q may
+// touch the triangle.
+vec2 turn_rate(vec3 d, vec3 p0, vec3 face, vec2 size, vec3 q, out float near) {
+    float far = max(max(d.x, d.y), d.z);
+    near = max(far - size.x, abs(dot(face, q - p0)));
     return near > 1e-9 * max(far, 1e-30) ? size / near : vec2(-1.0);
 }
 
@@ -115,27 +133,38 @@ Jet attenuation_jet(Light light, vec3 d, float near, vec2 size) {
     return Jet(min(1.0 / q_near, cap), min(f1 * spread, BIG), d2);
 }
 
-Jet spot_edge_jet(vec2 range, float x1, float cos_outer, float cos_inner) {
+Jet spot_edge_jet(vec2 range, float x1, float x2, float cos_outer, float cos_inner) {
     if (USE_SOFT_SPOT && cos_inner > cos_outer) {
         float w = cos_inner - cos_outer;
         if (range.y <= cos_outer) return jet_constant(0.0);
         if (range.x >= cos_inner) return jet_constant(1.0);
         float t = clamp((range.y - cos_outer) / w, 0.0, 1.0);
         return Jet(t * t * (3.0 - 2.0 * t), min(1.5 / w * x1, BIG),
-                   min(6.0 / (w * w) * x1 * x1 + 1.5 / w * 3.0 * x1 * x1, BIG));
+                   min(6.0 / (w * w) * x1 * x1 + 1.5 / w * x2, BIG));
     }
     if (range.x >= cos_outer) return jet_constant(1.0);
     if (range.y < cos_outer) return jet_constant(0.0);
     return jet_step(1.0);
 }
 
+// max(x, 0)^e, with x^0 = 1 (power_near_one's conventions).
+float power(float x, float e) {
+    return e == 0.0 ? 1.0 : pow(max(x, 0.0), e);
+}
+
 // One light's term as a jet (false where the light may touch the triangle); `constant` gets
-// the part that does not vary (the unattenuated ambient part). size: the triangle's diameter and
-// spread radius; wn, n2: the normal's rates and second-derivative bound; wv: the view's rates.
-bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 size, vec2 wn,
-               float n2, vec2 wv, vec3 view[3], out Jet term, out float constant) {
+// the part that does not vary (the unattenuated ambient part), `corner` the largest the whole
+// term can be at a corner (each factor at its largest corner value). size: the triangle's
+// diameter and spread radius; wn, n2: the normal's rates and second-derivative bound; wv: the
+// view's rates.
+bool light_jet(Light light, uint kind, vec3 p[3], vec3 face, vec3 n[3], Material m, vec2 size,
+               vec2 wn, float n2, vec2 wv, vec3 view[3], out Jet term, out float constant,
+               out float corner) {
     Jet f_att = jet_constant(1.0);
     Jet spot = jet_constant(1.0);
+    // Attenuation and the spot factor decrease with distance and with the angle off the axis.
+    float f_att_corner = 1.0;
+    float spot_corner = 1.0;
     vec3 l[3];
     vec2 wl = vec2(0.0);
     if (kind == LIGHT_DIRECTIONAL) {
@@ -144,41 +173,57 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 si
         l[2] = l[0];
     } else {
         vec3 q = light.position.xyz;
+        for (uint k = 0u; k < 3u; ++k) l[k] = q - p[k];
+        vec3 d = vec3(length(l[0]), length(l[1]), length(l[2]));
         float near;
-        wl = turn_rate(p, size, q, near);
+        wl = turn_rate(d, p[0], face, size, q, near);
         if (wl.x < 0.0) return false;
-        vec3 d = vec3(length(q - p[0]), length(q - p[1]), length(q - p[2]));
-        for (uint k = 0u; k < 3u; ++k) l[k] = (q - p[k]) / d[k];
-        if (USE_ATTENUATION) f_att = attenuation_jet(light, d, near, size);
+        for (uint k = 0u; k < 3u; ++k) l[k] /= d[k];
+        if (USE_ATTENUATION) {
+            f_att = attenuation_jet(light, d, near, size);
+            vec4 k = light.attenuation;
+            float nearest = min(min(d.x, d.y), d.z);
+            float q_corner = k.x + k.y * nearest + k.z * nearest * nearest;
+            f_att_corner = min(1.0 / max(q_corner, ATTENUATION_MIN_DENOMINATOR), k.w);
+        }
         if (kind == LIGHT_SPOT || kind == LIGHT_WARN) {
             vec3 axis = light.direction.xyz;
             vec3 x = vec3(dot(-l[0], axis), dot(-l[1], axis), dot(-l[2], axis));
-            vec2 range = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
+            vec3 range = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
+            float x1 = wl.y * range.z;
             Jet falloff = USE_SPOT_FALLOFF
-                ? power_jet(range.x, range.y, wl.y, 3.0 * wl.y * wl.y, light.ambient.w)
+                ? power_jet(range.x, range.y, x1, 3.0 * wl.y * wl.y, light.ambient.w)
                 : jet_constant(1.0);
+            float top = max(max(x.x, x.y), x.z);
+            float falloff_corner = USE_SPOT_FALLOFF ? power(top, light.ambient.w) : 1.0;
             if (kind == LIGHT_SPOT) {
-                spot = jet_mul(falloff, spot_edge_jet(range, wl.y, light.direction.w, light.diffuse.w));
+                spot = jet_mul(falloff, spot_edge_jet(range.xy, x1, 3.0 * wl.y * wl.y, light.direction.w, light.diffuse.w));
+                spot_corner = falloff_corner * spot_edge(top, light.direction.w, light.diffuse.w);
             } else {
                 float c = light.direction.w;
-                spot = USE_WARN_CONES ? jet_mul(falloff, spot_edge_jet(range, wl.y, c, c)) : falloff;
+                spot = USE_WARN_CONES ? jet_mul(falloff, spot_edge_jet(range.xy, x1, 3.0 * wl.y * wl.y, c, c)) : falloff;
+                spot_corner = USE_WARN_CONES && top < c ? 0.0 : falloff_corner;
             }
         }
         if (kind == LIGHT_WARN && USE_WARN_FLAPS) {
             // The flaps' box is convex: a triangle inside at its corners is inside.
             bool inside = true;
+            bool any_inside = false;
             bvec3 below = bvec3(true);
             bvec3 above = bvec3(true);
             for (uint k = 0u; k < 3u; ++k) {
                 vec3 w = mat3(frame.eye_to_world) * p[k];
-                inside = inside && all(greaterThanEqual(w, light.flap_lo.xyz))
-                                && all(lessThanEqual(w, light.flap_hi.xyz));
+                bool in_box = all(greaterThanEqual(w, light.flap_lo.xyz))
+                    && all(lessThanEqual(w, light.flap_hi.xyz));
+                inside = inside && in_box;
+                any_inside = any_inside || in_box;
                 below = bvec3(ivec3(below) & ivec3(lessThan(w, light.flap_lo.xyz)));
                 above = bvec3(ivec3(above) & ivec3(greaterThan(w, light.flap_hi.xyz)));
             }
             Jet box = inside ? jet_constant(1.0)
                 : (any(below) || any(above)) ? jet_constant(0.0) : jet_step(1.0);
             spot = jet_mul(spot, box);
+            if (!any_inside) spot_corner = 0.0;
         }
     }
     vec3 nl = vec3(dot(n[0], l[0]), dot(n[1], l[1]), dot(n[2], l[2]));
@@ -187,7 +232,9 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 si
     Jet diffuse = clipped_cosine(nl, nl1, nl2);
     float ks = largest(m.ks.rgb * light.specular.rgb);
     Jet specular = jet_constant(0.0);
-    vec2 nl_range = cosine_range(nl, nl1.x, nl2);
+    float specular_corner = 0.0;
+    float nl_top = max(max(nl.x, nl.y), nl.z);
+    vec2 nl_range = cosine_range(nl, nl1.x, nl2).xy;
     if (USE_SPECULAR && ks > 0.0 && nl_range.y > 0.0) {
         bool blinn = GENERIC ? frame.params.y == SPECULAR_BLINN : BLINN;
         vec3 c;
@@ -214,44 +261,59 @@ bool light_jet(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 si
             c2 = r2 + 2.0 * r1.y * wv.y + 3.0 * wv.y * wv.y;
         }
         if (bounded) {
-            vec2 range = cosine_range(c, c1.x, c2);
-            specular = power_jet(range.x, range.y, c1.y, c2, m.ka.w);
+            vec3 range = cosine_range(c, c1.x, c2);
+            specular = power_jet(range.x, range.y, c1.y * range.z, c2, m.ka.w);
+            specular_corner = power(max(max(c.x, c.y), c.z), m.ka.w);
         } else {
             specular = jet_step(1.0);
+            specular_corner = 1.0;
         }
+        if (nl_top <= 0.0) specular_corner = 0.0;  // off at every corner
         // The highlight is switched off where N·L ≤ 0: a step, where that may happen inside.
         if (nl_range.x <= 0.0) specular = jet_step(specular.v);
     }
     float ambient = USE_AMBIENT ? largest(m.ka.rgb * light.ambient.rgb) : 0.0;
-    Jet lit = jet_add(jet_scale(diffuse, largest(m.kd.rgb * light.diffuse.rgb)), jet_scale(specular, ks));
+    float kd = largest(m.kd.rgb * light.diffuse.rgb);
+    Jet lit = jet_add(jet_scale(diffuse, kd), jet_scale(specular, ks));
+    float lit_corner = kd * max(nl_top, 0.0) + ks * specular_corner;
     Jet reach = jet_mul(f_att, spot);
+    float reach_corner = f_att_corner * spot_corner;
     if (LIGHT_AMBIENT_IS_CONSTANT) {
         term = jet_mul(reach, lit);
         constant = ambient;
+        corner = ambient + reach_corner * lit_corner;
     } else {
         term = jet_mul(reach, jet_add(lit, jet_constant(ambient)));
         constant = 0.0;
+        corner = reach_corner * (ambient + lit_corner);
     }
     return true;
 }
 
-// Adds one light's bound to `error` and its largest value to `brightest`; false where the
-// triangle is outside what the bound covers.
-bool add_light(Light light, uint kind, vec3 p[3], vec3 n[3], Material m, vec2 size, vec2 wn,
-               float n2, vec2 wv, vec3 view[3], inout float error, inout float brightest) {
+// Adds one light's bound to `error` and its largest values, anywhere and at a corner, to
+// `brightest`; false where the triangle is outside what the bound covers.
+bool add_light(Light light, uint kind, vec3 p[3], vec3 face, vec3 n[3], Material m, vec2 size,
+               vec2 wn, float n2, vec2 wv, vec3 view[3], inout float error,
+               inout vec2 brightest) {
     Jet term;
     float constant;
-    if (!light_jet(light, kind, p, n, m, size, wn, n2, wv, view, term, constant)) return false;
+    float corner;
+    if (!light_jet(light, kind, p, face, n, m, size, wn, n2, wv, view, term, constant, corner)) {
+        return false;
+    }
     error += jet_error(term);
-    brightest += term.v + constant;
+    brightest += vec2(term.v + constant, corner);
     return true;
 }
 
 // The bound, in [0, 1] color units, on |Gouraud − Phong| over the triangle with eye-space
-// corners p and unit normals n (reversed for a back face under two-sided lighting).
+// corners p and unit normals n (reversed for a back face under two-sided lighting). Once it
+// passes the tolerance, the lights not yet added are left out: the value is then only known to
+// be above the tolerance (src/reference/criterion.rs computes it whole).
 float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
     float diam = max(max(length(p[1] - p[0]), length(p[2] - p[1])), length(p[0] - p[2]));
     vec2 size = vec2(diam, enclosing_radius(p));
+    vec3 face = unit_face(p);
     float min_cos = min(min(dot(n[0], n[1]), dot(n[1], n[2])), dot(n[2], n[0]));
     if (min_cos < MIN_NORMAL_COS) return UNBOUNDED;
     float chord = max(max(length(n[0] - n[1]), length(n[1] - n[2])), length(n[2] - n[0]));
@@ -264,44 +326,54 @@ float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
     for (uint k = 0u; k < 3u; ++k) view[k] = view_vector(p[k]);
     if (!IS_INFINITE_VIEWER) {
         float near;
-        wv = turn_rate(p, size, vec3(0.0), near);
+        vec3 d = vec3(length(p[0]), length(p[1]), length(p[2]));
+        wv = turn_rate(d, p[0], face, size, vec3(0.0), near);
         if (wv.x < 0.0) return UNBOUNDED;
     }
     float error = 0.0;
-    float brightest = (USE_EMISSION ? largest(m.ke.rgb) : 0.0)
-        + (USE_AMBIENT ? largest(m.ka.rgb * frame.global_ambient.rgb) : 0.0);
+    // The largest the color can be anywhere on the triangle (x) and at its corners (y).
+    vec2 brightest = vec2((USE_EMISSION ? largest(m.ke.rgb) : 0.0)
+        + (USE_AMBIENT ? largest(m.ka.rgb * frame.global_ambient.rgb) : 0.0));
+    // Past the tolerance the triangle is promoted whatever the other lights add: stop there
+    // (not with depth cueing, whose scale s ≤ 1 may bring the sum back under it).
+    float stop = USE_DEPTH_CUE ? UNBOUNDED : frame.adaptive.x;
     bool covered = true;
     if (GENERIC) {
         for (uint i = 0u; i < frame.params.x; ++i) {
-            covered = covered && add_light(lights[i], uint(lights[i].position.w), p, n, m, size,
-                                           wn, n2, wv, view, error, brightest);
+            covered = covered && error <= stop
+                && add_light(lights[i], uint(lights[i].position.w), p, face, n, m, size, wn, n2,
+                             wv, view, error, brightest);
         }
     } else {
         [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
-            covered = covered && add_light(lights[i], LIGHT_POINT, p, n, m, size, wn, n2, wv, view,
-                                           error, brightest);
+            covered = covered && error <= stop
+                && add_light(lights[i], LIGHT_POINT, p, face, n, m, size, wn, n2, wv, view, error,
+                             brightest);
         }
         [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
-            covered = covered && add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, n, m,
-                                           size, wn, n2, wv, view, error, brightest);
+            covered = covered && error <= stop
+                && add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, face, n, m, size, wn,
+                             n2, wv, view, error, brightest);
         }
         [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
-            covered = covered && add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i],
-                                           LIGHT_SPOT, p, n, m, size, wn, n2, wv, view, error,
-                                           brightest);
+            covered = covered && error <= stop
+                && add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, p, face, n,
+                             m, size, wn, n2, wv, view, error, brightest);
         }
         [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
             uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
-            covered = covered && add_light(lights[first + i], LIGHT_WARN, p, n, m, size, wn, n2,
-                                           wv, view, error, brightest);
+            covered = covered && error <= stop
+                && add_light(lights[first + i], LIGHT_WARN, p, face, n, m, size, wn, n2, wv, view,
+                             error, brightest);
         }
     }
     if (!covered) return UNBOUNDED;
-    if (brightest > 1.0) {
-        bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;
+    bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;
+    if (scales) {
+        if (brightest.x > 1.0) return UNBOUNDED;
+    } else if (brightest.y > 1.0) {
         // Clamping is 1-Lipschitz; interpolating clamped corners adds at most their excess.
-        if (scales) return UNBOUNDED;
-        error += brightest - 1.0;
+        error += brightest.y - 1.0;
     }
     if (USE_DEPTH_CUE) {
         vec4 cue = frame.depth_cue;

@@ -183,11 +183,16 @@ impl Features {
     /// The terms the adaptive mode's criterion bounds for this scene (glsl/criterion.glsl is
     /// specialised like the pipelines, so the others are not evaluated).
     fn explain_criterion(&self) -> String {
-        let mut terms = vec!["diffuse max(N·L, 0) across each triangle (the normal's and the light's turn)"];
+        let mut terms =
+            vec!["diffuse max(N·L, 0) across each triangle (the normal's and the light's turn)"];
         if self.specular {
             terms.push(match self.specular_model {
-                SpecularModel::Phong => "the specular lobe (R·V)^e: its curvature, and a highlight peak inside",
-                SpecularModel::Blinn => "the specular lobe (N·H)^e: its curvature, and a highlight peak inside",
+                SpecularModel::Phong => {
+                    "the specular lobe (R·V)^e: its curvature, and a highlight peak inside"
+                }
+                SpecularModel::Blinn => {
+                    "the specular lobe (N·H)^e: its curvature, and a highlight peak inside"
+                }
             });
         }
         if self.attenuation {
@@ -211,7 +216,9 @@ impl Features {
         }
         terms.push(match self.overflow {
             Overflow::Clamp => "clamping: where the lights may sum above 1, the excess",
-            Overflow::Scale => "scaling: a triangle whose lights may sum above 1 is shaded per fragment",
+            Overflow::Scale => {
+                "scaling: a triangle whose lights may sum above 1 is shaded per fragment"
+            }
         });
         if self.depth_cue {
             terms.push("depth cueing: the cue's change across a triangle");

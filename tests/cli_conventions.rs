@@ -125,8 +125,14 @@ fn bad_flag_values_are_usage_errors() {
         (&["scene.toml", "--supersample", "9"], "--supersample"),
         (&["scene.toml", "--filter", "gauss"], "--filter"),
         (&["scene.toml", "--mode", "toon"], "--mode"),
-        (&["scene.toml", "--adaptive-tolerance", "-1"], "--adaptive-tolerance"),
-        (&["scene.toml", "--adaptive-tolerance", "many"], "--adaptive-tolerance"),
+        (
+            &["scene.toml", "--adaptive-tolerance", "-1"],
+            "--adaptive-tolerance",
+        ),
+        (
+            &["scene.toml", "--adaptive-tolerance", "many"],
+            "--adaptive-tolerance",
+        ),
         (&["scene.toml", "--shard", "0/2"], "--batch"),
         (&["--batch", "jobs.toml", "--shard", "2/2"], "--shard"),
     ] {

@@ -271,7 +271,15 @@ fn wrong_type_scale() {
 fn unknown_shading_mode() {
     assert_error(
         &with_camera("[shading]\nmode = \"toon\"\n"),
-        &["line 5", "toon", "flat", "gouraud", "phong", "quadratic", "adaptive"],
+        &[
+            "line 5",
+            "toon",
+            "flat",
+            "gouraud",
+            "phong",
+            "quadratic",
+            "adaptive",
+        ],
     );
 }
 

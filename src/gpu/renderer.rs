@@ -364,7 +364,9 @@ impl<'c> Renderer<'c> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TriangleSort {
     /// The criterion's bound on |Gouraud − Phong| inside it, in color units (1 = 255 steps);
-    /// very large where the criterion does not cover the triangle.
+    /// very large where the criterion does not cover the triangle. For a triangle shaded per
+    /// fragment, the pass stops adding lights once the bound passes the tolerance: the value
+    /// is then a part of the bound, above the tolerance.
     pub bound: f32,
     /// Shaded per fragment (Phong's list), not per vertex.
     pub per_fragment: bool,

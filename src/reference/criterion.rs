@@ -19,7 +19,7 @@
 use glam::{DVec2, DVec3};
 
 use super::lighting::Lighting;
-use crate::scene::{cone_cos, Light, LightKind, Material};
+use crate::scene::{cone_cos, spot_edge, Light, LightKind, Material};
 use crate::shading::{AttenuationForm, LightAmbient, Overflow, SpecularModel, Viewer};
 
 /// Stands for an unbounded derivative (a kink or a step may lie inside): large, yet finite in
@@ -127,24 +127,39 @@ pub fn power_jet(lo: f64, hi: f64, x1: f64, x2: f64, e: f64) -> Jet {
     }
 }
 
-/// The range [lo, hi] a quantity can take inside the triangle, from its corner values, a bound
-/// `d1` on its change along a segment to a corner (every point is within d1 of each corner's
-/// value) and a spread bound `d2` on its second derivative (every point is within d2/2 of the
-/// corners' interpolation), within [-1, 1] (every quantity here is a cosine).
-fn cosine_range(corners: [f64; 3], d1: f64, d2: f64) -> (f64, f64) {
+/// The range [lo, hi] a cosine of two unit vectors takes inside the triangle, from its corner
+/// values, a bound `d1` on the vectors' turn along a segment to a corner and a spread bound `d2`
+/// on its second derivative (every point is within d2/2 of the corners' interpolation); and
+/// `sin`, the largest sine of the angle over that range. The cosine changes at most at the
+/// vectors' turn times that sine ((A·B)' = A'·B⊥ + A·B'⊥), which tightens the range; callers
+/// scale their first-derivative rates by it.
+fn cosine_range(corners: [f64; 3], d1: f64, d2: f64) -> (f64, f64, f64) {
     let max = corners[0].max(corners[1]).max(corners[2]);
     let min = corners[0].min(corners[1]).min(corners[2]);
-    let lo = (max - d1).max(min - 0.5 * d2);
-    let hi = (min + d1).min(max + 0.5 * d2);
-    (lo.max(-1.0), hi.min(1.0))
+    let range = |d1: f64| {
+        let lo = (max - d1).max(min - 0.5 * d2).max(-1.0);
+        let hi = (min + d1).min(max + 0.5 * d2).min(1.0);
+        (lo, hi)
+    };
+    let sine = |(lo, hi): (f64, f64)| {
+        if lo <= 0.0 && hi >= 0.0 {
+            1.0
+        } else {
+            let nearest = lo.abs().min(hi.abs());
+            (1.0 - nearest * nearest).max(0.0).sqrt()
+        }
+    };
+    let sin = sine(range(d1));
+    let (lo, hi) = range(d1 * sin);
+    (lo, hi, sin)
 }
 
 /// A cosine with corner values `c`, first-derivative rates `c1` (reach, spread) and spread
 /// second-derivative bound `c2`, clipped at zero: a jet with a kink (no second-derivative
 /// bound) where the range crosses zero.
 fn clipped_cosine(c: [f64; 3], c1: DVec2, c2: f64) -> Jet {
-    let (lo, hi) = cosine_range(c, c1.x, c2);
-    let c1 = c1.y;
+    let (lo, hi, sin) = cosine_range(c, c1.x, c2);
+    let c1 = c1.y * sin;
     if hi <= 0.0 {
         Jet::ZERO
     } else if lo >= 0.0 {
@@ -233,22 +248,23 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
         },
     };
     let mut error = 0.0;
-    let mut brightest = largest(m.ke) + largest(m.ka * lighting.global_ambient);
+    // The largest the color can be anywhere on the triangle, and at its corners.
+    let unlit = largest(m.ke) + largest(m.ka * lighting.global_ambient);
+    let (mut brightest, mut brightest_corner) = (unlit, unlit);
     for light in lighting.lights {
-        match light_jet(lighting, light, p, n, m, size, (wn, n2), wv, view) {
-            Some((jet, constant)) => {
-                error += jet.error();
-                brightest += jet.v + constant;
-            }
-            None => return f64::INFINITY,
-        }
+        let b = light_jet(lighting, light, p, n, m, size, (wn, n2), wv, view);
+        let Some(b) = b else {
+            return f64::INFINITY;
+        };
+        error += b.term.error();
+        brightest += b.term.v + b.constant;
+        brightest_corner += b.corner;
     }
-    if brightest > 1.0 {
-        match lighting.model.overflow {
-            // Clamping is 1-Lipschitz; interpolating clamped corners adds at most their excess.
-            Overflow::Clamp => error += brightest - 1.0,
-            Overflow::Scale => return f64::INFINITY,
-        }
+    match lighting.model.overflow {
+        // Clamping is 1-Lipschitz; interpolating clamped corners adds at most their excess.
+        Overflow::Clamp if brightest_corner > 1.0 => error += brightest_corner - 1.0,
+        Overflow::Scale if brightest > 1.0 => return f64::INFINITY,
+        _ => {}
     }
     if let Some(cue) = lighting.depth_cue {
         let s = p.map(|q| cue.scale(-q.z));
@@ -268,6 +284,16 @@ pub fn gouraud_error_bound(lighting: &Lighting, p: [DVec3; 3], n: [DVec3; 3], m:
     error
 }
 
+/// One light's bound over a triangle.
+struct LightBound {
+    /// The term, less its constant part.
+    term: Jet,
+    /// The part that is constant over the triangle (the unattenuated ambient part).
+    constant: f64,
+    /// The largest the whole term can be at a corner: each factor at its largest corner value.
+    corner: f64,
+}
+
 /// One light's term as a jet, and the part of it that is constant over the triangle (the
 /// unattenuated ambient part); None where the light may touch the triangle. `size`: the
 /// triangle's diameter and spread radius; `normal`: the normal's rates and its second-derivative
@@ -283,9 +309,12 @@ fn light_jet(
     (wn, n2): (DVec2, f64),
     wv: DVec2,
     view: [DVec3; 3],
-) -> Option<(Jet, f64)> {
+) -> Option<LightBound> {
     let mut f_att = Jet::ONE;
     let mut spot = Jet::ONE;
+    // Each factor's largest value at a corner (attenuation and the spot factor decrease with
+    // distance and with the angle off the axis).
+    let (mut f_att_corner, mut spot_corner) = (1.0, 1.0);
     let (l, wl) = match light.kind {
         LightKind::Directional { direction } => ([-direction; 3], DVec2::ZERO),
         LightKind::Point { position }
@@ -295,11 +324,21 @@ fn light_jet(
             let d = p.map(|q| (position - q).length());
             let l = std::array::from_fn(|k| (position - p[k]) / d[k]);
             f_att = attenuation_jet(lighting, light, d, near, size);
+            f_att_corner = attenuation(lighting, light, d[0].min(d[1]).min(d[2]));
             let cone = |direction: DVec3, exponent: f64, cos_outer: f64, cos_inner: f64| {
                 let x = l.map(|v: DVec3| (-v).dot(direction));
-                let (lo, hi) = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
-                let falloff = power_jet(lo, hi, wl.y, 3.0 * wl.y * wl.y, exponent);
-                falloff.times(spot_edge_jet(lo, hi, wl.y, cos_outer, cos_inner))
+                let (lo, hi, sin) = cosine_range(x, wl.x, 3.0 * wl.y * wl.y);
+                let falloff = power_jet(lo, hi, wl.y * sin, 3.0 * wl.y * wl.y, exponent);
+                let top = x[0].max(x[1]).max(x[2]);
+                let corner = power(top, exponent) * spot_edge(top, cos_outer, cos_inner);
+                let edge = spot_edge_jet(
+                    lo,
+                    hi,
+                    (wl.y * sin, 3.0 * wl.y * wl.y),
+                    cos_outer,
+                    cos_inner,
+                );
+                (falloff.times(edge), corner)
             };
             if let LightKind::Spot {
                 direction,
@@ -309,7 +348,7 @@ fn light_jet(
                 ..
             } = light.kind
             {
-                spot = cone(
+                (spot, spot_corner) = cone(
                     direction,
                     exponent,
                     cone_cos(cutoff_deg),
@@ -338,7 +377,10 @@ fn light_jet(
                 } else {
                     Jet::step(1.0)
                 };
-                spot = cone(direction, exponent, c, c).times(box_jet);
+                let (cone_jet, cone_corner) = cone(direction, exponent, c, c);
+                spot = cone_jet.times(box_jet);
+                let any_inside = q.iter().any(|&v| flaps.contains(v));
+                spot_corner = if any_inside { cone_corner } else { 0.0 };
             }
             (l, wl)
         }
@@ -349,7 +391,9 @@ fn light_jet(
     let diffuse = clipped_cosine(nl, nl1, nl2);
     let ks = largest(m.ks * light.specular);
     let mut specular = Jet::ZERO;
-    let (nl_lo, nl_hi) = cosine_range(nl, nl1.x, nl2);
+    let mut specular_corner = 0.0;
+    let nl_top = nl[0].max(nl[1]).max(nl[2]);
+    let (nl_lo, nl_hi, _) = cosine_range(nl, nl1.x, nl2);
     if ks > 0.0 && nl_hi > 0.0 {
         let (c, c1, c2) = match lighting.model.specular {
             SpecularModel::Blinn => {
@@ -371,27 +415,60 @@ fn light_jet(
                 (Some(c), r1 + wv, r2 + 2.0 * r1.y * wv.y + 3.0 * wv.y * wv.y)
             }
         };
-        specular = match c {
+        (specular, specular_corner) = match c {
             Some(c) => {
-                let (lo, hi) = cosine_range(c, c1.x, c2);
-                power_jet(lo, hi, c1.y, c2, m.shininess)
+                let (lo, hi, sin) = cosine_range(c, c1.x, c2);
+                let top = c[0].max(c[1]).max(c[2]);
+                let jet = power_jet(lo, hi, c1.y * sin, c2, m.shininess);
+                (jet, power(top, m.shininess))
             }
-            None => Jet::step(1.0),
+            None => (Jet::step(1.0), 1.0),
         };
+        if nl_top <= 0.0 {
+            specular_corner = 0.0; // off at every corner
+        }
         // The highlight is switched off where N·L ≤ 0: a step, where that may happen inside.
         if nl_lo <= 0.0 {
             specular = Jet::step(specular.v);
         }
     }
     let ambient = largest(m.ka * light.ambient);
-    let lit = diffuse
-        .scale(largest(m.kd * light.diffuse))
-        .plus(specular.scale(ks));
+    let kd = largest(m.kd * light.diffuse);
+    let lit = diffuse.scale(kd).plus(specular.scale(ks));
+    let lit_corner = kd * nl_top.max(0.0) + ks * specular_corner;
     let reach = f_att.times(spot);
+    let reach_corner = f_att_corner * spot_corner;
     Some(match lighting.model.light_ambient {
-        LightAmbient::Attenuated => (reach.times(lit.plus(Jet::constant(ambient))), 0.0),
-        LightAmbient::Constant => (reach.times(lit), ambient),
+        LightAmbient::Attenuated => LightBound {
+            term: reach.times(lit.plus(Jet::constant(ambient))),
+            constant: 0.0,
+            corner: reach_corner * (ambient + lit_corner),
+        },
+        LightAmbient::Constant => LightBound {
+            term: reach.times(lit),
+            constant: ambient,
+            corner: ambient + reach_corner * lit_corner,
+        },
     })
+}
+
+/// max(x, 0)^e, with x^0 = 1 (power_near_one's conventions).
+fn power(x: f64, e: f64) -> f64 {
+    if e == 0.0 {
+        1.0
+    } else {
+        x.max(0.0).powf(e)
+    }
+}
+
+/// f_att at distance d, as the model has it.
+fn attenuation(lighting: &Lighting, light: &Light, d: f64) -> f64 {
+    let k = light.attenuation;
+    let f = 1.0 / (k.a + k.b * d + k.c * d * d).max(super::lighting::ATTENUATION_MIN_DENOMINATOR);
+    match lighting.model.attenuation_form {
+        AttenuationForm::Clamped => f.min(1.0),
+        AttenuationForm::Plain => f,
+    }
 }
 
 /// f_att = min(1/(a + b·d + c·d²), cap) for d in [near, min d_k + diameter]; d's rate is the
@@ -426,8 +503,8 @@ fn attenuation_jet(lighting: &Lighting, light: &Light, d: [f64; 3], near: f64, s
 }
 
 /// A spot's edge factor (`scene::spot_edge`) over cos γ in [lo, hi], with cos γ's derivative
-/// bounds `x1` and 3·x1².
-fn spot_edge_jet(lo: f64, hi: f64, x1: f64, cos_outer: f64, cos_inner: f64) -> Jet {
+/// bounds `x1` and `x2`.
+fn spot_edge_jet(lo: f64, hi: f64, (x1, x2): (f64, f64), cos_outer: f64, cos_inner: f64) -> Jet {
     if cos_inner > cos_outer {
         let w = cos_inner - cos_outer;
         if hi <= cos_outer {
@@ -441,7 +518,7 @@ fn spot_edge_jet(lo: f64, hi: f64, x1: f64, cos_outer: f64, cos_inner: f64) -> J
         return Jet {
             v: t * t * (3.0 - 2.0 * t),
             d1: capped(1.5 / w * x1),
-            d2: capped(6.0 / (w * w) * x1 * x1 + 1.5 / w * 3.0 * x1 * x1),
+            d2: capped(6.0 / (w * w) * x1 * x1 + 1.5 / w * x2),
         };
     }
     if lo >= cos_outer {
@@ -590,6 +667,14 @@ mod tests {
                     attenuation,
                 ),
             ];
+            // Every tenth case three times as bright: the sum clamps inside triangles.
+            let mut lights = lights;
+            if case % 10 == 3 {
+                for l in &mut lights {
+                    l.diffuse *= 3.0;
+                    l.specular *= 3.0;
+                }
+            }
             let model = ModelChoices {
                 specular: if case % 2 == 0 {
                     SpecularModel::Phong

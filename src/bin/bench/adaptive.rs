@@ -75,6 +75,8 @@ pub struct Row {
 }
 
 const TARGET: f64 = 1.25;
+/// The tolerances of the trade-off table, in 8-bit steps.
+const TOLERANCES: [f64; 7] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
 
 /// `bench --adaptive`: the sphere sweep and the meshes at one resolution (1920×1080 unless
 /// --size), at 1, 8 and 64 lights (--lights), every mode timed side by side; the adaptive
@@ -160,15 +162,72 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
             rows.push(Row { result, record });
         }
     }
+    // The tolerance's trade, on one fine sphere and one mesh at the middle light count.
+    let sweep_lights = lights[lights.len() / 2];
+    let mut sweep = Vec::new();
+    for geometry in geometries
+        .iter()
+        .filter(|g| matches!(g, Geometry::Sphere { segments: 256 }) || g.name() == "bunny")
+    {
+        let case = Case {
+            geometry: geometry.clone(),
+            lights: sweep_lights,
+            width,
+            height,
+            antialias: Default::default(),
+        };
+        let truth = case::truth(&case, 4);
+        for tolerance in TOLERANCES {
+            let options = RunOptions {
+                adaptive_tolerance: tolerance,
+                ..run
+            };
+            let (result, images) = case::run_case(&ctx, &case, &truth, &options)?;
+            let mut scene = case::scene(&case);
+            scene.adaptive_tolerance = tolerance;
+            let eye = EyeScene::new(&scene);
+            let frame = |m| frame_of(&images.frames, m).context("every mode was rendered");
+            let sort = images
+                .sort
+                .as_ref()
+                .context("the adaptive mode was rendered")?;
+            let (record, _) = record(
+                sort,
+                &eye,
+                &truth,
+                frame(ShadingMode::Adaptive)?,
+                frame(ShadingMode::Phong)?,
+            );
+            crate::note(&format!(
+                "{} tolerance {tolerance}: promoted {:.0}% of pixels",
+                geometry.name(),
+                100.0 * record.promoted_pixels
+            ));
+            sweep.push((tolerance, Row { result, record }));
+        }
+    }
+    let results: Vec<CaseResult> = rows.iter().map(|r| r.result.clone()).collect();
     let mut figures = Vec::new();
     for &n in &lights {
         let stem = format!("adaptive-error-vs-time-L{n}");
-        let results: Vec<CaseResult> = rows.iter().map(|r| r.result.clone()).collect();
         crate::figures::error_plot(&results, n, width, height).write(
             &args.out.join(format!("{stem}.svg")),
             &args.out.join(format!("{stem}.png")),
         )?;
         figures.push(stem);
+    }
+    if results
+        .iter()
+        .any(|r| matches!(r.case.geometry, Geometry::Mesh { .. }))
+    {
+        for &n in &lights {
+            let stem = format!("adaptive-meshes-L{n}");
+            mesh_plot(&results, n).write(
+                &args.out.join(format!("{stem}.svg")),
+                &args.out.join(format!("{stem}.png")),
+            )?;
+            figures.push(stem);
+        }
     }
     let mut map_names = Vec::new();
     for (name, map) in &maps {
@@ -183,7 +242,7 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
         crate::cpu_model(),
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
-    let text = markdown(&rows, &figures, &map_names, &setup);
+    let text = markdown(&rows, &sweep, &figures, &map_names, &setup);
     std::fs::write(args.out.join("adaptive.md"), &text)?;
     crate::out(&text)?;
     if args.report {
@@ -213,46 +272,93 @@ fn steps(x: f64) -> String {
     format!("{:.2}", x * 255.0)
 }
 
-/// The section: the targets at 8 lights, then predicted against measured error for every case.
+/// Interior RMSE against median frame time on the meshes, one curve per mode (labels: mesh).
+fn mesh_plot(results: &[CaseResult], lights: usize) -> crate::plot::Plot {
+    use crate::plot::{Plot, Point, Series};
+    let series = crate::figures::MODE_COLORS
+        .iter()
+        .map(|&(m, color)| Series {
+            name: m.name().into(),
+            color,
+            points: results
+                .iter()
+                .filter(|r| {
+                    r.case.lights == lights && matches!(r.case.geometry, Geometry::Mesh { .. })
+                })
+                .filter_map(|r| {
+                    let result = mode(r, m)?;
+                    Some(Point {
+                        x: result.timing.frame_ms.median,
+                        y: result.errors.interior.rmse,
+                        label: r.case.geometry.name(),
+                    })
+                })
+                .collect(),
+        })
+        .collect();
+    Plot {
+        title: format!(
+            "Meshes, {lights} light(s): interior error against frame time (labels: mesh)"
+        ),
+        x_label: "median frame time, ms (submit to fence)".into(),
+        y_label: "interior RMSE vs f64 truth".into(),
+        series,
+    }
+}
+
+/// A case's Gouraud, Phong and adaptive results.
+fn three(r: &CaseResult) -> Option<[&case::ModeResult; 3]> {
+    Some([
+        mode(r, ShadingMode::Gouraud)?,
+        mode(r, ShadingMode::Phong)?,
+        mode(r, ShadingMode::Adaptive)?,
+    ])
+}
+
+/// The section: the targets, predicted against measured error for every case, the tolerance's
+/// trade, the figures.
 pub fn markdown(
     rows: &[Row],
+    sweep: &[(f64, Row)],
     figures: &[String],
     maps: &[(String, String)],
     setup: &str,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{HEADING}\n");
-    let _ = writeln!(s, "Generated by `scripts/run.sh bench --adaptive --report`: {setup}. Errors against the f64 truth over interior pixels (the exact sphere; for the meshes, Phong evaluated exactly on the mesh), float frames; \"8-bit\" quantises the frame first. The criterion and its derivation: ADAPTIVE.md.\n");
-    let _ = writeln!(s, "### The targets at 8 lights: RMSE within {TARGET}× Phong's, frame time within {TARGET}× Gouraud's\n");
-    let _ = writeln!(s, "| geometry | triangles | Gouraud ms | Phong ms | adaptive ms | adaptive / Gouraud time | RMSE Gouraud / Phong / adaptive | adaptive / Phong RMSE | 8-bit: adaptive / Phong RMSE | pixels per fragment | verdict |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
-    let mut met = 0;
-    let mut eight = 0;
-    for row in rows.iter().filter(|r| r.result.case.lights == 8) {
+    let _ = writeln!(s, "Generated by `scripts/run.sh bench --adaptive --report`: {setup}. Errors against the f64 truth over interior pixels (the exact sphere; for the meshes, Phong evaluated exactly on the mesh, box-filtered over 4×4 rays per pixel), float frames; \"8-bit\" quantises the frame first. The criterion and its derivation: ADAPTIVE.md.\n");
+    let _ = writeln!(s, "### The targets: interior RMSE within {TARGET}× Phong's at no more than {TARGET}× Gouraud's frame time\n");
+    let _ = writeln!(
+        s,
+        "The issue's targets are the 8-light rows; the others show where the trade moves.\n"
+    );
+    let _ = writeln!(s, "| geometry | lights | triangles | Gouraud ms | Phong ms | adaptive ms | adaptive / Gouraud time | RMSE Gouraud / Phong / adaptive | adaptive / Phong RMSE | 8-bit: adaptive / Phong RMSE | pixels per fragment | verdict |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let (mut met, mut eight, mut met_all, mut all) = (0, 0, 0, 0);
+    for row in rows {
         let r = &row.result;
-        let (Some(g), Some(p), Some(a)) = (
-            mode(r, ShadingMode::Gouraud),
-            mode(r, ShadingMode::Phong),
-            mode(r, ShadingMode::Adaptive),
-        ) else {
-            continue;
-        };
-        eight += 1;
+        let Some([g, p, a]) = three(r) else { continue };
         let time = a.timing.frame_ms.median / g.timing.frame_ms.median;
         let error = a.errors.interior.rmse / p.errors.interior.rmse;
         let error8 = a.errors_8bit.0.rmse / p.errors_8bit.0.rmse;
         let ok = time <= TARGET && error <= TARGET;
-        met += usize::from(ok);
+        all += 1;
+        met_all += usize::from(ok);
+        if r.case.lights == 8 {
+            eight += 1;
+            met += usize::from(ok);
+        }
         let verdict = match (time <= TARGET, error <= TARGET) {
-            (true, true) => "met".to_string(),
-            (false, true) => "missed: time".to_string(),
-            (true, false) => "missed: error".to_string(),
-            (false, false) => "missed: both".to_string(),
+            (true, true) => "met",
+            (false, true) => "missed: time",
+            (true, false) => "missed: error",
+            (false, false) => "missed: both",
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {:.1} | {:.1} | {:.1} | {time:.2} | {:.1e} / {:.1e} / {:.1e} | {error:.2} | {error8:.2} | {:.0}% | {verdict} |",
+            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {time:.2} | {:.1e} / {:.1e} / {:.1e} | {error:.2} | {error8:.2} | {:.0}% | {verdict} |",
             r.case.geometry.name(),
+            r.case.lights,
             r.triangles,
             g.timing.frame_ms.median,
             p.timing.frame_ms.median,
@@ -263,17 +369,17 @@ pub fn markdown(
             100.0 * row.record.promoted_pixels,
         );
     }
-    let _ = writeln!(s, "\nMet in {met} of {eight} cases.\n");
+    let _ = writeln!(
+        s,
+        "\nMet in {met} of the {eight} 8-light cases ({met_all} of {all} in all).\n"
+    );
     let _ = writeln!(s, "### Predicted against measured\n");
     let _ = writeln!(s, "The criterion's bound on |Gouraud − Phong| holds for every triangle shaded per vertex, so the adaptive image is within the largest such bound (predicted) of Phong's; against the truth it adds Phong's own error. Steps are 8-bit steps (1/255).\n");
     let _ = writeln!(s, "| geometry | lights | triangles per fragment | pixels per fragment | predicted max, steps | measured max vs Phong, steps | max vs truth: Phong / adaptive, steps | adaptive ms / Phong ms |");
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for row in rows {
         let r = &row.result;
-        let (Some(p), Some(a)) = (mode(r, ShadingMode::Phong), mode(r, ShadingMode::Adaptive))
-        else {
-            continue;
-        };
+        let Some([_, p, a]) = three(r) else { continue };
         let _ = writeln!(
             s,
             "| {} | {} | {:.0}% | {:.0}% | {} | {} | {} / {} | {:.2} |",
@@ -289,6 +395,32 @@ pub fn markdown(
         );
     }
     s.push('\n');
+    if let Some((_, first)) = sweep.first() {
+        let _ = writeln!(
+            s,
+            "### The tolerance's trade ({} lights)\n",
+            first.result.case.lights
+        );
+        let _ = writeln!(s, "The same cases rendered again at each tolerance, every mode in one renderer each time, so each row's ratios come from one run.\n");
+        let _ = writeln!(s, "| geometry | tolerance, steps | adaptive / Gouraud time | adaptive / Phong RMSE | 8-bit: adaptive / Phong RMSE | pixels per fragment | predicted max, steps | measured max vs Phong, steps |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        for (tolerance, row) in sweep {
+            let r = &row.result;
+            let Some([g, p, a]) = three(r) else { continue };
+            let _ = writeln!(
+                s,
+                "| {} | {tolerance} | {:.2} | {:.2} | {:.2} | {:.0}% | {} | {} |",
+                r.case.geometry.name(),
+                a.timing.frame_ms.median / g.timing.frame_ms.median,
+                a.errors.interior.rmse / p.errors.interior.rmse,
+                a.errors_8bit.0.rmse / p.errors_8bit.0.rmse,
+                100.0 * row.record.promoted_pixels,
+                steps(row.record.sort.predicted_max),
+                steps(row.record.max_from_phong),
+            );
+        }
+        s.push('\n');
+    }
     for stem in figures {
         let _ = writeln!(s, "![{stem}](assets/bench/{stem}.png)\n");
     }
