@@ -227,3 +227,66 @@ fn the_image_keeps_the_bound_on_a_sweep() {
     }
     assert!(promoted_somewhere && per_vertex_somewhere);
 }
+
+/// `render --promotion-map` writes, with the image, a map where the promoted triangles are
+/// orange and the others blue; without the adaptive mode it refuses and writes nothing.
+#[test]
+fn render_writes_a_promotion_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+[image]
+width = 160
+height = 120
+[camera]
+eye = [0.0, 0.4, 3.2]
+target = [0.0, 0.0, 0.0]
+[shading]
+mode = "adaptive"
+[[objects]]
+shape = { kind = "sphere", segments = 48, rings = 24 }
+material = { ka = [0.2, 0.1, 0.1], kd = [0.6, 0.3, 0.2], ks = [0.7, 0.7, 0.7], shininess = 60.0 }
+[[lights]]
+kind = "point"
+position = [2.0, 3.0, 3.0]
+"#;
+    std::fs::write(dir.path().join("s.toml"), text).unwrap();
+    let o = common::run_render(
+        dir.path(),
+        &[
+            "s.toml",
+            "-o",
+            "a.png",
+            "--promotion-map",
+            "map.png",
+            "--validate",
+        ],
+    );
+    common::assert_ok(&o);
+    let map = image::open(dir.path().join("map.png")).unwrap().to_rgb8();
+    let (mut orange, mut blue) = (0, 0);
+    for p in map.pixels() {
+        orange += usize::from(i32::from(p[0]) > i32::from(p[2]) + 40);
+        blue += usize::from(i32::from(p[2]) > i32::from(p[0]) + 40);
+    }
+    assert!(orange > 200 && blue > 200, "orange {orange}, blue {blue}");
+    assert!(dir.path().join("a.png").is_file());
+
+    let o = common::run_render(
+        dir.path(),
+        &[
+            "s.toml",
+            "--mode",
+            "phong",
+            "-o",
+            "b.png",
+            "--promotion-map",
+            "m2.png",
+        ],
+    );
+    let err = common::assert_fails(&o);
+    assert!(
+        err.contains("--promotion-map") && err.contains("adaptive"),
+        "{err}"
+    );
+    assert!(!dir.path().join("b.png").exists() && !dir.path().join("m2.png").exists());
+}

@@ -223,6 +223,20 @@ const EXAMPLES: &[Example] = &[
         "`scripts/run.sh bench --specialization --report` runs this binary with these flags",
     ),
     instead(
+        "scripts/run.sh bench --adaptive --report",
+        "scripts/run.sh bench --adaptive --report --segments 8 --lights 1 --size 48x27 --frames 1 --no-meshes",
+        "about half an hour at 1920x1080: the same code path on one small sphere",
+        &["assets/bench/adaptive.md", "bench-out/adaptive.md"],
+    ),
+    elsewhere(
+        "bench --adaptive",
+        "`scripts/run.sh bench --adaptive --report` runs this binary with this flag",
+    ),
+    elsewhere(
+        "bench --adaptive --report",
+        "`scripts/run.sh bench --adaptive --report` runs this binary with these flags",
+    ),
+    instead(
         "bench --segments 32,256 --lights 1,8 --size 1920x1080 --no-meshes --frames 5",
         "bench --segments 32,256 --lights 1,8 --size 48x27 --no-meshes --frames 1 --no-torus --no-aa",
         "an A/B run of minutes at 1920x1080: the same flags, small",

@@ -84,6 +84,10 @@ struct Args {
     /// shading.adaptive_tolerance (default 1).
     #[arg(long, value_name = "STEPS", value_parser = vkshade::shading::parse_tolerance)]
     adaptive_tolerance: Option<f64>,
+    /// With the adaptive mode: also write its promotion map, a PNG of the image's brightness
+    /// with each triangle shaded per fragment in orange and each shaded per vertex in blue.
+    #[arg(long, value_name = "MAP.png")]
+    promotion_map: Option<PathBuf>,
     /// Parse every OBJ file, neither reading nor writing the mesh cache (large OBJ files are
     /// otherwise kept, parsed, in $XDG_CACHE_HOME/vkshade or ~/.cache/vkshade, or
     /// $VKSHADE_CACHE_DIR; VKSHADE_NO_CACHE=1 also turns it off).
@@ -96,7 +100,7 @@ struct Args {
     /// outputs that are already whole images (an empty or truncated one is rendered again).
     /// Each output's format follows its name, as with -o. Image options (anti-aliasing, encoding) come from each
     /// job's scene file, not from the command line.
-    #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16", "adaptive_tolerance"])]
+    #[arg(long, value_name = "JOBS", conflicts_with_all = ["scene", "output", "mode", "width", "height", "explain", "msaa", "supersample", "filter", "encoding", "png16", "adaptive_tolerance", "promotion_map"])]
     batch: Option<PathBuf>,
     /// With --batch: render only shard I of N (images k with k mod N = I), e.g. 0/4.
     #[arg(long, value_name = "I/N", requires = "batch")]
@@ -324,8 +328,19 @@ fn run(args: &Args) -> Result<()> {
     };
     // The sheet is for looking at: always an 8-bit PNG.
     let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
+    if args.promotion_map.is_some() && !modes.contains(&ShadingMode::Adaptive) {
+        bail!(
+            "--promotion-map shows how the adaptive mode shaded each triangle, and this run \
+             renders {}: add it (--mode adaptive, or a list with adaptive)",
+            modes
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     // Refuse a name that is not a file (a FIFO, /dev/null) before any work.
-    for path in outputs.iter().chain(&sheet) {
+    for path in outputs.iter().chain(&sheet).chain(&args.promotion_map) {
         output::resolve(path)?;
     }
     say!(
@@ -414,11 +429,15 @@ fn run(args: &Args) -> Result<()> {
     let encoding = scene.encoding;
     // Each frame is encoded on a thread of its own while the next mode renders; the files are
     // written only after the validation check below.
+    let mut sort = None;
     let encoded = std::thread::scope(|scope| -> Result<Vec<_>> {
         let mut encoders = Vec::new();
         for (&mode, path) in modes.iter().zip(&outputs) {
             let t = Instant::now();
             let frame = renderer.render_for_file(mode.into(), png8)?;
+            if mode == ShadingMode::Adaptive && args.promotion_map.is_some() {
+                sort = Some(renderer.adaptive_sort()?);
+            }
             let timings = frame.timings();
             say!(
                 "{:<9} {:>9.1} ms  gpu {}, submit→fence {:.1} ms, readback {:.1} ms",
@@ -464,6 +483,21 @@ fn run(args: &Args) -> Result<()> {
     for ((frame, bytes, encode_ms), path) in encoded.into_iter().zip(&outputs) {
         files.push((format.extension(), path.clone(), bytes?, encode_ms));
         frames.push(frame);
+    }
+    if let (Some(path), Some(sort)) = (&args.promotion_map, &sort) {
+        let t = Instant::now();
+        let i = modes.iter().position(|&m| m == ShadingMode::Adaptive);
+        let frame = frames[i.expect("checked above")].to_frame();
+        // Which triangle each pixel shows: the f64 reference's rays, at the pixel centers.
+        let reference = vkshade::reference::Reference::new(&eye);
+        let promoted = vkshade::adaptive::promoted_pixels(&reference, sort, eye.width, eye.height);
+        let image = vkshade::adaptive::promotion_map(&frame, &promoted);
+        files.push((
+            "map",
+            path.clone(),
+            output::encode_png_for(path, &image)?,
+            ms(t),
+        ));
     }
     if let Some(path) = sheet {
         let t = Instant::now();

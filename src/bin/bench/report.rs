@@ -182,6 +182,11 @@ pub fn report_text(
         env!("CARGO_MANIFEST_DIR"),
         "/assets/bench/adaptive.md"
     )));
+    s.push('\n');
+    s.push_str(include_str!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/bench/adaptive-verdicts.md"
+    )));
     s.push_str("\n## Findings, measured in this run\n\n");
     s.push_str(&findings(results));
     s.push_str("\n## Plots\n\n");
