@@ -44,6 +44,7 @@ fn main() {
         // varying: a stage with varyings for two-sided lighting only (Gouraud's back colors,
         // which cost a one-sided frame 3 to 7 % on lavapipe) is compiled with and without
         // TWO_SIDED_VARYINGS too (gouraud-two-sided.vert, gouraud-screen-linear-two-sided.vert).
+        // And the adaptive pass has a -generic variant, with the runtime light loop.
         let (stem, ext) = file_name.split_once('.').expect("a stage has an extension");
         let mut variants = vec![(stem.to_string(), Vec::new())];
         for (marker, suffix, define) in [
@@ -56,6 +57,13 @@ fn main() {
                 "#ifdef TWO_SIDED_VARYINGS",
                 "-two-sided",
                 "TWO_SIDED_VARYINGS",
+            ),
+            // The adaptive mode's runtime light loop, for the generic path only (see
+            // glsl/criterion.glsl): adaptive.comp and adaptive-generic.comp.
+            (
+                "#include \"criterion.glsl\"",
+                "-generic",
+                "GENERIC_LIGHT_LOOP",
             ),
         ] {
             if source.contains(marker) {

@@ -339,32 +339,44 @@ float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
     float stop = USE_DEPTH_CUE ? UNBOUNDED : frame.adaptive.x;
     bool covered = true;
     if (GENERIC) {
+#ifdef GENERIC_LIGHT_LOOP
         for (uint i = 0u; i < frame.params.x; ++i) {
-            covered = covered && error <= stop
-                && add_light(lights[i], uint(lights[i].position.w), p, face, n, m, size, wn, n2,
-                             wv, view, error, brightest);
+            if (covered && error <= stop) {
+                covered = add_light(lights[i], uint(lights[i].position.w), p, face, n, m, size,
+                                    wn, n2, wv, view, error, brightest);
+            }
         }
+#else
+        // The runtime light loop is in the -generic variant only (build.rs): GPU-assisted
+        // validation instruments this whole module, and lavapipe refuses the CFG it makes of
+        // that loop ("Invalid back or cross-edge"), so the specialised pipelines go without.
+        return UNBOUNDED;
+#endif
     } else {
         [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
-            covered = covered && error <= stop
-                && add_light(lights[i], LIGHT_POINT, p, face, n, m, size, wn, n2, wv, view, error,
-                             brightest);
+            if (covered && error <= stop) {
+                covered = add_light(lights[i], LIGHT_POINT, p, face, n, m, size, wn, n2, wv,
+                                    view, error, brightest);
+            }
         }
         [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
-            covered = covered && error <= stop
-                && add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, face, n, m, size, wn,
-                             n2, wv, view, error, brightest);
+            if (covered && error <= stop) {
+                covered = add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, face, n, m,
+                                    size, wn, n2, wv, view, error, brightest);
+            }
         }
         [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
-            covered = covered && error <= stop
-                && add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, p, face, n,
-                             m, size, wn, n2, wv, view, error, brightest);
+            if (covered && error <= stop) {
+                covered = add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, p,
+                                    face, n, m, size, wn, n2, wv, view, error, brightest);
+            }
         }
         [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
             uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
-            covered = covered && error <= stop
-                && add_light(lights[first + i], LIGHT_WARN, p, face, n, m, size, wn, n2, wv, view,
-                             error, brightest);
+            if (covered && error <= stop) {
+                covered = add_light(lights[first + i], LIGHT_WARN, p, face, n, m, size, wn, n2,
+                                    wv, view, error, brightest);
+            }
         }
     }
     if (!covered) return UNBOUNDED;

@@ -45,9 +45,16 @@ pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
     (stage("floor.vert"), stage("floor.frag"))
 }
 
-/// A mode's compute pass (flat: one color per triangle; adaptive: the triangles sorted).
-pub fn compute(mode: ShadingMode) -> &'static [u8] {
-    stage(&format!("{}.comp", mode.spec().shaders))
+/// A mode's compute pass (flat: one color per triangle; adaptive: the triangles sorted), in
+/// its `-generic` variant for the generic path where it has one (adaptive: the runtime light
+/// loop, which the specialised variant goes without).
+pub fn compute(mode: ShadingMode, generic: bool) -> &'static [u8] {
+    let name = mode.spec().shaders;
+    let variant = format!("{name}-generic.comp");
+    match SPIRV.iter().find(|(n, _)| generic && *n == variant) {
+        Some((_, bytes)) => bytes,
+        None => stage(&format!("{name}.comp")),
+    }
 }
 
 #[cfg(test)]
@@ -58,7 +65,13 @@ mod tests {
     fn every_mode_has_its_stages() {
         for mode in ShadingMode::ALL {
             if mode.spec().compute_pass {
-                assert_eq!(compute(mode)[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                for generic in [false, true] {
+                    assert_eq!(
+                        compute(mode, generic)[..4],
+                        [0x03, 0x02, 0x23, 0x07],
+                        "{mode:?}"
+                    );
+                }
             }
             if mode.spec().split {
                 continue; // drawn with Gouraud's and Phong's stages
@@ -73,5 +86,10 @@ mod tests {
             }
         }
         assert!(!floor_stages().0.is_empty());
+        // Adaptive's generic variant carries the runtime light loop the specialised one lacks.
+        assert_ne!(
+            compute(ShadingMode::Adaptive, true),
+            compute(ShadingMode::Adaptive, false)
+        );
     }
 }

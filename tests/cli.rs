@@ -152,17 +152,18 @@ fn mode_all_writes_each_mode_and_a_sheet() {
         ],
     );
     assert_ok(&o);
-    for mode in ["flat", "gouraud", "phong", "quadratic"] {
+    for mode in ["flat", "gouraud", "phong", "quadratic", "adaptive"] {
         assert_eq!(
             size(&dir.join(format!("b-{mode}.png"))),
             (160, 120),
             "{mode}"
         );
     }
-    assert_eq!(size(&dir.join("b-sheet.png")), (4 * 160 + 3 * 4, 24 + 120));
+    assert_eq!(size(&dir.join("b-sheet.png")), (5 * 160 + 4 * 4, 24 + 120));
     assert_eq!(
         listing(&dir),
         [
+            "b-adaptive.png",
             "b-flat.png",
             "b-gouraud.png",
             "b-phong.png",

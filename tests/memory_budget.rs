@@ -134,7 +134,7 @@ fn a_job_over_budget_is_refused_with_the_figure_the_limit_and_the_fix() {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(1), "{err}");
     for part in [
-        "in 4 mode(s) needs about",
+        "in 5 mode(s) needs about",
         "render targets",
         "frames",
         "over the memory budget of 512.0 MiB (--max-memory)",

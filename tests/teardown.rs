@@ -115,12 +115,14 @@ fn a_failure_at_any_step_of_construction_leaves_nothing_behind() {
     let watch = ctx.validation_watch();
     let mut scene = common::scene_from(SCENE, None);
     // Every part there is: multisampled targets, flat's compute pass and pulled vertices,
-    // Phong's attributes after the depth pre-pass, the floor.
+    // Phong's attributes after the depth pre-pass, the adaptive mode's pass, index lists and
+    // two pipelines, the floor.
     scene.antialias.msaa = 4;
     let eye = EyeScene::new(&scene);
     let programs = [
         Program::from(ShadingMode::Flat),
         Program::from(ShadingMode::Phong),
+        Program::from(ShadingMode::Adaptive),
         Program::Floor,
     ];
     let options = RenderOptions {

@@ -82,7 +82,12 @@ struct Args {
     /// The adaptive mode's tolerance in 8-bit steps (0 to 255): a triangle is shaded per vertex
     /// only where the bound on its Gouraud error is within it. Overrides the scene's
     /// shading.adaptive_tolerance (default 1).
-    #[arg(long, value_name = "STEPS", value_parser = vkshade::shading::parse_tolerance)]
+    #[arg(
+        long,
+        value_name = "STEPS",
+        allow_negative_numbers = true,
+        value_parser = vkshade::shading::parse_tolerance
+    )]
     adaptive_tolerance: Option<f64>,
     /// With the adaptive mode: also write its promotion map, a PNG of the image's brightness
     /// with each triangle shaded per fragment in orange and each shaded per vertex in blue.

@@ -84,7 +84,12 @@ struct Args {
     #[arg(long)]
     no_depth_prepass: bool,
     /// The adaptive mode's tolerance in 8-bit steps (0 to 255) [default: 1]
-    #[arg(long, value_name = "STEPS", value_parser = vkshade::shading::parse_tolerance)]
+    #[arg(
+        long,
+        value_name = "STEPS",
+        allow_negative_numbers = true,
+        value_parser = vkshade::shading::parse_tolerance
+    )]
     adaptive_tolerance: Option<f64>,
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]

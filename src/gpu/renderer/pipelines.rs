@@ -97,7 +97,7 @@ impl<'c> Pipelines<'c> {
         for &program in &plan.programs {
             if let Program::Shade(mode) = program {
                 if mode.spec().compute_pass {
-                    let spirv = shaders::compute(mode);
+                    let spirv = shaders::compute(mode, plan.generic);
                     compute.push((
                         mode,
                         create_compute_pipeline(ctx, spirv, layout, &constants)?,
