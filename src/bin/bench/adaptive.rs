@@ -135,31 +135,16 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
                 mesh_truth = case::truth(&case, 4);
                 &mesh_truth
             };
-            let (result, images) = case::run_case(&ctx, &case, truth, &run)?;
-            let mut scene = case::scene(&case);
-            scene.adaptive_tolerance = run.adaptive_tolerance;
-            let eye = EyeScene::new(&scene);
-            let frame = |m| frame_of(&images.frames, m).context("every mode was rendered");
-            let sort = images
-                .sort
-                .as_ref()
-                .context("the adaptive mode was rendered")?;
-            let (record, map) = record(
-                sort,
-                &eye,
-                truth,
-                frame(ShadingMode::Adaptive)?,
-                frame(ShadingMode::Phong)?,
-            );
+            let (row, map) = measure(&ctx, &case, truth, &run)?;
             crate::note(&format!(
                 "{} L{n}: promoted {:.0}% of pixels",
                 geometry.name(),
-                100.0 * record.promoted_pixels
+                100.0 * row.record.promoted_pixels
             ));
             if n == 8 {
                 maps.push((geometry.name(), map));
             }
-            rows.push(Row { result, record });
+            rows.push(row);
         }
     }
     // The tolerance's trade, on one fine sphere and one mesh at the middle light count.
@@ -182,28 +167,13 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
                 adaptive_tolerance: tolerance,
                 ..run
             };
-            let (result, images) = case::run_case(&ctx, &case, &truth, &options)?;
-            let mut scene = case::scene(&case);
-            scene.adaptive_tolerance = tolerance;
-            let eye = EyeScene::new(&scene);
-            let frame = |m| frame_of(&images.frames, m).context("every mode was rendered");
-            let sort = images
-                .sort
-                .as_ref()
-                .context("the adaptive mode was rendered")?;
-            let (record, _) = record(
-                sort,
-                &eye,
-                &truth,
-                frame(ShadingMode::Adaptive)?,
-                frame(ShadingMode::Phong)?,
-            );
+            let (row, _) = measure(&ctx, &case, &truth, &options)?;
             crate::note(&format!(
                 "{} tolerance {tolerance}: promoted {:.0}% of pixels",
                 geometry.name(),
-                100.0 * record.promoted_pixels
+                100.0 * row.record.promoted_pixels
             ));
-            sweep.push((tolerance, Row { result, record }));
+            sweep.push((tolerance, row));
         }
     }
     let results: Vec<CaseResult> = rows.iter().map(|r| r.result.clone()).collect();
@@ -264,6 +234,33 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
         crate::report::splice_report_section(HEADING, &text)?;
     }
     Ok(())
+}
+
+/// One case run (every mode, side by side) and the adaptive mode's record and promotion map.
+fn measure(
+    ctx: &vkshade::gpu::Context,
+    case: &Case,
+    truth: &Truth,
+    run: &RunOptions,
+) -> anyhow::Result<(Row, image::RgbImage)> {
+    use anyhow::Context as _;
+    let (result, images) = case::run_case(ctx, case, truth, run)?;
+    let mut scene = case::scene(case);
+    scene.adaptive_tolerance = run.adaptive_tolerance;
+    let eye = EyeScene::new(&scene);
+    let frame = |m| frame_of(&images.frames, m).context("every mode was rendered");
+    let sort = images
+        .sort
+        .as_ref()
+        .context("the adaptive mode was rendered")?;
+    let (record, map) = record(
+        sort,
+        &eye,
+        truth,
+        frame(ShadingMode::Adaptive)?,
+        frame(ShadingMode::Phong)?,
+    );
+    Ok((Row { result, record }, map))
 }
 
 pub const HEADING: &str = "## Adaptive shading: Phong's error at Gouraud's cost";

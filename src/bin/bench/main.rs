@@ -29,7 +29,7 @@ use vkshade::gpu::{Context, ContextOptions};
 #[derive(Parser)]
 #[command(
     version,
-    about = "Benchmark: error against run time for flat, Gouraud, Phong and quadratic shading",
+    about = "Benchmark: error against run time for flat, Gouraud, Phong, quadratic and adaptive shading",
     after_help = "Examples:\n  \
         bench --quick                 a small sweep (under a minute), checked for consistency\n  \
         bench                         the full sweep -> bench-out/\n  \
