@@ -1,7 +1,7 @@
 //! `bench`: error against run time for every shading mode, measured side by side on one device.
 //!
 //! Sweeps geometry (an analytic sphere and torus at many tessellations, and real meshes) × light
-//! count × resolution; for each case it times the floor (geometry only) and the four modes in one
+//! count × resolution; for each case it times the floor (geometry only) and every mode in one
 //! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
 //! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
 
