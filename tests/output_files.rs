@@ -143,6 +143,7 @@ fn a_set_that_fails_half_way_leaves_every_old_file_as_it_was() {
         "b-gouraud.png",
         "b-phong.png",
         "b-quadratic.png",
+        "b-adaptive.png",
         "b-sheet.png",
     ];
     for name in names {
@@ -155,7 +156,7 @@ fn a_set_that_fails_half_way_leaves_every_old_file_as_it_was() {
         &with_small(&["--mode", "all", "-o", "b.png"]),
     );
     let staged = wait_for_pause(&mut child, &marker);
-    assert_eq!(staged.len(), 5, "{staged:?}");
+    assert_eq!(staged.len(), names.len(), "{staged:?}");
     // While paused, the fourth file's name becomes a folder that a rename cannot replace.
     std::fs::remove_file(dir.join("b-quadratic.png")).unwrap();
     std::fs::create_dir_all(dir.join("b-quadratic.png/in-the-way")).unwrap();
