@@ -186,6 +186,19 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
         )?;
         figures.push(stem);
     }
+    let mut traded: Vec<String> = sweep
+        .iter()
+        .map(|(_, r)| r.result.case.geometry.name())
+        .collect();
+    traded.dedup();
+    for name in &traded {
+        let stem = format!("adaptive-tolerance-{name}");
+        tolerance_plot(&sweep, name).write(
+            &args.out.join(format!("{stem}.svg")),
+            &args.out.join(format!("{stem}.png")),
+        )?;
+        figures.push(stem);
+    }
     if results
         .iter()
         .any(|r| matches!(r.case.geometry, Geometry::Mesh { .. }))
@@ -267,6 +280,47 @@ pub const HEADING: &str = "## Adaptive shading: Phong's error at Gouraud's cost"
 
 fn steps(x: f64) -> String {
     format!("{:.2}", x * 255.0)
+}
+
+/// The tolerance's trade on one geometry: the adaptive mode's curve over the tolerances, and the
+/// other modes' points from the run at the default tolerance (labels: tolerance, steps).
+fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
+    use crate::plot::{Plot, Point, Series};
+    let rows: Vec<&(f64, Row)> = sweep
+        .iter()
+        .filter(|(_, r)| r.result.case.geometry.name() == geometry)
+        .collect();
+    let point = |r: &CaseResult, m, label: String| {
+        mode(r, m).map(|result| Point {
+            x: result.timing.frame_ms.median,
+            y: result.errors.interior.rmse,
+            label,
+        })
+    };
+    let series = crate::figures::MODE_COLORS
+        .iter()
+        .map(|&(m, color)| Series {
+            name: m.name().into(),
+            color,
+            points: if m == ShadingMode::Adaptive {
+                rows.iter()
+                    .filter_map(|(t, r)| point(&r.result, m, format!("{t}")))
+                    .collect()
+            } else {
+                rows.iter()
+                    .filter(|(t, _)| *t == vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE)
+                    .filter_map(|(_, r)| point(&r.result, m, String::new()))
+                    .collect()
+            },
+        })
+        .collect();
+    let lights = rows.first().map_or(0, |(_, r)| r.result.case.lights);
+    Plot {
+        title: format!("{geometry}, {lights} lights: adaptive over its tolerance (labels: steps)"),
+        x_label: "median frame time, ms (submit to fence)".into(),
+        y_label: "interior RMSE vs f64 truth".into(),
+        series,
+    }
 }
 
 /// Interior RMSE against median frame time on the meshes, one curve per mode (labels: mesh).
@@ -419,6 +473,9 @@ pub fn markdown(
         s.push('\n');
     }
     for stem in figures {
+        if stem.starts_with("adaptive-meshes") {
+            let _ = writeln!(s, "On the meshes' plots each mode's two points are the teapot and the bunny: the line between them only groups the mode, and the front runs across both meshes.\n");
+        }
         let _ = writeln!(s, "![{stem}](assets/bench/{stem}.png)\n");
     }
     if !maps.is_empty() {
