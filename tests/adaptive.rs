@@ -2,6 +2,7 @@
 //! highlight inside is promoted, a flat-lit one is not), and its image keeps the criterion's
 //! promise: wherever a triangle was shaded per vertex, the image is within that triangle's bound
 //! (and so within the tolerance) of Phong's, on a sweep of tessellations, exponents and lights.
+//! Also `render --promotion-map`, and the tolerance's range in scene files.
 
 mod common;
 
@@ -289,4 +290,15 @@ position = [2.0, 3.0, 3.0]
         "{err}"
     );
     assert!(!dir.path().join("b.png").exists() && !dir.path().join("m2.png").exists());
+}
+
+/// The tolerance is held to its range, and the message names the field and the range.
+#[test]
+fn adaptive_tolerance_out_of_range() {
+    for value in ["-1.0", "256.0", "nan"] {
+        common::scene_text::assert_error(
+            &common::scene_text::with_camera(&format!("[shading]\nadaptive_tolerance = {value}\n")),
+            &["shading.adaptive_tolerance", "8-bit steps from 0", "255"],
+        );
+    }
 }

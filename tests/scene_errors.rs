@@ -284,16 +284,6 @@ fn unknown_shading_mode() {
 }
 
 #[test]
-fn adaptive_tolerance_out_of_range() {
-    for value in ["-1.0", "256.0", "nan"] {
-        assert_error(
-            &with_camera(&format!("[shading]\nadaptive_tolerance = {value}\n")),
-            &["shading.adaptive_tolerance", "8-bit steps from 0", "255"],
-        );
-    }
-}
-
-#[test]
 fn unknown_interpolation() {
     assert_error(
         &with_camera("[shading]\ninterpolation = \"affine\"\n"),
