@@ -5,13 +5,18 @@
 #   scripts/run.sh bench [--quick|--report]   error against run time (see BENCHMARKS.md)
 #   scripts/run.sh gallery                   renders assets/gallery/*.toml to assets/gallery/images/
 #   scripts/run.sh setup                     only installs and configures
-# Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer, GNU
-# parallel for the batch tests and Debian's static shaderc), then builds with cargo.
+# Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer and
+# Debian's static shaderc; for test and setup also GNU parallel and a single-node Slurm, which
+# the scale-out tests run), then builds with cargo.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
-packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers libshaderc-dev g++ parallel)
+packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers libshaderc-dev g++)
+cmd=${1:-render}
+case "$cmd" in
+  test | setup) packages+=(parallel slurmctld slurmd slurm-client munge) ;;
+esac
 
 install_missing() {
   command -v dpkg-query >/dev/null || return 0 # not Debian/Ubuntu: the README lists what to install
@@ -39,7 +44,6 @@ install_missing
 need_cargo
 scripts/shaderc-config.sh
 
-cmd=${1:-render}
 [ $# -gt 0 ] && shift
 case "$cmd" in
   render) exec cargo run --release --quiet --bin render -- "$@" ;;

@@ -34,6 +34,7 @@ const PROGRAMS: &[&str] = &[
     "cargo",
     "parallel",
     "sbatch",
+    "scripts/slurm-local.sh",
     "kubectl",
     "sha256sum",
     "cd",
@@ -48,10 +49,6 @@ enum How {
     Instead(&'static str, i32, &'static str),
     /// Not run by this test: where it is proven instead.
     Elsewhere(&'static str),
-    /// A Slurm job script: run with bash once per array task (`SLURM_ARRAY_TASK_ID` 0 to 7), in
-    /// a folder holding a `jobs.toml`, as Slurm would start it; the tasks together must render
-    /// every image of the batch.
-    SlurmArray,
 }
 
 /// A command as a document shows it, how it is checked, and the files (in the copy) it must
@@ -99,12 +96,16 @@ macro_rules! small_sweep {
     };
 }
 
-/// The README's Slurm job script, as shown (the coverage test holds the two equal).
+/// The README's Slurm job script, as shown: `assets/batch/render.sbatch`, which
+/// tests/slurm.rs holds the README to and submits.
 const SLURM_SCRIPT: &str = "#!/bin/bash
 #SBATCH --job-name=vkshade
 #SBATCH --array=0-7
-#SBATCH --cpus-per-task=8
+#SBATCH --cpus-per-task=2
 #SBATCH --output=render-%A_%a.log
+# `sbatch render.sbatch` in the folder holding jobs.toml: task I of 8 renders the images k
+# with k mod 8 = I and skips those already whole. The 8 in --shard is the array's size, not
+# $SLURM_ARRAY_TASK_COUNT, so `sbatch --array=5 render.sbatch` reruns task 5 alone.
 export LP_NUM_THREADS=$SLURM_CPUS_PER_TASK   # lavapipe's render threads: the task's cores
 render --batch jobs.toml --shard $SLURM_ARRAY_TASK_ID/8";
 
@@ -253,14 +254,14 @@ const EXAMPLES: &[Example] = &[
         &[],
     ),
     elsewhere("sha256sum -c", "the tail of the checksum command above"),
-    Example {
-        shown: SLURM_SCRIPT,
-        how: How::SlurmArray,
-        writes: &[],
-    },
-    elsewhere("sbatch render.sbatch", "needs a Slurm cluster; the script it submits runs above, once per array task"),
-    elsewhere("sbatch --array=5 render.sbatch", "needs a Slurm cluster; the script it submits runs above, once per array task"),
-    elsewhere("kubectl apply -f render-job.yaml", "needs a Kubernetes cluster; the README says it is untested"),
+    elsewhere(SLURM_SCRIPT, "tests/slurm.rs submits it, unchanged, to a real single-node Slurm"),
+    elsewhere("sbatch render.sbatch", "tests/slurm.rs submits it to a real single-node Slurm"),
+    elsewhere("sbatch --array=5 render.sbatch", "tests/slurm.rs resubmits a cancelled task so (task 3)"),
+    elsewhere("sbatch --array=3 render.sbatch", "tests/slurm.rs runs it after cancelling task 3"),
+    elsewhere("scripts/slurm-local.sh start DIR", "tests/slurm.rs starts its Slurm with it"),
+    elsewhere("scripts/slurm-local.sh stop DIR", "the same script's stop; tests/slurm.rs stops the daemons by the PIDs it writes"),
+    elsewhere("render --batch jobs.toml --shard $JOB_COMPLETION_INDEX/N", "the manifest's command, N = 8: tests/kubernetes.rs runs it once per index"),
+    elsewhere("kubectl apply -f render-job.yaml", "needs a Kubernetes cluster; tests/kubernetes.rs checks the manifest and runs its command per index; the README says it is untested"),
     elsewhere(
         "parallel render --batch jobs.toml --shard {}/4 ::: 0 1 2 3",
         "tests/batch.rs runs it and compares it with a single-process batch",
@@ -430,10 +431,6 @@ fn documented_commands_run_in_a_fresh_copy() {
                 eprintln!("`{}`: not run here: {proof}", example.shown);
                 continue;
             }
-            How::SlurmArray => {
-                run_slurm_script(&copy, &target, example.shown);
-                continue;
-            }
         };
         eprintln!("$ {command}");
         let started = std::time::Instant::now();
@@ -461,38 +458,6 @@ fn documented_commands_run_in_a_fresh_copy() {
                 meta.is_ok_and(|m| m.len() > 0 && m.modified().is_ok_and(|t| t >= written_after));
             assert!(fresh, "`{command}` did not write {file}");
         }
-    }
-}
-
-/// Runs a Slurm job script as each task of its 8-task array would run it, and checks that the
-/// tasks together wrote every image of a small batch, each once.
-fn run_slurm_script(copy: &Path, target: &Path, script: &str) {
-    let work = copy.join("slurm-work");
-    std::fs::create_dir(&work).expect("create the Slurm work folder");
-    std::fs::write(work.join("render.sbatch"), script).expect("write render.sbatch");
-    std::fs::write(
-        work.join("jobs.toml"),
-        "scene = \"../assets/scenes/default.toml\"\n\
-         [[jobs]]\noutput = \"spin.png\"\nframes = 11\nwidth = 64\nheight = 48\n\
-         orbit = { radius = 6.0, height = 2.0 }\n",
-    )
-    .expect("write jobs.toml");
-    for task in 0..8 {
-        eprintln!("$ SLURM_ARRAY_TASK_ID={task} bash render.sbatch");
-        let output = shell(
-            &work,
-            target,
-            &format!("SLURM_ARRAY_TASK_ID={task} SLURM_CPUS_PER_TASK=2 bash render.sbatch"),
-        );
-        assert!(
-            output.status.success(),
-            "array task {task} of the README's Slurm script failed:\n{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-    }
-    for frame in 0..11 {
-        let file = work.join(format!("spin-{frame:04}.png"));
-        assert!(file.is_file(), "no array task wrote {}", file.display());
     }
 }
 
