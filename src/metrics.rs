@@ -7,7 +7,7 @@ use crate::reference::Truth;
 
 /// Error statistics over one class of pixels. The per-pixel error is the largest absolute
 /// difference over the three channels; RMSE and PSNR use every channel value.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ErrorStats {
     pub pixels: usize,
     pub rmse: f64,
@@ -21,7 +21,7 @@ pub struct ErrorStats {
     pub over_8_255: f64,
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImageErrors {
     /// Pixels the truth covers fully (every subsample hits an object) and the frame covers fully
     /// too (alpha 1): the shading error.

@@ -1,9 +1,9 @@
 //! Shading modes and the scene-wide choices that select how the lighting model is evaluated.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Where the lighting model is evaluated. Each mode is its own graphics pipeline.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ShadingMode {
     /// One color per triangle.

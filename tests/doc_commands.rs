@@ -188,6 +188,21 @@ const EXAMPLES: &[Example] = &[
         "bench --report",
         "`scripts/run.sh bench --report` runs this binary with these flags",
     ),
+    run("bench --shard 0/3 --out s0 --quick", &["s0/shard.toml"]),
+    instead(
+        "bench --merge s0 s1 s2 --out merged",
+        "bench --shard 1/3 --out s1 --quick && bench --shard 2/3 --out s2 --quick && bench --merge s0 s1 s2 --out merged",
+        "the README's `...`: shards 1/3 and 2/3 first, as the comment says",
+        &["merged/results.csv", "merged/results.md", "merged/heat-sphere-32-phong.png"],
+    ),
+    elsewhere(
+        "bench --shard I/N --out DIR",
+        "the synopsis of `bench --shard 0/3 --out s0 --quick`, which runs above",
+    ),
+    elsewhere(
+        "bench --merge DIR... --out OUT",
+        "the synopsis of `bench --merge s0 s1 s2 --out merged`, which runs above",
+    ),
     run("scripts/run.sh bench --stability", &["STABILITY.md"]),
     instead(
         "scripts/run.sh bench --scene assets/scenes/teapot.toml --frames 20",

@@ -66,7 +66,8 @@ fn readme_shows_the_manifest_and_it_is_an_indexed_job_of_its_shard_count() {
         "README.md must show assets/batch/render-job.yaml verbatim in a yaml block"
     );
     assert!(
-        readme.contains("never run\nagainst a cluster") || readme.contains("never run against a cluster"),
+        readme.contains("never run\nagainst a cluster")
+            || readme.contains("never run against a cluster"),
         "README.md must say the manifest is untested against a cluster"
     );
 
@@ -105,7 +106,9 @@ fn readme_shows_the_manifest_and_it_is_an_indexed_job_of_its_shard_count() {
         .find(|v| v["name"].as_str() == Some(volume_name))
         .unwrap_or_else(|| panic!("no volume named {volume_name}"));
     assert!(
-        volume["persistentVolumeClaim"]["claimName"].as_str().is_some(),
+        volume["persistentVolumeClaim"]["claimName"]
+            .as_str()
+            .is_some(),
         "the work volume is a persistent volume claim (shared by every pod)"
     );
     // lavapipe's threads are the cores the pod asks for.
@@ -117,7 +120,10 @@ fn readme_shows_the_manifest_and_it_is_an_indexed_job_of_its_shard_count() {
         .expect("LP_NUM_THREADS is set");
     assert_eq!(
         threads,
-        str_at(&container["resources"]["requests"]["cpu"], "the cpu request")
+        str_at(
+            &container["resources"]["requests"]["cpu"],
+            "the cpu request"
+        )
     );
 }
 
@@ -175,6 +181,11 @@ fn the_manifests_command_renders_each_image_once_over_its_indices() {
         );
     }
     rendered.sort();
-    let expected: Vec<String> = (0..images).map(|k| format!("out/spin-{k:04}.png")).collect();
-    assert_eq!(rendered, expected, "each image exactly once over the indices");
+    let expected: Vec<String> = (0..images)
+        .map(|k| format!("out/spin-{k:04}.png"))
+        .collect();
+    assert_eq!(
+        rendered, expected,
+        "each image exactly once over the indices"
+    );
 }

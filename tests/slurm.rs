@@ -105,7 +105,10 @@ impl Slurm {
 
     /// Whether any task of the job is still pending or running.
     fn active(&self, job: &str) -> bool {
-        !self.run("squeue", &["-h", "-j", job, "-o", "%i"]).trim().is_empty()
+        !self
+            .run("squeue", &["-h", "-j", job, "-o", "%i"])
+            .trim()
+            .is_empty()
     }
 
     fn wait(&self, job: &str) {
@@ -141,7 +144,10 @@ impl Slurm {
 
 impl Drop for Slurm {
     fn drop(&mut self) {
-        let _ = self.command("scancel").args(["--full", "--user=root"]).output();
+        let _ = self
+            .command("scancel")
+            .args(["--full", "--user=root"])
+            .output();
         for name in ["slurmd", "slurmctld", "munged"] {
             let Ok(pid) = std::fs::read_to_string(self.dir.join(format!("{name}.pid"))) else {
                 continue;
@@ -258,8 +264,14 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     let mine: Vec<String> = (TASK_TO_CANCEL..FRAMES).step_by(TASKS).map(image).collect();
     let start = Instant::now();
     while !mine.iter().any(|n| work.join("out").join(n).exists()) {
-        assert!(slurm.active(&job), "the array ended before task {TASK_TO_CANCEL} wrote an image");
-        assert!(start.elapsed() < Duration::from_secs(600), "task {TASK_TO_CANCEL} never wrote an image");
+        assert!(
+            slurm.active(&job),
+            "the array ended before task {TASK_TO_CANCEL} wrote an image"
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(600),
+            "task {TASK_TO_CANCEL} never wrote an image"
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
     slurm.run("scancel", &[&format!("{job}_{TASK_TO_CANCEL}")]);

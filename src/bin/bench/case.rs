@@ -227,7 +227,7 @@ pub fn scene(case: &Case) -> Scene {
 }
 
 /// How long things took for one program in one case.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct Timing {
     /// The first frame after pipeline creation (lavapipe compiles shaders at the first draw).
     pub first_frame_ms: f64,
@@ -242,7 +242,7 @@ pub struct Timing {
     pub downsample_ms: Spread,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ModeResult {
     pub mode: ShadingMode,
     pub timing: Timing,

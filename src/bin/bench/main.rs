@@ -9,8 +9,10 @@ mod adaptive;
 mod batch_cost;
 mod case;
 mod figures;
+mod merge;
 mod plot;
 mod report;
+mod shard;
 mod specialization;
 mod stability;
 mod steady;
@@ -34,6 +36,8 @@ use vkshade::gpu::{Context, ContextOptions};
         bench --quick                 a small sweep (under a minute), checked for consistency\n  \
         bench                         the full sweep -> bench-out/\n  \
         bench --report                the full sweep, and BENCHMARKS.md with its figures in assets/bench/\n  \
+        bench --shard 0/4 --out s0    a quarter of the sweep (then 1/4, 2/4, 3/4 anywhere alike)\n  \
+        bench --merge s0 s1 s2 s3     the four shards' results as one run's -> bench-out/\n  \
         bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
         bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md\n  \
         bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md\n  \
@@ -43,9 +47,29 @@ struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
     #[arg(long)]
     quick: bool,
-    /// Output folder for the CSV, table, plots and heat maps.
+    /// Output folder for the CSV, table, plots and heat maps (with --shard, for the shard's
+    /// record, shard.toml).
     #[arg(long, default_value = "bench-out")]
     out: PathBuf,
+    /// Run share I (0-based) of N of the sweep: its units (cases, anti-aliasing settings, the
+    /// specialisation comparison) k with k mod N = I. Writes <out>/shard.toml (and the heat
+    /// maps where its share has their case); `bench --merge` builds the outputs from all N.
+    #[arg(
+        long,
+        value_name = "I/N",
+        conflicts_with_all = ["merge", "report", "stability", "batch_cost", "specialization", "adaptive", "scene"]
+    )]
+    shard: Option<vkshade::batch::Shard>,
+    /// Instead of the sweep: merge the folders of every shard of one `bench --shard I/N` run
+    /// into --out: the same CSV, tables and plots (and with --report BENCHMARKS.md) as one
+    /// process writes. Refuses shards of different sweeps or machines.
+    #[arg(
+        long,
+        value_name = "DIR",
+        num_args = 1..,
+        conflicts_with_all = ["quick", "frames", "segments", "torus", "no_torus", "lights", "size", "no_meshes", "no_aa", "no_depth_prepass", "adaptive_tolerance", "validate", "device", "stability", "batch_cost", "specialization", "adaptive", "scene"]
+    )]
+    merge: Option<Vec<PathBuf>>,
     /// Also write BENCHMARKS.md (project root) and copy its figures into assets/bench/.
     #[arg(long)]
     report: bool,

@@ -196,7 +196,7 @@ pub fn specialization_markdown(
 
 /// `bench --specialization`: only the specialisation comparison.
 pub fn run_specialization(args: &Args) -> Result<()> {
-    let sweep = sweep(args);
+    let sweep = sweep(&crate::sweep::SweepSpec::of(args));
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let ctx = context(args)?;

@@ -1,24 +1,17 @@
-//! The sweep: which cases (geometry × lights × resolution, and the anti-aliasing axis), run
-//! round-robin on one device, written as CSV, tables and plots, and checked for consistency.
-
-use std::collections::HashMap;
-use std::path::Path;
+//! The sweep: which cases (geometry × lights × resolution, and the anti-aliasing axis), and
+//! the consistency checks its results must pass. `shard` runs it (all of it, or a share) and
+//! `merge` writes its CSV, tables and plots.
 
 use anyhow::{bail, Context as _, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use vkshade::antialias::{Antialias, Filter};
-use vkshade::gpu::msaa_sample_counts;
-use vkshade::output;
-use vkshade::reference::Truth;
+use vkshade::batch::Shard;
 use vkshade::shading::ShadingMode;
 
-use crate::case::{self, Case, CaseResult, Geometry, RunOptions};
-use crate::figures::{antialias_plot, error_plot};
-use crate::report::{mode, write_report};
-use crate::specialization::specialization_table;
-use crate::tables::{antialias_markdown, to_csv, to_markdown};
-use crate::{context, ctx_line, note, Args};
+use crate::case::{CaseResult, Geometry, RunOptions};
+use crate::report::mode;
+use crate::shard::{self, Plan};
+use crate::{merge, Args};
 
 pub struct Sweep {
     pub segments: Vec<u32>,
@@ -64,7 +57,42 @@ pub fn parse_size(text: &str) -> std::result::Result<(u32, u32), String> {
     Ok((parse(w)?, parse(h)?))
 }
 
-pub fn sweep(args: &Args) -> Sweep {
+/// The flags that define a sweep. Every shard records them, so a merge rebuilds the same sweep
+/// and refuses shards of different ones.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SweepSpec {
+    pub quick: bool,
+    pub frames: Option<usize>,
+    pub segments: Option<Vec<u32>>,
+    pub torus: Option<Vec<u32>>,
+    pub no_torus: bool,
+    pub lights: Option<Vec<usize>>,
+    pub size: Option<Vec<(u32, u32)>>,
+    pub no_meshes: bool,
+    pub no_aa: bool,
+    pub no_depth_prepass: bool,
+    pub adaptive_tolerance: f64,
+}
+
+impl SweepSpec {
+    pub fn of(args: &Args) -> SweepSpec {
+        SweepSpec {
+            quick: args.quick,
+            frames: args.frames,
+            segments: args.segments.clone(),
+            torus: args.torus.clone(),
+            no_torus: args.no_torus,
+            lights: args.lights.clone(),
+            size: args.size.clone(),
+            no_meshes: args.no_meshes,
+            no_aa: args.no_aa,
+            no_depth_prepass: args.no_depth_prepass,
+            adaptive_tolerance: args.adaptive_tolerance(),
+        }
+    }
+}
+
+pub fn sweep(args: &SweepSpec) -> Sweep {
     let mut sweep = default_sweep(args);
     if let Some(s) = &args.segments {
         sweep.segments = s.clone();
@@ -105,7 +133,7 @@ pub fn sweep(args: &Args) -> Sweep {
     sweep
 }
 
-pub fn default_sweep(args: &Args) -> Sweep {
+pub fn default_sweep(args: &SweepSpec) -> Sweep {
     if args.quick {
         Sweep {
             segments: vec![8, 32, 128],
@@ -117,13 +145,13 @@ pub fn default_sweep(args: &Args) -> Sweep {
                 warmup: 1,
                 frames: args.frames.unwrap_or(5),
                 depth_prepass: !args.no_depth_prepass,
-                adaptive_tolerance: args.adaptive_tolerance(),
+                adaptive_tolerance: args.adaptive_tolerance,
             },
             special: RunOptions {
                 warmup: 1,
                 frames: args.frames.unwrap_or(5),
                 depth_prepass: !args.no_depth_prepass,
-                adaptive_tolerance: args.adaptive_tolerance(),
+                adaptive_tolerance: args.adaptive_tolerance,
             },
             truth_samples: 4,
             aa: vec![msaa(4), supersample(2, Filter::Box)],
@@ -140,13 +168,13 @@ pub fn default_sweep(args: &Args) -> Sweep {
                 warmup: 3,
                 frames: args.frames.unwrap_or(15),
                 depth_prepass: !args.no_depth_prepass,
-                adaptive_tolerance: args.adaptive_tolerance(),
+                adaptive_tolerance: args.adaptive_tolerance,
             },
             special: RunOptions {
                 warmup: 5,
                 frames: args.frames.unwrap_or(40),
                 depth_prepass: !args.no_depth_prepass,
-                adaptive_tolerance: args.adaptive_tolerance(),
+                adaptive_tolerance: args.adaptive_tolerance,
             },
             truth_samples: 4,
             aa: vec![
@@ -165,255 +193,27 @@ pub fn default_sweep(args: &Args) -> Sweep {
     }
 }
 
-/// The sweep, as `bench` without a mode flag runs it.
+/// The sweep, as `bench` without a mode flag runs it: the whole sweep in one process (a single
+/// shard, merged at once), a share of it (`--shard I/N`), or the merge of shards' folders.
 pub fn run(args: &Args) -> Result<()> {
-    let sweep = sweep(args);
+    if let Some(dirs) = &args.merge {
+        return merge::merge(args, dirs);
+    }
+    let spec = SweepSpec::of(args);
+    let plan = Plan::new(&spec)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let mut geometries: Vec<Geometry> = sweep
-        .segments
-        .iter()
-        .map(|&segments| Geometry::Sphere { segments })
-        .chain(
-            sweep
-                .tori
-                .iter()
-                .map(|&segments| Geometry::Torus { segments }),
-        )
-        .collect();
-    // The project's own copies (a clone is complete); a missing one is an error, not a skip.
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
-    for (name, file) in &sweep.meshes {
-        geometries.push(Geometry::load(name, &models.join(file))?);
+    let share = args.shard.unwrap_or(Shard::ALL);
+    let record = shard::run_share(args, &spec, &plan, share)?;
+    shard::write_record(&args.out, &record)?;
+    if args.shard.is_none() {
+        return merge::write_outputs(&plan, &[(args.out.clone(), record)], &args.out, args.report);
     }
-    let mut cases = Vec::new();
-    for &(width, height) in &sweep.resolutions {
-        for &lights in &sweep.lights {
-            for geometry in &geometries {
-                cases.push(Case {
-                    geometry: geometry.clone(),
-                    lights,
-                    width,
-                    height,
-                    antialias: Antialias::default(),
-                });
-            }
-        }
-    }
-
-    if cases.is_empty() {
-        bail!("the sweep is empty: give at least one of --segments or a mesh, and --lights and --size");
-    }
-    let ctx = context(args)?;
-    let (driver, driver_info) = ctx.driver_info();
-    eprintln!(
-        "device: {} ({driver}, {driver_info}); {} cases",
-        ctx.device_name(),
-        cases.len()
-    );
-
-    let progress = ProgressBar::new(cases.len() as u64);
-    progress.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed_precise} eta {eta} {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    // The sphere's and torus's truth is the exact surface: one per (shape, lights, resolution),
-    // whatever the tessellation.
-    let mut analytic_truths: HashMap<(&str, usize, u32, u32), Truth> = HashMap::new();
-    let mut results = Vec::new();
-    let mut heat_case = None;
-    for case in &cases {
-        progress.set_message(format!(
-            "{} L{} {}x{}",
-            case.geometry.name(),
-            case.lights,
-            case.width,
-            case.height
-        ));
-        let mesh_truth;
-        let truth = match case.geometry.analytic() {
-            Some(shape) => &*analytic_truths
-                .entry((shape, case.lights, case.width, case.height))
-                .or_insert_with(|| case::truth(case, sweep.truth_samples)),
-            None => {
-                mesh_truth = case::truth(case, sweep.truth_samples);
-                &mesh_truth
-            }
-        };
-        let (result, images) = case::run_case(&ctx, case, truth, &sweep.run)?;
-        note(&format!(
-            "case {}/{}: {} L{} {}x{}",
-            results.len() + 1,
-            cases.len(),
-            case.geometry.name(),
-            case.lights,
-            case.width,
-            case.height
-        ));
-        // Heat maps of one telling case: a coarse sphere, several lights, the first resolution.
-        let telling = matches!(case.geometry, Geometry::Sphere { segments } if Some(&segments) == sweep.segments.get(1).or(sweep.segments.first()))
-            && case.lights == *sweep.lights.last().unwrap_or(&1)
-            && sweep.resolutions.first() == Some(&(case.width, case.height));
-        if telling {
-            heat_case = Some((case.clone(), truth.to_frame(), images));
-        }
-        results.push(result);
-        progress.inc(1);
-    }
-    progress.finish_and_clear();
-
-    // The anti-aliasing axis, each setting beside the same case without it.
-    let offered = msaa_sample_counts(&ctx);
-    let mut aa_results: Vec<CaseResult> = Vec::new();
-    for geometry in &sweep.aa_geometries {
-        let (Some(&lights), Some(&(width, height))) =
-            (sweep.lights.first(), sweep.resolutions.first())
-        else {
-            break;
-        };
-        let base = Case {
-            geometry: geometry.clone(),
-            lights,
-            width,
-            height,
-            antialias: Antialias::default(),
-        };
-        let mesh_truth;
-        let truth = match geometry.analytic() {
-            Some(shape) => &*analytic_truths
-                .entry((shape, lights, width, height))
-                .or_insert_with(|| case::truth(&base, sweep.truth_samples)),
-            None => {
-                mesh_truth = case::truth(&base, sweep.truth_samples);
-                &mesh_truth
-            }
-        };
-        let same = |r: &&CaseResult| {
-            r.case.geometry.name() == base.geometry.name()
-                && (r.case.lights, r.case.width, r.case.height) == (lights, width, height)
-        };
-        let plain = match results.iter().find(same) {
-            Some(r) => r.clone(),
-            None => case::run_case(&ctx, &base, truth, &sweep.run)?.0,
-        };
-        aa_results.push(plain);
-        for &antialias in &sweep.aa {
-            if !offered.contains(&antialias.msaa) {
-                eprintln!(
-                    "SKIPPED {}: this device offers {offered:?} samples per pixel",
-                    antialias.label()
-                );
-                continue;
-            }
-            let case = Case {
-                antialias,
-                ..base.clone()
-            };
-            note(&format!(
-                "anti-aliasing: {} {}",
-                geometry.name(),
-                antialias.label()
-            ));
-            aa_results.push(case::run_case(&ctx, &case, truth, &sweep.run)?.0);
-        }
-    }
-
-    check_consistency(&results)?;
-    check_antialiasing(&aa_results)?;
-    let csv = args.out.join("results.csv");
-    let all: Vec<CaseResult> = results
-        .iter()
-        .chain(
-            aa_results
-                .iter()
-                .filter(|r| r.case.antialias != Antialias::default()),
-        )
-        .cloned()
-        .collect();
-    output::write_atomically(&csv, &to_csv(&all)?)?;
-    let table = to_markdown(&results);
-    output::write_atomically(&args.out.join("results.md"), table.as_bytes())?;
-    let aa_table = antialias_markdown(&aa_results);
-    output::write_atomically(&args.out.join("antialias.md"), aa_table.as_bytes())?;
-    // Specialised against generic pipelines, side by side, at the sweep's last resolution: the
-    // same table as --specialization.
-    let special_table = specialization_table(&ctx, &sweep, &ctx_line(&driver, &driver_info))?;
-    output::write_atomically(
-        &args.out.join("specialization.md"),
-        special_table.as_bytes(),
-    )?;
-
-    let report = ctx.validation_report();
-    if !report.is_clean() {
-        bail!("validation layer: {}", report.messages.join("\n"));
-    }
-    drop(ctx);
-
-    let mut figures = Vec::new();
-    for &(w, h) in &sweep.resolutions {
-        for &lights in &sweep.lights {
-            let stem = format!("error-vs-time-L{lights}-{w}x{h}");
-            let plot = error_plot(&results, lights, w, h);
-            plot.write(
-                &args.out.join(format!("{stem}.svg")),
-                &args.out.join(format!("{stem}.png")),
-            )?;
-            figures.push(stem);
-        }
-    }
-    let mut aa_figures = Vec::new();
-    for geometry in &sweep.aa_geometries {
-        let stem = format!("silhouette-vs-time-{}", geometry.name());
-        let plot = antialias_plot(&aa_results, &geometry.name());
-        if plot.series.iter().all(|s| s.points.is_empty()) {
-            continue;
-        }
-        plot.write(
-            &args.out.join(format!("{stem}.svg")),
-            &args.out.join(format!("{stem}.png")),
-        )?;
-        aa_figures.push(stem);
-    }
-    if let Some((case, truth_frame, images)) = &heat_case {
-        for (mode, frame) in &images.frames {
-            let path = args
-                .out
-                .join(format!("heat-{}-{}.png", case.geometry.name(), mode.name()));
-            output::write_png(&path, &output::heat_map(frame, truth_frame, 8.0 / 255.0))?;
-            output::write_png(
-                &args.out.join(format!(
-                    "render-{}-{}.png",
-                    case.geometry.name(),
-                    mode.name()
-                )),
-                &output::to_rgb8(frame),
-            )?;
-        }
-        output::write_png(
-            &args
-                .out
-                .join(format!("render-{}-truth.png", case.geometry.name())),
-            &output::to_rgb8(truth_frame),
-        )?;
-    }
-    crate::out(&format!("{table}\n{aa_table}\n{special_table}"))?;
     crate::out(&format!(
-        "wrote {} and plots, heat maps in {}",
-        csv.display(),
-        args.out.display()
-    ))?;
-    if args.report {
-        write_report(
-            &results,
-            &special_table,
-            (&aa_table, &aa_figures),
-            &figures,
-            heat_case.as_ref().map(|(c, _, _)| c.geometry.name()),
-            &args.out,
-            &ctx_line(&driver, &driver_info),
-        )?;
-    }
-    Ok(())
+        "wrote shard {share} ({} units) to {}; when every shard has run, `bench --merge` their folders",
+        record.units.len(),
+        args.out.join(shard::RECORD).display()
+    ))
 }
 
 /// The checks `--quick` exists for: every number finite and the numbers agreeing with each

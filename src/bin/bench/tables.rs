@@ -8,6 +8,7 @@ use vkshade::antialias::Antialias;
 
 use crate::case::{self, CaseResult};
 use crate::report::mode;
+use crate::shard::Machine;
 
 /// The anti-aliasing axis: per setting and mode, time and silhouette error beside the same
 /// case without anti-aliasing.
@@ -98,11 +99,22 @@ pub struct CsvRow {
     silhouette_rmse_8bit: Option<f64>,
     silhouette_max_8bit: Option<f64>,
     interior_quantisation_share: Option<f64>,
+    /// Where the row was measured (`bench --merge` refuses shards of different machines).
+    device: String,
+    driver: String,
+    cpu: String,
+    build: String,
 }
 
 impl CsvRow {
     /// The case's columns and one program's timing; the error columns empty.
-    fn timing(r: &CaseResult, program: &'static str, t: &case::Timing, ratio: f64) -> CsvRow {
+    fn timing(
+        r: &CaseResult,
+        program: &'static str,
+        t: &case::Timing,
+        ratio: f64,
+        machine: &Machine,
+    ) -> CsvRow {
         CsvRow {
             geometry: r.case.geometry.name(),
             triangles: r.triangles,
@@ -141,10 +153,14 @@ impl CsvRow {
             silhouette_rmse_8bit: None,
             silhouette_max_8bit: None,
             interior_quantisation_share: None,
+            device: machine.device.clone(),
+            driver: machine.driver.clone(),
+            cpu: machine.cpu.clone(),
+            build: machine.build.clone(),
         }
     }
 
-    fn mode(r: &CaseResult, m: &case::ModeResult) -> CsvRow {
+    fn mode(r: &CaseResult, m: &case::ModeResult, machine: &Machine) -> CsvRow {
         let (i, s) = (&m.errors.interior, &m.errors.silhouette);
         CsvRow {
             interior_pixels: Some(i.pixels),
@@ -168,18 +184,18 @@ impl CsvRow {
             silhouette_rmse_8bit: Some(m.errors_8bit.1.rmse),
             silhouette_max_8bit: Some(m.errors_8bit.1.max_abs),
             interior_quantisation_share: Some(m.interior_quantisation_share()),
-            ..CsvRow::timing(r, m.mode.name(), &m.timing, r.ratio_to_floor(m))
+            ..CsvRow::timing(r, m.mode.name(), &m.timing, r.ratio_to_floor(m), machine)
         }
     }
 }
 
-/// `results.csv`: per case, the floor's row and one row per mode.
-pub fn to_csv(results: &[CaseResult]) -> Result<Vec<u8>> {
+/// `results.csv`: per case, the floor's row and one row per mode, each naming the machine.
+pub fn to_csv(results: &[CaseResult], machine: &Machine) -> Result<Vec<u8>> {
     let mut writer = csv::Writer::from_writer(Vec::new());
     for r in results {
-        writer.serialize(CsvRow::timing(r, "floor", &r.floor, 1.0))?;
+        writer.serialize(CsvRow::timing(r, "floor", &r.floor, 1.0, machine))?;
         for m in &r.modes {
-            writer.serialize(CsvRow::mode(r, m))?;
+            writer.serialize(CsvRow::mode(r, m, machine))?;
         }
     }
     Ok(writer.into_inner().map_err(|e| e.into_error())?)

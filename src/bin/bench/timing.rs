@@ -4,7 +4,7 @@
 use vkshade::metrics::percentile;
 
 /// Median and spread of repeated timings.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Spread {
     pub n: usize,
     pub median: f64,

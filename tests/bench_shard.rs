@@ -1,0 +1,256 @@
+//! `bench --shard I/N` and `bench --merge`: three shards of the quick sweep, merged, give the
+//! one-process `bench --quick` outputs (every error column of the CSV and the tables equal,
+//! the heat maps byte for byte, the same figures), every row names its machine, and a merge
+//! refuses shards of another machine or sweep, a missing shard and a repeated one. Every run
+//! is under the validation layer.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bench(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bench"))
+        .args(args)
+        .current_dir(cwd)
+        .env("VKSHADE_VALIDATE", "1")
+        .env("VKSHADE_CACHE_DIR", common::cache_dir())
+        .output()
+        .expect("run the bench binary")
+}
+
+type Rows = Vec<std::collections::HashMap<String, String>>;
+
+fn csv_rows(path: &Path) -> (Vec<String>, Rows) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = split_csv(lines.next().expect("a header"));
+    let rows = lines
+        .map(|l| header.iter().cloned().zip(split_csv(l)).collect())
+        .collect();
+    (header, rows)
+}
+
+/// One CSV line's fields (quoted fields hold commas, never quotes, in this file).
+fn split_csv(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(String::new()),
+            c => fields.last_mut().unwrap().push(c),
+        }
+    }
+    fields
+}
+
+/// The columns that do not depend on timing: the case, the program and every error measure.
+fn is_error_or_key(column: &str) -> bool {
+    !(column.ends_with("_ms") || column.contains("_ms_") || column == "ratio_to_floor")
+}
+
+/// A Markdown table's rows without its timing cells (`timed`, counting from 1).
+fn untimed_cells(table: &str, timed: std::ops::RangeInclusive<usize>) -> Vec<Vec<String>> {
+    table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| geometry"))
+        .map(|l| {
+            l.split('|')
+                .enumerate()
+                .filter(|(i, _)| !timed.contains(i))
+                .map(|(_, c)| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+fn files(dir: &Path) -> BTreeSet<String> {
+    std::fs::read_dir(dir)
+        .expect("list folder")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+#[test]
+fn three_shards_merged_reproduce_the_one_process_quick_sweep() {
+    let temp = tempfile::Builder::new()
+        .prefix("vkshade-bench-shard-")
+        .tempdir()
+        .expect("temporary folder");
+    let dir = temp.path();
+    common::assert_ok(&bench(dir, &["--quick", "--out", "whole"]));
+    let shards: Vec<String> = (0..3).map(|i| format!("s{i}")).collect();
+    for (i, out) in shards.iter().enumerate() {
+        let stdout = common::assert_ok(&bench(
+            dir,
+            &["--quick", "--shard", &format!("{i}/3"), "--out", out],
+        ));
+        assert!(stdout.contains(&format!("wrote shard {i}/3")), "{stdout}");
+    }
+    let mut merge = vec!["--merge"];
+    merge.extend(shards.iter().map(String::as_str));
+    merge.extend(["--out", "merged"]);
+    common::assert_ok(&bench(dir, &merge));
+
+    // The CSV: the same rows in the same order, every error column equal.
+    let (header, whole) = csv_rows(&dir.join("whole/results.csv"));
+    let (merged_header, merged) = csv_rows(&dir.join("merged/results.csv"));
+    assert_eq!(header, merged_header);
+    assert_eq!(whole.len(), merged.len());
+    assert!(whole.len() > 40, "the quick sweep has {} rows", whole.len());
+    for column in ["device", "driver", "cpu", "build"] {
+        assert!(header.iter().any(|h| h == column), "no {column} column");
+    }
+    let error_columns: Vec<&String> = header.iter().filter(|c| is_error_or_key(c)).collect();
+    assert!(error_columns.iter().any(|c| *c == "interior_rmse"));
+    for (w, m) in whole.iter().zip(&merged) {
+        for c in &error_columns {
+            assert_eq!(
+                w[*c], m[*c],
+                "column {c} of {} {}",
+                w["geometry"], w["program"]
+            );
+        }
+        assert!(!w["device"].is_empty() && !w["cpu"].is_empty());
+    }
+    // Some error is not zero, and the rows are whole (a test of empty CSVs passes nothing).
+    assert!(whole
+        .iter()
+        .any(|r| r["interior_rmse"].parse::<f64>().is_ok_and(|e| e > 1e-3)));
+
+    // The tables, less their timings; the heat maps; the same set of files.
+    // results.md: frame ms, × floor, first frame; antialias.md: frame ms, + downsample, × time.
+    for (table, timed) in [("results.md", 6..=8), ("antialias.md", 5..=7)] {
+        let read = |d: &str| std::fs::read_to_string(dir.join(d).join(table)).expect("table");
+        let (w, m) = (read("whole"), read("merged"));
+        let rows = untimed_cells(&w, timed.clone());
+        assert!(rows.len() >= 10, "{table} has {} rows", rows.len());
+        assert_eq!(rows, untimed_cells(&m, timed), "{table}");
+    }
+    let mut expected = files(&dir.join("whole"));
+    expected.remove("shard.toml");
+    assert_eq!(files(&dir.join("merged")), expected);
+    let heat: Vec<&String> = expected.iter().filter(|f| f.starts_with("heat-")).collect();
+    assert_eq!(heat.len(), 5, "a heat map per mode: {expected:?}");
+    for name in expected
+        .iter()
+        .filter(|f| f.ends_with(".png") && !f.contains("-vs-"))
+    {
+        let read = |d: &str| std::fs::read(dir.join(d).join(name)).expect("image");
+        assert!(read("whole") == read("merged"), "{name} differs");
+    }
+}
+
+/// A copy of a shard's folder with its record edited.
+fn edited(dir: &Path, from: &str, to: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let target = dir.join(to);
+    std::fs::create_dir_all(&target).expect("create folder");
+    for name in files(&dir.join(from)) {
+        std::fs::copy(dir.join(from).join(&name), target.join(&name)).expect("copy");
+    }
+    let record = target.join("shard.toml");
+    let text = std::fs::read_to_string(&record).expect("read record");
+    let changed = edit(text.clone());
+    assert_ne!(changed, text, "the edit changed nothing");
+    std::fs::write(&record, changed).expect("write record");
+    target
+}
+
+#[test]
+fn a_merge_refuses_other_machines_sweeps_and_missing_or_repeated_shards() {
+    let temp = tempfile::Builder::new()
+        .prefix("vkshade-bench-merge-")
+        .tempdir()
+        .expect("temporary folder");
+    let dir = temp.path();
+    let small = [
+        "--segments",
+        "8,16",
+        "--no-torus",
+        "--lights",
+        "1",
+        "--size",
+        "48x48",
+        "--frames",
+        "1",
+        "--no-aa",
+    ];
+    for i in 0..2 {
+        let mut args = small.to_vec();
+        let shard = format!("{i}/2");
+        let out = format!("s{i}");
+        args.extend(["--shard", &shard, "--out", &out]);
+        common::assert_ok(&bench(dir, &args));
+    }
+    common::assert_ok(&bench(dir, &["--merge", "s0", "s1", "--out", "ok"]));
+    let refused = |args: &[&str], needles: &[&str]| {
+        let o = bench(dir, args);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: {n:?} missing from: {err}");
+        }
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(
+            !dir.join("out-refused").exists(),
+            "a refused merge wrote outputs"
+        );
+    };
+    let other_cpu = edited(dir, "s1", "cpu", |t| {
+        t.replace("\ncpu = \"", "\ncpu = \"Another CPU, ")
+    });
+    refused(
+        &[
+            "--merge",
+            "s0",
+            other_cpu.to_str().unwrap(),
+            "--out",
+            "out-refused",
+        ],
+        &["s0", "Another CPU", "one kind of machine"],
+    );
+    let release = edited(dir, "s1", "build", |t| {
+        t.replace("build = \"debug\"", "build = \"other\"")
+            .replace("build = \"release\"", "build = \"other\"")
+    });
+    refused(
+        &[
+            "--merge",
+            "s0",
+            release.to_str().unwrap(),
+            "--out",
+            "out-refused",
+        ],
+        &["other build", "one kind of machine"],
+    );
+    let other_sweep = edited(dir, "s1", "sweep", |t| {
+        t.replace("adaptive_tolerance = 1.0", "adaptive_tolerance = 2.0")
+    });
+    refused(
+        &[
+            "--merge",
+            "s0",
+            other_sweep.to_str().unwrap(),
+            "--out",
+            "out-refused",
+        ],
+        &["different sweeps"],
+    );
+    refused(&["--merge", "s0", "--out", "out-refused"], &["1/2 missing"]);
+    refused(
+        &["--merge", "s0", "s0", "s1", "--out", "out-refused"],
+        &["both hold shard 0/2"],
+    );
+    refused(
+        &["--merge", "s0", "nowhere", "--out", "out-refused"],
+        &["nowhere/shard.toml", "bench --shard I/N"],
+    );
+    // A usage error, before anything runs: a merge takes its sweep from the records.
+    let o = bench(dir, &["--merge", "s0", "s1", "--quick"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = bench(dir, &["--shard", "2/2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("below the count"));
+}
