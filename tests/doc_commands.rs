@@ -195,6 +195,9 @@ const EXAMPLES: &[Example] = &[
         "the README's `...`: shards 1/3 and 2/3 first, as the comment says",
         &["merged/results.csv", "merged/results.md", "merged/heat-sphere-32-phong.png"],
     ),
+    elsewhere("bench --shard I/N", "the flag named in a sentence; `bench --shard 0/3 --out s0 --quick` runs it"),
+    elsewhere("bench --merge", "the flag named in a sentence; `bench --merge s0 s1 s2 --out merged` runs it"),
+    elsewhere("render --batch --shard", "the flags named in a sentence; tests/batch.rs and tests/slurm.rs run them"),
     elsewhere(
         "bench --shard I/N --out DIR",
         "the synopsis of `bench --shard 0/3 --out s0 --quick`, which runs above",

@@ -188,6 +188,24 @@ impl Cost {
                 frame.median, wall.median
             );
         }
+        // The cost model for sizing an array, from the medians above: a task pays a process's
+        // start-up once, then the batch's cost per image.
+        let (per_image, per_process) = (self.batch_ms.median, self.process_ms.median);
+        let startup = per_process - per_image;
+        let compile = self.first_frame_cold_ms.median - self.first_frame_warm_ms.median;
+        let images_for_tenth = (startup / (0.1 * per_image)).ceil();
+        let _ = writeln!(
+            s,
+            "\n**Sizing an array** (`render --batch --shard`; from the medians above). A task of k \
+             images of one scene costs about {startup:.0} ms of start-up (a process per image \
+             less a batched image: the process, the Vulkan device, the scene and pipelines) plus \
+             k × {per_image:.0} ms; a node whose shader cache is cold adds {compile:.0} ms \
+             (cold less warm first frame) once per kind of scene and mode, then keeps it (README: \
+             *Keeping the shader cache warm*). Start-up stays under a tenth of a task from \
+             {images_for_tenth:.0} images a task; with fewer, start-up is a growing share, and fewer, longer tasks \
+             waste less of the cluster. The \
+             scheduler's own delay per task comes on top, and is the cluster's."
+        );
         s
     }
 }
