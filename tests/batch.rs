@@ -497,15 +497,7 @@ fn gnu_parallel_example_from_the_readme() {
 
     let dir = temp_dir("parallel");
     write_jobs(&dir, JOBS);
-    let bin = Path::new(env!("CARGO_BIN_EXE_render"))
-        .parent()
-        .expect("bin folder")
-        .to_path_buf();
-    let path = format!(
-        "{}:{}",
-        bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let path = common::path_with_render();
     let o = Command::new("sh")
         .args(["-c", command])
         .current_dir(&dir)

@@ -6,7 +6,6 @@
 
 mod common;
 
-use std::path::Path;
 use std::process::Command;
 
 use yaml_rust2::{Yaml, YamlLoader};
@@ -153,14 +152,7 @@ fn the_manifests_command_renders_each_image_once_over_its_indices() {
         ),
     )
     .expect("write jobs");
-    let bin = Path::new(env!("CARGO_BIN_EXE_render"))
-        .parent()
-        .expect("bin folder");
-    let path = format!(
-        "{}:{}",
-        bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
+    let path = common::path_with_render();
     let mut rendered = Vec::new();
     for index in 0..shards {
         let o = Command::new("sh")

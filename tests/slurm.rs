@@ -80,14 +80,7 @@ impl Slurm {
     /// `sbatch --parsable [args] render.sbatch` in `work`, with `render` on PATH (the one
     /// parameter the README's script takes from its surroundings); returns the job id.
     fn submit(&self, work: &Path, args: &[&str]) -> String {
-        let bin = Path::new(env!("CARGO_BIN_EXE_render"))
-            .parent()
-            .expect("bin folder");
-        let path = format!(
-            "{}:{}",
-            bin.display(),
-            std::env::var("PATH").unwrap_or_default()
-        );
+        let path = common::path_with_render();
         let o = self
             .command("sbatch")
             .arg("--parsable")

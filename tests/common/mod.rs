@@ -195,6 +195,19 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
         .expect("run the render binary")
 }
 
+/// PATH with the folder of the `render` binary under test first, so a documented command
+/// that says `render` (a Slurm script, a pod's command, a GNU parallel line) runs it.
+pub fn path_with_render() -> String {
+    let bin = Path::new(env!("CARGO_BIN_EXE_render"))
+        .parent()
+        .expect("the binary's folder");
+    format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    )
+}
+
 /// The largest difference between two frames of the same size, over every channel (alpha
 /// included, so a coverage change counts).
 pub fn max_difference(a: &Frame, b: &Frame) -> f32 {
