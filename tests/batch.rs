@@ -497,7 +497,7 @@ fn gnu_parallel_example_from_the_readme() {
 
     let dir = temp_dir("parallel");
     write_jobs(&dir, JOBS);
-    let path = common::path_with_render();
+    let path = common::path_with_binaries();
     let o = Command::new("sh")
         .args(["-c", command])
         .current_dir(&dir)

@@ -20,37 +20,6 @@ fn bench(cwd: &Path, args: &[&str]) -> Output {
         .expect("run the bench binary")
 }
 
-type Rows = Vec<std::collections::HashMap<String, String>>;
-
-fn csv_rows(path: &Path) -> (Vec<String>, Rows) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<String> = split_csv(lines.next().expect("a header"));
-    let rows = lines
-        .map(|l| header.iter().cloned().zip(split_csv(l)).collect())
-        .collect();
-    (header, rows)
-}
-
-/// One CSV line's fields (quoted fields hold commas, never quotes, in this file).
-fn split_csv(line: &str) -> Vec<String> {
-    let mut fields = vec![String::new()];
-    let mut quoted = false;
-    for c in line.chars() {
-        match c {
-            '"' => quoted = !quoted,
-            ',' if !quoted => fields.push(String::new()),
-            c => fields.last_mut().unwrap().push(c),
-        }
-    }
-    fields
-}
-
-/// The columns that do not depend on timing: the case, the program and every error measure.
-fn is_error_or_key(column: &str) -> bool {
-    !(column.ends_with("_ms") || column.contains("_ms_") || column == "ratio_to_floor")
-}
-
 /// A Markdown table's rows without its timing cells (`timed`, counting from 1).
 fn untimed_cells(table: &str, timed: std::ops::RangeInclusive<usize>) -> Vec<Vec<String>> {
     table
@@ -95,30 +64,11 @@ fn three_shards_merged_reproduce_the_one_process_quick_sweep() {
     common::assert_ok(&bench(dir, &merge));
 
     // The CSV: the same rows in the same order, every error column equal.
-    let (header, whole) = csv_rows(&dir.join("whole/results.csv"));
-    let (merged_header, merged) = csv_rows(&dir.join("merged/results.csv"));
-    assert_eq!(header, merged_header);
-    assert_eq!(whole.len(), merged.len());
-    assert!(whole.len() > 40, "the quick sweep has {} rows", whole.len());
-    for column in ["device", "driver", "cpu", "build"] {
-        assert!(header.iter().any(|h| h == column), "no {column} column");
-    }
-    let error_columns: Vec<&String> = header.iter().filter(|c| is_error_or_key(c)).collect();
-    assert!(error_columns.iter().any(|c| *c == "interior_rmse"));
-    for (w, m) in whole.iter().zip(&merged) {
-        for c in &error_columns {
-            assert_eq!(
-                w[*c], m[*c],
-                "column {c} of {} {}",
-                w["geometry"], w["program"]
-            );
-        }
-        assert!(!w["device"].is_empty() && !w["cpu"].is_empty());
-    }
-    // Some error is not zero, and the rows are whole (a test of empty CSVs passes nothing).
-    assert!(whole
-        .iter()
-        .any(|r| r["interior_rmse"].parse::<f64>().is_ok_and(|e| e > 1e-3)));
+    let rows = common::bench_csv::assert_same_errors(
+        &dir.join("whole/results.csv"),
+        &dir.join("merged/results.csv"),
+    );
+    assert!(rows > 40, "the quick sweep has {rows} rows");
 
     // The tables, less their timings; the heat maps; the same set of files.
     // results.md: frame ms, × floor, first frame; antialias.md: frame ms, + downsample, × time.

@@ -109,6 +109,18 @@ const SLURM_SCRIPT: &str = "#!/bin/bash
 export LP_NUM_THREADS=$SLURM_CPUS_PER_TASK   # lavapipe's render threads: the task's cores
 render --batch jobs.toml --shard $SLURM_ARRAY_TASK_ID/8";
 
+/// The README's Slurm script for the benchmark's shards: `assets/batch/bench.sbatch`.
+const BENCH_SCRIPT: &str = "#!/bin/bash
+#SBATCH --job-name=vkshade-bench
+#SBATCH --array=0-3
+#SBATCH --exclusive
+#SBATCH --output=bench-%A_%a.log
+# `sbatch bench.sbatch [sweep flags]`, e.g. `sbatch bench.sbatch --quick`: task I of 4 runs
+# share I of the sweep into shard-I/; then `bench --merge shard-0 shard-1 shard-2 shard-3`.
+# --exclusive: one bench per node, since two would time each other's load; a merge refuses
+# shards of different machines, so submit to a partition of identical nodes.
+bench --shard $SLURM_ARRAY_TASK_ID/4 --out shard-$SLURM_ARRAY_TASK_ID \"$@\"";
+
 /// In the order they run: `scripts/run.sh render` first, as a new user would, which builds the
 /// `render` binary; `scripts/run.sh bench` builds `bench`. Later rows find both on `PATH`.
 const EXAMPLES: &[Example] = &[
@@ -273,6 +285,9 @@ const EXAMPLES: &[Example] = &[
     ),
     elsewhere("sha256sum -c", "the tail of the checksum command above"),
     elsewhere(SLURM_SCRIPT, "tests/slurm.rs submits it, unchanged, to a real single-node Slurm"),
+    elsewhere(BENCH_SCRIPT, "tests/slurm.rs submits it, unchanged, to a real single-node Slurm"),
+    elsewhere("sbatch bench.sbatch --quick", "tests/slurm.rs submits it to a real single-node Slurm"),
+    elsewhere("bench --merge shard-0 shard-1 shard-2 shard-3", "tests/slurm.rs runs it after the array"),
     elsewhere("sbatch render.sbatch", "tests/slurm.rs submits it to a real single-node Slurm"),
     elsewhere("sbatch --array=5 render.sbatch", "tests/slurm.rs resubmits a cancelled task so (task 3)"),
     elsewhere("sbatch --array=3 render.sbatch", "tests/slurm.rs runs it after cancelling task 3"),

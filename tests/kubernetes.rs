@@ -152,7 +152,7 @@ fn the_manifests_command_renders_each_image_once_over_its_indices() {
         ),
     )
     .expect("write jobs");
-    let path = common::path_with_render();
+    let path = common::path_with_binaries();
     let mut rendered = Vec::new();
     for index in 0..shards {
         let o = Command::new("sh")

@@ -1,8 +1,10 @@
-//! The README's Slurm job array, run unchanged on a real single-node Slurm
-//! (`scripts/slurm-local.sh`): the union of the array's shards is byte for byte the batch one
-//! process renders; a task cancelled halfway leaves no partial file, and resubmitting it alone
-//! completes the set; rerunning the whole array renders nothing. Every task renders under the
-//! validation layer (VKSHADE_VALIDATE=1) and must end COMPLETED with exit code 0.
+//! The README's Slurm job arrays, run unchanged on a real single-node Slurm
+//! (`scripts/slurm-local.sh`). `render.sbatch`: the union of the array's shards is byte for
+//! byte the batch one process renders; a task cancelled halfway leaves no partial file, and
+//! resubmitting it alone completes the set; rerunning the whole array renders nothing.
+//! `bench.sbatch`: its shards of the quick sweep merge into the one-process sweep's errors.
+//! Every task runs under the validation layer (VKSHADE_VALIDATE=1) and must end COMPLETED with
+//! exit code 0.
 
 mod common;
 
@@ -10,7 +12,11 @@ use std::collections::BTreeMap;
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Mutex;
 use std::time::{Duration, Instant, SystemTime};
+
+/// One Slurm at a time: the two tests' clusters would share the node's CPUs.
+static SERIAL: Mutex<()> = Mutex::new(());
 
 /// The array's size, as the README's script has it (`--array=0-7`, `--shard .../8`).
 const TASKS: usize = 8;
@@ -77,15 +83,17 @@ impl Slurm {
         common::assert_ok(&o)
     }
 
-    /// `sbatch --parsable [args] render.sbatch` in `work`, with `render` on PATH (the one
-    /// parameter the README's script takes from its surroundings); returns the job id.
-    fn submit(&self, work: &Path, args: &[&str]) -> String {
-        let path = common::path_with_render();
+    /// `sbatch --parsable [options] SCRIPT [script_args]` in `work`, with the binaries on PATH
+    /// (the one parameter the README's scripts take from their surroundings); returns the job
+    /// id.
+    fn submit(&self, work: &Path, script: &str, options: &[&str], script_args: &[&str]) -> String {
+        let path = common::path_with_binaries();
         let o = self
             .command("sbatch")
             .arg("--parsable")
-            .args(args)
-            .arg("render.sbatch")
+            .args(options)
+            .arg(script)
+            .args(script_args)
             .current_dir(work)
             .env("PATH", path)
             .env("VKSHADE_VALIDATE", "1")
@@ -209,34 +217,29 @@ fn mtimes(dir: &Path) -> BTreeMap<String, SystemTime> {
         .collect()
 }
 
-fn log_of(work: &Path, job: &str, task: usize) -> String {
-    std::fs::read_to_string(work.join(format!("render-{job}_{task}.log")))
+/// A task's log, as the scripts name it: `PREFIX-JOB_TASK.log`.
+fn log_of(work: &Path, prefix: &str, job: &str, task: usize) -> String {
+    std::fs::read_to_string(work.join(format!("{prefix}-{job}_{task}.log")))
         .unwrap_or_else(|e| panic!("task {task}'s log: {e}"))
 }
 
 #[track_caller]
-fn assert_completed(slurm: &Slurm, work: &Path, job: &str, tasks: &[usize]) {
+fn assert_completed(slurm: &Slurm, work: &Path, prefix: &str, job: &str, tasks: &[usize]) {
     let states = slurm.states(job);
     for &task in tasks {
         assert_eq!(
             states.get(&task).map(String::as_str),
             Some("COMPLETED 0:0"),
             "task {task} of job {job}: {states:?}\n{}",
-            log_of(work, job, task)
+            log_of(work, prefix, job, task)
         );
     }
 }
 
 #[test]
 fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
-    let root = common::manifest_dir();
-    let script = std::fs::read_to_string(root.join("assets/batch/render.sbatch"))
-        .expect("read assets/batch/render.sbatch");
-    let readme = std::fs::read_to_string(root.join("README.md")).expect("read README.md");
-    assert!(
-        readme.contains(&format!("```bash\n{script}```")),
-        "README.md must show assets/batch/render.sbatch verbatim in a bash block"
-    );
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let script = readme_script("render.sbatch");
     assert!(script.contains("--array=0-7") && script.contains("--shard $SLURM_ARRAY_TASK_ID/8"));
 
     let temp = tempfile::Builder::new()
@@ -253,7 +256,7 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     assert_eq!(expected.len(), FRAMES);
 
     // 1. The array, with one task cancelled once it has written its first image.
-    let job = slurm.submit(&work, &[]);
+    let job = slurm.submit(&work, "render.sbatch", &[], &[]);
     let mine: Vec<String> = (TASK_TO_CANCEL..FRAMES).step_by(TASKS).map(image).collect();
     let start = Instant::now();
     while !mine.iter().any(|n| work.join("out").join(n).exists()) {
@@ -270,7 +273,7 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     slurm.run("scancel", &[&format!("{job}_{TASK_TO_CANCEL}")]);
     slurm.wait(&job);
     let others: Vec<usize> = (0..TASKS).filter(|&t| t != TASK_TO_CANCEL).collect();
-    assert_completed(&slurm, &work, &job, &others);
+    assert_completed(&slurm, &work, "render", &job, &others);
     let states = slurm.states(&job);
     assert!(
         states[&TASK_TO_CANCEL].starts_with("CANCELLED"),
@@ -291,13 +294,18 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     }
 
     // 2. The cancelled task alone, resubmitted as the README says: the set is complete.
-    let again = slurm.submit(&work, &[&format!("--array={TASK_TO_CANCEL}")]);
+    let again = slurm.submit(
+        &work,
+        "render.sbatch",
+        &[&format!("--array={TASK_TO_CANCEL}")],
+        &[],
+    );
     slurm.wait(&again);
-    assert_completed(&slurm, &work, &again, &[TASK_TO_CANCEL]);
+    assert_completed(&slurm, &work, "render", &again, &[TASK_TO_CANCEL]);
     assert!(
-        log_of(&work, &again, TASK_TO_CANCEL).contains(&format!("{missing} rendered")),
+        log_of(&work, "render", &again, TASK_TO_CANCEL).contains(&format!("{missing} rendered")),
         "{}",
-        log_of(&work, &again, TASK_TO_CANCEL)
+        log_of(&work, "render", &again, TASK_TO_CANCEL)
     );
     let union = outputs(&work);
     assert!(
@@ -307,12 +315,12 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
 
     // 3. The whole array again: nothing to do, nothing written.
     let before = mtimes(&work);
-    let rerun = slurm.submit(&work, &[]);
+    let rerun = slurm.submit(&work, "render.sbatch", &[], &[]);
     slurm.wait(&rerun);
     let all: Vec<usize> = (0..TASKS).collect();
-    assert_completed(&slurm, &work, &rerun, &all);
+    assert_completed(&slurm, &work, "render", &rerun, &all);
     for task in all {
-        let log = log_of(&work, &rerun, task);
+        let log = log_of(&work, "render", &rerun, task);
         assert!(
             log.contains(" 0 rendered, 16 skipped; 0 Vulkan context(s)"),
             "task {task} did work on a rerun:\n{log}"
@@ -320,4 +328,54 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     }
     assert_eq!(mtimes(&work), before, "a rerun rewrote outputs");
     assert!(outputs(&work) == expected);
+}
+
+/// A script of `assets/batch/`, which README.md must show verbatim in a bash block.
+fn readme_script(name: &str) -> String {
+    let root = common::manifest_dir();
+    let script = std::fs::read_to_string(root.join("assets/batch").join(name))
+        .unwrap_or_else(|e| panic!("read assets/batch/{name}: {e}"));
+    let readme = std::fs::read_to_string(root.join("README.md")).expect("read README.md");
+    assert!(
+        readme.contains(&format!("```bash\n{script}```")),
+        "README.md must show assets/batch/{name} verbatim in a bash block"
+    );
+    script
+}
+
+#[test]
+fn readme_bench_array_merges_into_the_one_process_quick_sweep() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let script = readme_script("bench.sbatch");
+    assert!(script.contains("--array=0-3") && script.contains("--shard $SLURM_ARRAY_TASK_ID/4"));
+    let temp = tempfile::Builder::new()
+        .prefix("vkshade-slurm-bench-")
+        .tempdir()
+        .expect("temporary folder");
+    let slurm = Slurm::start(&temp.path().join("slurm"));
+    let work = temp.path().join("work");
+    std::fs::create_dir_all(&work).expect("create folder");
+    std::fs::write(work.join("bench.sbatch"), &script).expect("write script");
+
+    let bench = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_bench"))
+            .args(args)
+            .current_dir(&work)
+            .env("VKSHADE_VALIDATE", "1")
+            .output()
+            .expect("run bench");
+        common::assert_ok(&o)
+    };
+    bench(&["--quick", "--out", "whole"]);
+    let job = slurm.submit(&work, "bench.sbatch", &[], &["--quick"]);
+    slurm.wait(&job);
+    assert_completed(&slurm, &work, "bench", &job, &[0, 1, 2, 3]);
+    bench(&[
+        "--merge", "shard-0", "shard-1", "shard-2", "shard-3", "--out", "merged",
+    ]);
+    let rows = common::bench_csv::assert_same_errors(
+        &work.join("whole/results.csv"),
+        &work.join("merged/results.csv"),
+    );
+    assert!(rows > 40, "the quick sweep has {rows} rows");
 }

@@ -4,6 +4,7 @@
 //! `scene_text` (scene texts for the scene error tests).
 #![allow(dead_code)] // each test file uses its own subset
 
+pub mod bench_csv;
 pub mod fuzz;
 pub mod hand;
 pub mod scene_text;
@@ -195,9 +196,9 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
         .expect("run the render binary")
 }
 
-/// PATH with the folder of the `render` binary under test first, so a documented command
-/// that says `render` (a Slurm script, a pod's command, a GNU parallel line) runs it.
-pub fn path_with_render() -> String {
+/// PATH with the folder of the binaries under test first, so a documented command that says
+/// `render` or `bench` (a Slurm script, a pod's command, a GNU parallel line) runs them.
+pub fn path_with_binaries() -> String {
     let bin = Path::new(env!("CARGO_BIN_EXE_render"))
         .parent()
         .expect("the binary's folder");
