@@ -202,9 +202,9 @@ impl Cost {
              k × {per_image:.0} ms; a node whose shader cache is cold adds {compile:.0} ms \
              (cold less warm first frame) once per kind of scene and mode, then keeps it (README: \
              *Keeping the shader cache warm*). Start-up stays under a tenth of a task from \
-             {images_for_tenth:.0} images a task; with fewer, start-up is a growing share, and fewer, longer tasks \
-             waste less of the cluster. The \
-             scheduler's own delay per task comes on top, and is the cluster's."
+             {images_for_tenth:.0} images a task; with fewer, start-up is a growing share, and \
+             fewer, longer tasks waste less of the cluster. The scheduler's own delay per task \
+             comes on top, and is the cluster's."
         );
         s
     }
