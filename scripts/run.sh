@@ -4,10 +4,11 @@
 #   scripts/run.sh test                      runs the whole test suite under the validation layer
 #   scripts/run.sh bench [--quick|--report]   error against run time (see BENCHMARKS.md)
 #   scripts/run.sh gallery                   renders assets/gallery/*.toml to assets/gallery/images/
+#   scripts/run.sh python                    builds the Python module into target/python-venv
 #   scripts/run.sh setup                     only installs and configures
 # Each first installs what is missing (the Vulkan loader, lavapipe, the validation layer and
 # Debian's static shaderc; for test and setup also GNU parallel and a single-node Slurm, which
-# the scale-out tests run), then builds with cargo.
+# the scale-out tests run; for test and python, Python's venv), then builds with cargo.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -15,7 +16,8 @@ cd "$root"
 packages=(mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers libshaderc-dev g++)
 cmd=${1:-render}
 case "$cmd" in
-  test | setup) packages+=(parallel slurmctld slurmd slurm-client munge) ;;
+  test | setup) packages+=(parallel slurmctld slurmd slurm-client munge python3-venv) ;;
+  python) packages+=(python3-venv) ;;
 esac
 
 install_missing() {
@@ -44,10 +46,25 @@ install_missing
 need_cargo
 scripts/shaderc-config.sh
 
+# The Python module (python/): a virtual environment with maturin, NumPy and the tests' and
+# notebook's packages, and the module built from this tree into it (maturin develop).
+python_module() {
+  local venv="${CARGO_TARGET_DIR:-$root/target}/python-venv"
+  [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
+    "maturin>=1.5,<2" "numpy>=1.21" "pytest>=7" "matplotlib>=3.5"
+  (cd python && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop --quiet)
+  echo "the vkshade module is in $venv: $venv/bin/python -c 'import vkshade'" >&2
+}
+
 [ $# -gt 0 ] && shift
 case "$cmd" in
   render) exec cargo run --release --quiet --bin render -- "$@" ;;
-  test) exec cargo test "$@" ;;
+  test)
+    python_module
+    exec cargo test "$@"
+    ;;
+  python) python_module ;;
   bench) exec cargo run --release --quiet --bin bench -- "$@" ;;
   gallery)
     cargo build --release --quiet --bin render
@@ -62,5 +79,5 @@ case "$cmd" in
     done
     ;;
   setup) ;;
-  *) echo "usage: $0 render [options] | test [cargo test options] | bench [options] | gallery | setup" >&2; exit 2 ;;
+  *) echo "usage: $0 render [options] | test [cargo test options] | bench [options] | gallery | python | setup" >&2; exit 2 ;;
 esac

@@ -209,6 +209,7 @@ const EXAMPLES: &[Example] = &[
     ),
     elsewhere("bench --shard I/N", "the flag named in a sentence; `bench --shard 0/3 --out s0 --quick` runs it"),
     elsewhere("bench --merge", "the flag named in a sentence; `bench --merge s0 s1 s2 --out merged` runs it"),
+    elsewhere("render --explain", "the flag named in a sentence; `render --explain SCENE` runs it"),
     elsewhere("render --batch --shard", "the flags named in a sentence; tests/batch.rs and tests/slurm.rs run them"),
     elsewhere(
         "bench --shard I/N --out DIR",
@@ -298,6 +299,14 @@ const EXAMPLES: &[Example] = &[
     elsewhere(
         "parallel render --batch jobs.toml --shard {}/4 ::: 0 1 2 3",
         "tests/batch.rs runs it and compares it with a single-process batch",
+    ),
+    elsewhere(
+        "scripts/run.sh python",
+        "`scripts/run.sh test` runs the same steps first, in .ci/run's fresh clone; tests/python.rs uses what it builds",
+    ),
+    elsewhere(
+        "target/python-venv/bin/python -c \"import vkshade; print(vkshade.render('assets/scenes/default.toml').shape)\"",
+        "tests/python.rs runs it as shown (its target/ the build folder) and expects (600, 800, 4)",
     ),
     elsewhere(
         "cargo clippy --lib --no-default-features",

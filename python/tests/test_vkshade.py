@@ -1,0 +1,138 @@
+"""The Python module against the library's own behaviour: images, the truth, the measures,
+explain, errors, and the GIL released while the device works. Run by tests/python.rs (the
+test suite), under the validation layer (VKSHADE_VALIDATE=1)."""
+
+import pathlib
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import vkshade
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DEFAULT = ROOT / "assets" / "scenes" / "default.toml"
+
+
+def sphere(segments=16, width=96, height=72):
+    """A dict with the scene file's fields: one glossy sphere, one point light."""
+    return {
+        "image": {"width": width, "height": height},
+        "camera": {"eye": [0.0, 0.4, 3.2], "target": [0.0, 0.0, 0.0]},
+        "objects": [
+            {
+                "shape": {"kind": "sphere", "segments": segments},
+                "material": {"color": [0.8, 0.4, 0.3], "specular": 0.6, "shininess": 40.0},
+            }
+        ],
+        "lights": [{"kind": "point", "position": [2.0, 3.0, 4.0]}],
+    }
+
+
+def test_render_a_scene_file_as_linear_float_with_coverage():
+    img = vkshade.render(DEFAULT, width=80, height=60)
+    assert img.shape == (60, 80, 4) and img.dtype == np.float32
+    covered = img[..., 3] > 0.5
+    assert 0.05 < covered.mean() < 0.95, "the object fills part of the frame"
+    assert img[covered, :3].mean() > 0.05, "not a black image"
+    assert set(np.unique(img[..., 3])) <= {0.0, 1.0}
+
+
+def test_a_dict_scene_renders_every_mode_and_the_modes_differ():
+    images = {m: vkshade.render(sphere(), mode=m) for m in vkshade.modes()}
+    assert list(images) == ["flat", "gouraud", "phong", "quadratic", "adaptive"]
+    for m, img in images.items():
+        assert img.shape == (72, 96, 4), m
+        assert img[..., :3].max() > 0.3, m
+    assert np.abs(images["flat"] - images["phong"]).max() > 0.05
+    assert np.abs(images["gouraud"] - images["phong"]).max() > 0.01
+
+
+def test_uint8_is_the_float_image_quantised():
+    f = vkshade.render(sphere(), mode="phong")
+    b = vkshade.render(sphere(), mode="phong", dtype="uint8")
+    assert b.shape == (72, 96, 3) and b.dtype == np.uint8
+    expected = np.round(np.clip(f[..., :3], 0.0, 1.0) * 255.0)
+    assert np.abs(b.astype(float) - expected).max() <= 1.0
+
+
+def test_truth_and_compare_give_the_benchmarks_measures():
+    t = vkshade.truth(sphere(), samples=2)
+    assert t.shape == (72, 96, 4) and t.dtype == np.float64
+    errors = {m: vkshade.compare(vkshade.render(sphere(), mode=m), t) for m in ("flat", "gouraud", "phong")}
+    for m, e in errors.items():
+        assert set(e) == {"interior", "silhouette", "ssim", "false_steps"}, m
+        assert set(e["interior"]) == {"pixels", "rmse", "max_abs", "p99", "psnr_db", "over_1_255", "over_8_255"}
+        assert e["interior"]["pixels"] > 1000, m
+        assert 0.0 < e["ssim"] <= 1.0
+    rmse = {m: e["interior"]["rmse"] for m, e in errors.items()}
+    assert rmse["phong"] < rmse["gouraud"] < rmse["flat"], rmse
+    # The truth against itself: nothing but the image's float32 rounding.
+    same = vkshade.compare(t, t)
+    assert same["interior"]["max_abs"] < 1e-6 and same["ssim"] > 0.999999
+
+
+def test_explain_is_the_features_as_data():
+    e = vkshade.explain(sphere())
+    assert e["point_lights"] == 1 and e["directional_lights"] == 0
+    assert e["specular"] is True and e["depth_cue"] is False
+    assert e["mode"] == "phong" and e["triangles"] > 0
+    assert "lights:" in e["text"]
+    assert vkshade.explain(DEFAULT, mode="flat")["mode"] == "flat"
+
+
+def error_of(call):
+    with pytest.raises(vkshade.Error) as info:
+        call()
+    return str(info.value)
+
+
+def test_errors_name_the_file_field_and_fix():
+    assert "width=0" in error_of(lambda: vkshade.render(sphere(), width=0))
+    bad_width = sphere()
+    bad_width["image"]["width"] = 0
+    assert "image.width" in error_of(lambda: vkshade.render(bad_width))
+    message = error_of(lambda: vkshade.render(sphere(), mode="glossy"))
+    assert "glossy" in message and "phong" in message
+    missing = ROOT / "no-such-scene.toml"
+    assert "no-such-scene.toml" in error_of(lambda: vkshade.render(missing))
+    bad = sphere()
+    bad["lights"][0]["colour"] = [1.0, 1.0, 1.0]
+    message = error_of(lambda: vkshade.render(bad))
+    assert message.startswith("<dict>: unknown field `colour`"), message
+    assert "dtype" in error_of(lambda: vkshade.render(sphere(), dtype="int16"))
+    assert "4" in error_of(lambda: vkshade.compare(np.zeros((4, 4, 3)), np.zeros((4, 4, 4))))
+    assert "size" in error_of(lambda: vkshade.compare(np.zeros((4, 4, 4)), np.zeros((5, 4, 4))))
+    assert "scene" in error_of(lambda: vkshade.render(42))
+
+
+def test_the_gil_is_released_while_the_device_renders():
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=tick)
+    thread.start()
+    try:
+        start = time.perf_counter()
+        vkshade.render(sphere(segments=256, width=640, height=480), mode="phong")
+        end = time.perf_counter()
+    finally:
+        done.set()
+        thread.join()
+    during = [t for t in ticks if start < t < end]
+    assert end - start > 0.02, "the render was too quick to tell"
+    assert len(during) >= 5, f"{len(during)} ticks in {end - start:.3f} s: the GIL was held"
+
+
+def test_one_device_serves_every_call():
+    first = vkshade.device()
+    vkshade.render(sphere(), mode="flat")
+    second = vkshade.device()
+    assert first == second and first["contexts"] == 1
+    assert first["name"]
