@@ -148,46 +148,24 @@ fn a_merge_refuses_other_machines_sweeps_and_missing_or_repeated_shards() {
             "a refused merge wrote outputs"
         );
     };
+    // Shard 0 beside an edited copy of shard 1.
+    let refused_beside = |second: &Path, needles: &[&str]| {
+        let second = second.to_str().expect("a UTF-8 path");
+        refused(&["--merge", "s0", second, "--out", "out-refused"], needles);
+    };
     let other_cpu = edited(dir, "s1", "cpu", |t| {
         t.replace("\ncpu = \"", "\ncpu = \"Another CPU, ")
     });
-    refused(
-        &[
-            "--merge",
-            "s0",
-            other_cpu.to_str().unwrap(),
-            "--out",
-            "out-refused",
-        ],
-        &["s0", "Another CPU", "one kind of machine"],
-    );
-    let release = edited(dir, "s1", "build", |t| {
+    refused_beside(&other_cpu, &["s0", "Another CPU", "one kind of machine"]);
+    let other_build = edited(dir, "s1", "build", |t| {
         t.replace("build = \"debug\"", "build = \"other\"")
             .replace("build = \"release\"", "build = \"other\"")
     });
-    refused(
-        &[
-            "--merge",
-            "s0",
-            release.to_str().unwrap(),
-            "--out",
-            "out-refused",
-        ],
-        &["other build", "one kind of machine"],
-    );
+    refused_beside(&other_build, &["other build", "one kind of machine"]);
     let other_sweep = edited(dir, "s1", "sweep", |t| {
         t.replace("adaptive_tolerance = 1.0", "adaptive_tolerance = 2.0")
     });
-    refused(
-        &[
-            "--merge",
-            "s0",
-            other_sweep.to_str().unwrap(),
-            "--out",
-            "out-refused",
-        ],
-        &["different sweeps"],
-    );
+    refused_beside(&other_sweep, &["different sweeps"]);
     refused(&["--merge", "s0", "--out", "out-refused"], &["1/2 missing"]);
     refused(
         &["--merge", "s0", "s0", "s1", "--out", "out-refused"],

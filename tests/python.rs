@@ -103,6 +103,7 @@ fn the_python_module_and_the_notebook_pass_pytest() {
         .current_dir(&root)
         .env("VKSHADE_VALIDATE", "1")
         .env("VKSHADE_TEST_OUTPUT", &out)
+        .env("VKSHADE_RENDER", env!("CARGO_BIN_EXE_render"))
         .env("MPLBACKEND", "Agg")
         .output()
         .expect("run pytest");

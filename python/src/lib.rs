@@ -137,8 +137,9 @@ fn frame_array<'py>(py: Python<'py>, frame: &Frame) -> PyResult<Bound<'py, PyAny
 /// Renders `scene` in one mode.
 ///
 /// Returns a (height, width, 4) float32 array of linear RGB with coverage in alpha (0 on the
-/// background), or with dtype="uint8" the (height, width, 3) bytes `render -o OUT.png` writes
-/// (the scene's encoding applied). `mode`, `width` and `height` override the scene's.
+/// background), or with dtype="uint8" (height, width, 3) 8-bit RGB: the float image through
+/// the scene's encoding, rounded (within one step of `render -o OUT.png`, whose 8-bit target
+/// rounds in the device). `mode`, `width` and `height` override the scene's.
 #[pyfunction]
 #[pyo3(signature = (scene, mode=None, width=None, height=None, dtype="float32"))]
 fn render<'py>(

@@ -2,7 +2,9 @@
 explain, errors, and the GIL released while the device works. Run by tests/python.rs (the
 test suite), under the validation layer (VKSHADE_VALIDATE=1)."""
 
+import os
 import pathlib
+import subprocess
 import threading
 import time
 
@@ -55,6 +57,20 @@ def test_uint8_is_the_float_image_quantised():
     assert b.shape == (72, 96, 3) and b.dtype == np.uint8
     expected = np.round(np.clip(f[..., :3], 0.0, 1.0) * 255.0)
     assert np.abs(b.astype(float) - expected).max() <= 1.0
+
+
+def test_uint8_is_within_a_step_of_the_clis_png(tmp_path):
+    from PIL import Image  # matplotlib's dependency
+
+    render = os.environ.get("VKSHADE_RENDER")
+    assert render, "VKSHADE_RENDER names the render binary (tests/python.rs sets it)"
+    png = tmp_path / "default.png"
+    subprocess.run([render, str(DEFAULT), "-o", str(png)], check=True, capture_output=True)
+    cli = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    mine = vkshade.render(DEFAULT, dtype="uint8").astype(int)
+    assert cli.shape == mine.shape == (600, 800, 3)
+    difference = np.abs(cli - mine)
+    assert difference.max() <= 1 and (difference > 0).mean() < 1e-3
 
 
 def test_truth_and_compare_give_the_benchmarks_measures():
