@@ -44,10 +44,7 @@ fn files(dir: &Path) -> BTreeSet<String> {
 
 #[test]
 fn three_shards_merged_reproduce_the_one_process_quick_sweep() {
-    let temp = tempfile::Builder::new()
-        .prefix("vkshade-bench-shard-")
-        .tempdir()
-        .expect("temporary folder");
+    let temp = common::temp_folder("bench-shard");
     let dir = temp.path();
     common::assert_ok(&bench(dir, &["--quick", "--out", "whole"]));
     let shards: Vec<String> = (0..3).map(|i| format!("s{i}")).collect();
@@ -110,10 +107,7 @@ fn edited(dir: &Path, from: &str, to: &str, edit: impl Fn(String) -> String) -> 
 
 #[test]
 fn a_merge_refuses_other_machines_sweeps_and_missing_or_repeated_shards() {
-    let temp = tempfile::Builder::new()
-        .prefix("vkshade-bench-merge-")
-        .tempdir()
-        .expect("temporary folder");
+    let temp = common::temp_folder("bench-merge");
     let dir = temp.path();
     let small = [
         "--segments",

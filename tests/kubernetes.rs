@@ -131,10 +131,7 @@ fn readme_shows_the_manifest_and_it_is_an_indexed_job_of_its_shard_count() {
 #[test]
 fn the_manifests_command_renders_each_image_once_over_its_indices() {
     let (script, shards) = container_script(&manifest());
-    let dir = tempfile::Builder::new()
-        .prefix("vkshade-kubernetes-")
-        .tempdir()
-        .expect("temporary folder");
+    let dir = common::temp_folder("kubernetes");
     let work = dir.path();
     std::fs::write(
         work.join("scene.toml"),

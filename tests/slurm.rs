@@ -144,26 +144,16 @@ impl Slurm {
 }
 
 impl Drop for Slurm {
+    /// Cancels what is left, then the script's own stop: each daemon killed by its PID file.
     fn drop(&mut self) {
         let _ = self
             .command("scancel")
             .args(["--full", "--user=root"])
             .output();
-        for name in ["slurmd", "slurmctld", "munged"] {
-            let Ok(pid) = std::fs::read_to_string(self.dir.join(format!("{name}.pid"))) else {
-                continue;
-            };
-            let pid = pid.trim();
-            let _ = Command::new("kill").arg(pid).output();
-            for _ in 0..50 {
-                let alive = Command::new("kill").args(["-0", pid]).output();
-                if !alive.is_ok_and(|o| o.status.success()) {
-                    break;
-                }
-                std::thread::sleep(Duration::from_millis(100));
-            }
-            let _ = Command::new("kill").args(["-9", pid]).output();
-        }
+        let _ = Command::new(common::manifest_dir().join("scripts/slurm-local.sh"))
+            .arg("stop")
+            .arg(&self.dir)
+            .output();
     }
 }
 
@@ -242,10 +232,7 @@ fn readme_slurm_array_renders_a_batch_once_and_survives_a_cancelled_task() {
     let script = readme_script("render.sbatch");
     assert!(script.contains("--array=0-7") && script.contains("--shard $SLURM_ARRAY_TASK_ID/8"));
 
-    let temp = tempfile::Builder::new()
-        .prefix("vkshade-slurm-")
-        .tempdir()
-        .expect("temporary folder");
+    let temp = common::temp_folder("slurm");
     let slurm = Slurm::start(&temp.path().join("slurm"));
     let work = work_folder(&temp.path().join("work"), &script);
 
@@ -348,10 +335,7 @@ fn readme_bench_array_merges_into_the_one_process_quick_sweep() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let script = readme_script("bench.sbatch");
     assert!(script.contains("--array=0-3") && script.contains("--shard $SLURM_ARRAY_TASK_ID/4"));
-    let temp = tempfile::Builder::new()
-        .prefix("vkshade-slurm-bench-")
-        .tempdir()
-        .expect("temporary folder");
+    let temp = common::temp_folder("slurm-bench");
     let slurm = Slurm::start(&temp.path().join("slurm"));
     let work = temp.path().join("work");
     std::fs::create_dir_all(&work).expect("create folder");

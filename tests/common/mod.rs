@@ -196,6 +196,14 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
         .expect("run the render binary")
 }
 
+/// An empty temporary folder named after `what`, removed when the value is dropped.
+pub fn temp_folder(what: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("vkshade-{what}-"))
+        .tempdir()
+        .expect("create a temporary folder")
+}
+
 /// PATH with the folder of the binaries under test first, so a documented command that says
 /// `render` or `bench` (a Slurm script, a pod's command, a GNU parallel line) runs them.
 pub fn path_with_binaries() -> String {
@@ -267,10 +275,7 @@ pub fn fresh_copy() -> (tempfile::TempDir, PathBuf) {
         .output()
         .expect("git runs (the fresh-copy tests list the tree with `git ls-files`)");
     assert_ok(&listed);
-    let temp = tempfile::Builder::new()
-        .prefix("vkshade-fresh-")
-        .tempdir()
-        .expect("create a temporary folder");
+    let temp = temp_folder("fresh");
     let copy = temp.path().join("vkshade");
     for name in listed.stdout.split(|&b| b == 0).filter(|n| !n.is_empty()) {
         let name = Path::new(std::str::from_utf8(name).expect("UTF-8 file names in the tree"));
