@@ -15,6 +15,7 @@ pub mod encoding;
 pub mod eye;
 pub mod features;
 pub mod frame;
+pub mod gltf;
 pub mod gpu;
 pub mod input;
 pub mod material;

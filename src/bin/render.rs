@@ -47,7 +47,7 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
         that signal (a shell shows 130 or 143). See the README's table."
 )]
 struct Args {
-    /// Scene file (TOML). Without it, the built-in default scene (assets/scenes/default.toml).
+    /// Scene file (TOML), or a glTF file (.gltf, .glb) as the whole scene. Without it, the built-in default scene (assets/scenes/default.toml).
     scene: Option<PathBuf>,
     /// Output image: .exr or .pfm writes the float image (unclamped, unquantised, linear),
     /// anything else an 8-bit PNG. With several modes, the mode name is added before the extension.

@@ -17,15 +17,19 @@ use crate::budget::{self, Budget};
 use crate::error::{Error, Result};
 use crate::input::{self, shown};
 use crate::material::MAX_COEFFICIENT;
-use crate::mesh::{self, MeshCache, NormalOptions, NormalSource, Shape};
+use crate::mesh::{self, MeshCache, NormalSource, Shape};
 use crate::shading::{ModelChoices, Viewer};
 
+mod gltf;
 mod lights;
+mod meshes;
 mod schema;
 
+use meshes::SceneParts;
+
 use schema::{
-    CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, NormalsFile, ObjectFile,
-    ProjectionFile, Scale, SceneFile, ShapeFile, Weld,
+    CameraFile, DepthCueFile, Factor, ImageFile, MaterialFile, ObjectFile, ProjectionFile, Scale,
+    SceneFile, ShapeFile,
 };
 
 /// `d` scaled to unit length, or None for the zero vector. Dividing by the largest component
@@ -55,13 +59,23 @@ pub fn load_cached(path: &Path, budget: Budget, cache: MeshCache) -> Result<Scen
 }
 
 fn load_with(path: &Path, budget: Option<Budget>, cache: MeshCache) -> Result<Scene> {
+    let base = path.parent().unwrap_or(Path::new("."));
+    if crate::gltf::is_gltf(path) {
+        // A glTF file alone is the scene `[gltf] file = "<it>"` with a headlight, every other
+        // setting the scene file's default.
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+        let text = format!(
+            "[gltf]\nfile = {}\nheadlight = true\n",
+            toml::Value::String(name.unwrap_or_default())
+        );
+        return parse_with(&text, path, base, budget, cache);
+    }
     let text = input::read_text(
         path,
         "a scene file",
         input::MAX_SCENE_BYTES,
         "keep meshes in OBJ files named by `mesh`, or check the path names a scene",
     )?;
-    let base = path.parent().unwrap_or(Path::new("."));
     parse_with(&text, path, base, budget, cache)
 }
 
@@ -292,25 +306,46 @@ impl Validator<'_> {
         let height = self.count("image.height", raw.image.height, 1, MAX_IMAGE_SIDE)?;
         let background = self.color("image.background", &raw.image.background)?;
         let antialias = self.antialias(&raw.image)?;
-        let camera = self.camera(&raw.camera)?;
         let global_ambient = self.color("shading.global_ambient", &raw.shading.global_ambient)?;
         let depth_cue = raw
             .depth_cue
             .as_ref()
             .map(|d| self.depth_cue(d))
             .transpose()?;
-        let objects = raw
-            .objects
-            .into_iter()
-            .enumerate()
-            .map(|(i, o)| self.object(i, o, base))
-            .collect::<Result<Vec<_>>>()?;
-        let lights = raw
+        let mut objects = Vec::with_capacity(raw.objects.len() + 1);
+        for (i, o) in raw.objects.into_iter().enumerate() {
+            let (object, extra) = self.object(&format!("objects[{i}]"), "mesh", o, base)?;
+            if extra.is_some_and(|e| !(e.cameras.is_empty() && e.lights.is_empty())) {
+                log::info!(
+                    "{}: objects[{i}].mesh: the glTF file's cameras and lights are not used by                      an object: name it in [gltf] file = ... to take them",
+                    shown(self.file)
+                );
+            }
+            objects.push(object);
+        }
+        let mut lights = raw
             .lights
             .iter()
             .enumerate()
             .map(|(i, l)| self.light(i, l))
             .collect::<Result<Vec<_>>>()?;
+        let aspect = width as f64 / height as f64;
+        let camera = match raw.gltf {
+            Some(g) => {
+                let (object, camera, file_lights) =
+                    self.gltf_scene(g, raw.camera.as_ref(), aspect, base)?;
+                objects.insert(0, object);
+                lights.extend(file_lights);
+                camera
+            }
+            None => self.camera(raw.camera.as_ref().ok_or_else(|| {
+                self.err(
+                    "camera",
+                    "missing field `camera`: add a [camera] table with eye and target, or name \
+                     a glTF file as the whole scene in [gltf] file = ...",
+                )
+            })?)?,
+        };
         let viewer = raw.shading.viewer.unwrap_or(if camera.is_orthographic() {
             Viewer::Infinite
         } else {
@@ -464,56 +499,25 @@ impl Validator<'_> {
         }
     }
 
-    fn object(&self, i: usize, o: ObjectFile, base: &Path) -> Result<Object> {
-        let f = |name: &str| format!("objects[{i}].{name}");
+    /// An object of `[[objects]]` (`at` = "objects[3]", its file in `mesh`) or the `[gltf]`
+    /// table's (`at` = "gltf", its file in `file`), with a glTF file's cameras and lights.
+    fn object(
+        &self,
+        at: &str,
+        path_key: &str,
+        o: ObjectFile,
+        base: &Path,
+    ) -> Result<(Object, Option<SceneParts>)> {
+        let f = |name: &str| format!("{at}.{name}");
         let normals = self.normals(&f("normals"), o.normals.as_ref())?;
+        let mut scene_parts = None;
         let mut parts = match (&o.mesh, &o.shape) {
-            (Some(p), None) => {
-                let path = base.join(p);
-                // The path comes from the scene: escaped and cut, so the message stays one line.
-                let name = one_line(&shown(&path), 1000);
-                // Parsing holds a few times the file's size: refuse before it, not after.
-                let parsing = std::fs::metadata(&path)
-                    .map_or(0, |m| m.len())
-                    .saturating_mul(budget::OBJ_PARSE_BYTES_PER_BYTE);
-                self.fits(&f("mesh"), parsing)?;
-                let loaded = mesh::load_obj_cached(&path, &normals, base, &self.cache);
-                let loaded = loaded.map_err(|e| match e {
-                    Error::Read { source, .. } => self.err(
-                        f("mesh"),
-                        format!(
-                            "cannot read {name}: {source}: the path is relative to the scene file's folder"
-                        ),
-                    ),
-                    Error::Mesh { message, .. } | Error::Input { message, .. } => {
-                        self.err(f("mesh"), format!("{name}: {message}"))
-                    }
-                    other => self.err(f("mesh"), other.to_string()),
-                })?;
-                let (loaded, cached) = loaded;
-                log::debug!("{name}: mesh cache: {cached:?}");
-                for w in &loaded.warnings {
-                    log::warn!("{w}");
-                }
-                let (vertices, triangles) = loaded.parts.iter().fold((0, 0), |(v, t), p| {
-                    (
-                        v + p.mesh.positions.len() as u64,
-                        t + p.mesh.triangle_count() as u64,
-                    )
-                });
-                let geometry = budget::geometry_bytes(vertices, triangles).max(parsing);
-                self.reserve_bytes(&f("mesh"), geometry)?;
-                loaded
-                    .parts
-                    .into_iter()
-                    .map(|p| Part {
-                        name: p.name,
-                        mesh: p.mesh,
-                        material: p.material.unwrap_or_default(),
-                        shape: None,
-                    })
-                    .collect()
+            (Some(p), None) if crate::gltf::is_gltf(p) => {
+                let (parts, rest) = self.gltf_parts(&f(path_key), &base.join(p), &normals)?;
+                scene_parts = Some(rest);
+                parts
             }
+            (Some(p), None) => self.obj_parts(&f(path_key), &base.join(p), &normals, base)?,
             (None, Some(s)) => {
                 let shape = self.shape(&f("shape"), s)?;
                 if normals.source == NormalSource::File && normals.is_custom_generation() {
@@ -541,8 +545,8 @@ impl Validator<'_> {
             }
             _ => {
                 return Err(self.err(
-                    format!("objects[{i}]"),
-                    "give exactly one of `mesh` (an OBJ path) or `shape`",
+                    at,
+                    "give exactly one of `mesh` (an OBJ or glTF path) or `shape`",
                 ))
             }
         };
@@ -602,7 +606,7 @@ impl Validator<'_> {
         let reach = translate.abs().max_element() + scale.abs().max_element() * radius;
         if reach > MAX_COORDINATE {
             return Err(self.err(
-                format!("objects[{i}]"),
+                at,
                 format!("reaches {reach:.3e} from the origin (translate, scale and the mesh's extent {radius:.3e}): keep every vertex within ±{MAX_COORDINATE:e}: lower scale or move it nearer the origin"),
             ));
         }
@@ -615,37 +619,14 @@ impl Validator<'_> {
         let transform = DMat4::from_scale_rotation_translation(scale, rotation, translate);
         let name = o.name.unwrap_or_else(|| match &o.mesh {
             Some(p) => shown(p),
-            None => format!("object {i}"),
+            None => format!("object {}", at.trim_start_matches("objects")),
         });
-        Ok(Object {
+        let object = Object {
             name,
             parts,
             transform,
-        })
-    }
-
-    fn normals(&self, field: &str, n: Option<&NormalsFile>) -> Result<NormalOptions> {
-        let Some(n) = n else {
-            return Ok(NormalOptions::default());
         };
-        if let Some(deg) = n.crease_deg {
-            if !(deg > 0.0 && deg <= 180.0) {
-                return Err(self.err(
-                    format!("{field}.crease_deg"),
-                    format!(
-                        "{deg} is outside (0, 180]: give the angle between face normals, in \
-                         degrees, at which an edge turns sharp (e.g. 30), or leave it out to \
-                         smooth everywhere"
-                    ),
-                ));
-            }
-        }
-        Ok(NormalOptions {
-            source: n.source,
-            weighting: n.weighting,
-            crease_deg: n.crease_deg,
-            weld: n.weld.map(|Weld::Value(w)| w),
-        })
+        Ok((object, scene_parts))
     }
 
     fn shape(&self, field: &str, s: &ShapeFile) -> Result<Shape> {

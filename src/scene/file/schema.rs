@@ -21,7 +21,10 @@ use crate::shading::{
 pub(super) struct SceneFile {
     #[serde(default)]
     pub(super) image: ImageFile,
-    pub(super) camera: CameraFile,
+    /// Required unless `[gltf]` names a file with a camera (or one is framed for it).
+    pub(super) camera: Option<CameraFile>,
+    /// A glTF file as the whole scene: its meshes, camera and lights.
+    pub(super) gltf: Option<GltfFile>,
     #[serde(default)]
     pub(super) shading: ShadingFile,
     pub(super) depth_cue: Option<DepthCueFile>,
@@ -29,6 +32,30 @@ pub(super) struct SceneFile {
     pub(super) objects: Vec<ObjectFile>,
     #[serde(default)]
     pub(super) lights: Vec<LightFile>,
+}
+
+/// `[gltf]`: a glTF file as the scene's geometry, camera and lights.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct GltfFile {
+    /// A `.gltf` or `.glb` file, relative to the scene file.
+    pub(super) file: PathBuf,
+    /// Which of the file's cameras (its index in `cameras`); the first a node uses if left out.
+    pub(super) camera: Option<i64>,
+    /// Multiplies every light's intensity (an exposure).
+    #[serde(default = "default_light_scale")]
+    pub(super) light_scale: f64,
+    /// Where the file has no lights: one directional light from the camera.
+    #[serde(default)]
+    pub(super) headlight: bool,
+    pub(super) material: Option<MaterialFile>,
+    #[serde(default)]
+    pub(super) part_materials: BTreeMap<String, MaterialFile>,
+    pub(super) normals: Option<NormalsFile>,
+}
+
+pub(super) fn default_light_scale() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Deserialize)]
@@ -158,7 +185,7 @@ impl Default for ShadingFile {
 #[serde(deny_unknown_fields)]
 pub(super) struct ObjectFile {
     pub(super) name: Option<String>,
-    /// An OBJ file, relative to the scene file.
+    /// An OBJ or glTF (`.gltf`, `.glb`) file, relative to the scene file.
     pub(super) mesh: Option<PathBuf>,
     pub(super) shape: Option<ShapeFile>,
     #[serde(default = "zero3")]
