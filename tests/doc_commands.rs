@@ -160,6 +160,20 @@ const EXAMPLES: &[Example] = &[
         &["out/named.png"],
     ),
     run("render -o x.exr", &["x.exr"]),
+    run(
+        "render assets/models/khronos/Box/Box.gltf -o out/box.png",
+        &["out/box.png"],
+    ),
+    run(
+        "render assets/scenes/khronos-box.toml --mode all",
+        &["out/khronos-box-sheet.png"],
+    ),
+    instead(
+        "render model.glb",
+        "render assets/models/khronos/Box/Box.gltf",
+        "a placeholder: model.glb gets the Khronos Box",
+        &["out/Box.png"],
+    ),
     instead(
         "render --explain SCENE",
         "render --explain assets/scenes/teapot.toml | grep -q '^lights:'",

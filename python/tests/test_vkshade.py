@@ -152,3 +152,15 @@ def test_one_device_serves_every_call():
     second = vkshade.device()
     assert first == second and first["contexts"] == 1
     assert first["name"]
+
+
+def test_a_gltf_file_is_a_scene_as_a_path_or_in_a_dict():
+    box = ROOT / "assets" / "models" / "khronos" / "Box" / "Box.gltf"
+    img = vkshade.render(box)
+    covered = img[..., 3] > 0.5
+    assert img.shape == (480, 640, 4) and 0.1 < covered.mean() < 0.9
+    red = img[covered, :3].mean(axis=0)
+    assert red[0] > 0.3 and red[1] < 0.05 and red[2] < 0.05, red
+    same = vkshade.render({"gltf": {"file": str(box), "headlight": True}})
+    assert np.abs(img - same).max() < 1e-6
+    assert vkshade.explain(box)["directional_lights"] == 1, "the headlight"

@@ -6,6 +6,7 @@
 
 pub mod bench_csv;
 pub mod fuzz;
+pub mod gltf_file;
 pub mod hand;
 pub mod scene_text;
 
