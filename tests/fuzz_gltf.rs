@@ -2,11 +2,11 @@
 //! never a panic.
 //!
 //! Inputs: a small valid glTF scene (an octahedron under two nodes, a camera, three lights, a
-//! material) with one to four of its fields set to hostile values (counts, offsets, strides,
-//! component types, indices into other arrays, transforms, cones, wrong JSON types), written
-//! as `.gltf`; and the same scene as `.glb` with random bytes overwritten. Loading it as a
-//! scene's `[gltf]` must return a scene whose meshes, materials, camera and lights are well
-//! formed, or one-line error naming the scene file.
+//! material) with one to three of its fields set to hostile or ordinary values (counts,
+//! offsets, strides, component types, indices into other arrays, transforms, cones, wrong
+//! JSON types), written as `.gltf`; and the same scene as `.glb` with random bytes
+//! overwritten. Loading it as a scene's `[gltf]` must return a scene whose meshes, materials,
+//! camera and lights are well formed, or a one-line error naming the scene file.
 //!
 //! Bounded for CI: `common::fuzz::CASES / 20` cases per test (`VKSHADE_FUZZ_CASES` overrides
 //! the base, as for the other fuzz tests; `PROPTEST_RNG_SEED` replays a run).
@@ -55,7 +55,8 @@ fn valid() -> (Value, Vec<u8>) {
             {"translation": [0.0, 3.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 2}}}
         ],
         "meshes": [{"primitives": [{"attributes": {"POSITION": p, "NORMAL": n}, "indices": i, "material": 0, "mode": 4}]}],
-        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.4, 0.3, 1.0], "metallicFactor": 0.5, "roughnessFactor": 0.5}, "emissiveFactor": [0.0, 0.1, 0.0]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.4, 0.3, 1.0], "metallicFactor": 0.5, "roughnessFactor": 0.5}, "emissiveFactor": [0.0, 0.1, 0.0],
+                       "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 2.0}}}],
         "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 100.0}}],
         "extensionsUsed": ["KHR_lights_punctual"],
         "extensions": {"KHR_lights_punctual": {"lights": [
@@ -105,6 +106,10 @@ const FIELDS: &[(&str, &str)] = &[
     ("/materials/0/pbrMetallicRoughness", "metallicFactor"),
     ("/materials/0/pbrMetallicRoughness", "roughnessFactor"),
     ("/materials/0", "emissiveFactor"),
+    (
+        "/materials/0/extensions/KHR_materials_emissive_strength",
+        "emissiveStrength",
+    ),
     ("/cameras/0", "type"),
     ("/cameras/0/perspective", "yfov"),
     ("/cameras/0/perspective", "znear"),
@@ -170,7 +175,18 @@ fn hostile() -> BoxedStrategy<Value> {
         json!(["KHR_draco_mesh_compression"]),
         json!([1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 1e30, 0, 0, 1]),
     ]);
-    prop_oneof![4 => fixed, 1 => any::<f64>().prop_map(|x| json!(x))].boxed()
+    // Ordinary numbers and vectors too, so that many mutated files stay valid and exercise
+    // what is accepted: transforms, factors, cones, counts within range.
+    let small = -4.0f64..4.0;
+    prop_oneof![
+        3 => fixed,
+        1 => any::<f64>().prop_map(|x| json!(x)),
+        2 => small.clone().prop_map(|x| json!(x)),
+        3 => (0u32..8).prop_map(|x| json!(x)),
+        2 => prop::collection::vec(small.clone(), 3).prop_map(|v| json!(v)),
+        2 => prop::collection::vec(small, 4).prop_map(|v| json!(v)),
+    ]
+    .boxed()
 }
 
 fn mutate(doc: &mut Value, (at, key): (&str, &str), value: Value) {
@@ -189,6 +205,10 @@ fn check(dir: &std::path::Path, file: &str, tally: &Tally) -> Result<(), TestCas
             for part in scene.objects.iter().flat_map(|o| &o.parts) {
                 check_mesh(&part.mesh, true)?;
                 check_material(&part.material)?;
+                let m = part.material;
+                for k in [m.ka, m.kd, m.ks, m.ke] {
+                    prop_assert!(k.max_element() <= vkshade::material::MAX_COEFFICIENT);
+                }
             }
             prop_assert!(scene.camera.problem().is_none());
             for light in &scene.lights {
@@ -241,7 +261,7 @@ fn hostile_fields_fail_cleanly_or_load_well_formed() {
     // The starting point loads: every failure below is the mutation's.
     write_gltf(&dir.path().join("valid.gltf"), &doc, &bytes);
     check(dir.path(), "valid.gltf", &tally).unwrap();
-    let strategy = prop::collection::vec((select(FIELDS), hostile()), 1..=4);
+    let strategy = prop::collection::vec((select(FIELDS), hostile()), 1..=3);
     let result = runner().run(&strategy, |mutations| {
         let mut doc = doc.clone();
         for (field, value) in mutations {

@@ -22,6 +22,8 @@ pub const DIELECTRIC_F0: f64 = 0.04;
 /// - ka = kd + ks: under a uniform surround a surface returns its diffuse part plus, roughly, its
 ///   specular reflectance, so an ambient-only render shows metals too;
 /// - ke = emissive · emissive strength (KHR_materials_emissive_strength).
+///
+/// Factors outside glTF's range [0, 1] are held to it, and the strength to [0, 1e6].
 pub fn classic(
     base: [f32; 4],
     metallic: f32,
@@ -29,17 +31,35 @@ pub fn classic(
     emissive: [f32; 3],
     strength: f32,
 ) -> Material {
-    let base = DVec3::new(base[0] as f64, base[1] as f64, base[2] as f64);
-    let metallic = (metallic as f64).clamp(0.0, 1.0);
+    let base = DVec3::new(unit(base[0]), unit(base[1]), unit(base[2]));
+    let metallic = unit(metallic);
     let kd = base * (1.0 - metallic);
     let ks = DVec3::splat(DIELECTRIC_F0 * (1.0 - metallic)) + base * metallic;
     Material {
         ka: kd + ks,
         kd,
         ks,
-        ke: (DVec3::from_array(emissive.map(f64::from)) * strength as f64)
-            .clamp(DVec3::ZERO, DVec3::splat(MAX_COEFFICIENT)),
-        shininess: blinn_exponent(roughness as f64),
+        ke: DVec3::from_array(emissive.map(unit)) * at_most_max(strength),
+        shininess: blinn_exponent(unit(roughness)),
+    }
+}
+
+/// A glTF factor held to its range [0, 1] (a number past f32's range reads as infinite).
+fn unit(x: f32) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        (x as f64).clamp(0.0, 1.0)
+    }
+}
+
+/// The emissive strength, ≥ 0, at most `MAX_COEFFICIENT` so ke stays within the range every
+/// material keeps (sums in f32 stay finite).
+fn at_most_max(x: f32) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        (x as f64).clamp(0.0, MAX_COEFFICIENT)
     }
 }
 
@@ -74,5 +94,15 @@ mod tests {
         assert_eq!(blinn_exponent(0.0), MAX_EXPONENT);
         let glow = classic(red, 0.0, 1.0, [1.0, 0.5, 0.0], 4.0);
         assert_eq!(glow.ke, DVec3::new(4.0, 2.0, 0.0));
+        let wild = classic(
+            [2.0, -1.0, f32::NAN, 1.0],
+            0.0,
+            f32::INFINITY,
+            [0.0, 1.0, 0.0],
+            f32::INFINITY,
+        );
+        assert_eq!(wild.kd, DVec3::new(1.0, 0.0, 0.0), "held to [0, 1]");
+        assert_eq!(wild.ke, DVec3::new(0.0, MAX_COEFFICIENT, 0.0), "no inf · 0");
+        assert_eq!(wild.shininess, 1.0);
     }
 }
