@@ -4,6 +4,8 @@
 //! releases the GIL while the device or the f64 reference works. Errors are `vkshade.Error`
 //! with the library's messages, the ones the CLI prints.
 
+mod held;
+
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -13,6 +15,7 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
+use renderer::encoding::Encoding;
 use renderer::eye::EyeScene;
 use renderer::frame::Frame;
 use renderer::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
@@ -28,16 +31,16 @@ create_exception!(
     "A vkshade error: the message names the file, the field and the fix, as the CLI's do."
 );
 
-fn error(e: impl std::fmt::Display) -> PyErr {
+pub(crate) fn error(e: impl std::fmt::Display) -> PyErr {
     Error::new_err(e.to_string())
 }
 
 /// The process's one Vulkan device, made at the first render and kept (no device per image).
 /// Every use holds the lock: renders from several Python threads take turns on the queue.
-static DEVICE: Mutex<Option<&'static Context>> = Mutex::new(None);
+pub(crate) static DEVICE: Mutex<Option<&'static Context>> = Mutex::new(None);
 static CONTEXTS_MADE: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
-fn with_device<T>(work: impl FnOnce(&'static Context) -> PyResult<T>) -> PyResult<T> {
+pub(crate) fn with_device<T>(work: impl FnOnce(&'static Context) -> PyResult<T>) -> PyResult<T> {
     let mut device = DEVICE.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = match *device {
         Some(ctx) => ctx,
@@ -66,25 +69,14 @@ const MAX_SIDE: i64 = 16384;
 
 /// A scene from a path (str or os.PathLike), loaded as `render` loads it, or from a dict of
 /// the scene file's fields; then the overrides, applied and checked as the CLI's flags are.
-fn load_scene(
+pub(crate) fn load_scene(
     scene: &Bound<'_, PyAny>,
     width: Option<i64>,
     height: Option<i64>,
     mode: Option<&str>,
 ) -> PyResult<Scene> {
     let mut loaded = if let Ok(dict) = scene.cast::<PyDict>() {
-        let json: String = scene
-            .py()
-            .import("json")?
-            .call_method1("dumps", (dict,))?
-            .extract()?;
-        let value: toml::Value = serde_json::from_str(&json)
-            .map_err(|e| error(format!("<dict>: not a scene table: {e}")))?;
-        let text = toml::to_string(&value)
-            .map_err(|e| error(format!("<dict>: not a scene table: {e}")))?;
-        let cwd = std::env::current_dir().map_err(error)?;
-        scene::parse(&text, Path::new("<dict>"), &cwd)
-            .map_err(|e| error(without_lines(&e.to_string())))?
+        scene_from_dict(dict)?
     } else {
         let path: PathBuf = scene.extract().map_err(|_| {
             error("scene: give a scene file's path or a dict with the scene file's fields")
@@ -113,6 +105,22 @@ fn load_scene(
         })?;
     }
     Ok(loaded)
+}
+
+/// A scene from a dict of the scene file's fields, parsed as a scene file is; its mesh paths
+/// resolve against the working folder.
+pub(crate) fn scene_from_dict(dict: &Bound<'_, PyDict>) -> PyResult<Scene> {
+    let json: String = dict
+        .py()
+        .import("json")?
+        .call_method1("dumps", (dict,))?
+        .extract()?;
+    let value: toml::Value = serde_json::from_str(&json)
+        .map_err(|e| error(format!("<dict>: not a scene table: {e}")))?;
+    let text =
+        toml::to_string(&value).map_err(|e| error(format!("<dict>: not a scene table: {e}")))?;
+    let cwd = std::env::current_dir().map_err(error)?;
+    scene::parse(&text, Path::new("<dict>"), &cwd).map_err(|e| error(without_lines(&e.to_string())))
 }
 
 /// A dict's error without the line and column of the TOML text it was turned into (they
@@ -150,11 +158,7 @@ fn render<'py>(
     height: Option<i64>,
     dtype: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if dtype != "float32" && dtype != "uint8" {
-        return Err(error(format!(
-            "dtype {dtype:?}: use \"float32\" (linear, with coverage) or \"uint8\" (the PNG's bytes)"
-        )));
-    }
+    check_dtype(dtype)?;
     let scene = load_scene(scene, width, height, mode)?;
     let frame = py.detach(|| {
         with_device(|ctx| {
@@ -165,10 +169,30 @@ fn render<'py>(
             r.render(scene.mode).map_err(error)
         })
     })?;
-    if dtype == "float32" {
-        return frame_array(py, &frame);
+    frame_output(py, &frame, scene.encoding, dtype)
+}
+
+pub(crate) fn check_dtype(dtype: &str) -> PyResult<()> {
+    if dtype == "float32" || dtype == "uint8" {
+        return Ok(());
     }
-    let rgb = renderer::output::to_rgb8_encoded(&frame, scene.encoding);
+    Err(error(format!(
+        "dtype {dtype:?}: use \"float32\" (linear, with coverage) or \"uint8\" (the PNG's bytes)"
+    )))
+}
+
+/// A frame as `render()` returns it: the float32 array, or for "uint8" the RGB bytes through
+/// the scene's encoding.
+pub(crate) fn frame_output<'py>(
+    py: Python<'py>,
+    frame: &Frame,
+    encoding: Encoding,
+    dtype: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    if dtype == "float32" {
+        return frame_array(py, frame);
+    }
+    let rgb = renderer::output::to_rgb8_encoded(frame, encoding);
     let shape = [frame.height as usize, frame.width as usize, 3];
     Ok(PyArray1::from_vec(py, rgb.into_raw())
         .reshape(shape)?
@@ -358,5 +382,6 @@ fn vkshade(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(explain, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(device, m)?)?;
+    m.add_class::<held::HeldRenderer>()?;
     Ok(())
 }

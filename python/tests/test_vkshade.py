@@ -164,3 +164,52 @@ def test_a_gltf_file_is_a_scene_as_a_path_or_in_a_dict():
     same = vkshade.render({"gltf": {"file": str(box), "headlight": True}})
     assert np.abs(img - same).max() < 1e-6
     assert vkshade.explain(box)["directional_lights"] == 1, "the headlight"
+
+
+def test_a_held_renderer_draws_what_render_draws_and_moves_its_camera():
+    r = vkshade.Renderer(sphere(), modes=["gouraud", "phong"])
+    assert r.modes == ["gouraud", "phong"] and "96×72" in repr(r)
+    for m in r.modes:
+        assert np.abs(r.render(m) - vkshade.render(sphere(), mode=m)).max() < 1e-6, m
+    assert np.abs(r.render() - vkshade.render(sphere(), mode="gouraud")).max() < 1e-6
+    assert "built for gouraud, phong" in error_of(lambda: r.render("flat"))
+
+    moved = {"eye": [1.5, 0.8, 2.5], "target": [0.0, 0.0, 0.0]}
+    r.update(camera=moved)
+    there = dict(sphere(), camera=moved)
+    assert np.abs(r.render("phong") - vkshade.render(there, mode="phong")).max() < 1e-6
+    assert np.abs(r.render("phong") - vkshade.render(sphere(), mode="phong")).max() > 0.05
+
+    lit = [{"kind": "point", "position": [-2.0, 1.0, 3.0], "diffuse": [0.2, 0.9, 0.3]}]
+    r.update(lights=lit)
+    there["lights"] = lit
+    assert np.abs(r.render("phong") - vkshade.render(there, mode="phong")).max() < 1e-6
+    # Other light kinds are other Features: the pipelines were specialised for a point light.
+    sun = [{"kind": "directional", "direction": [0.0, -1.0, 0.0]}]
+    refused = error_of(lambda: r.update(lights=sun))
+    assert "Features" in refused or "light" in refused, refused
+    assert np.abs(r.render("phong") - vkshade.render(there, mode="phong")).max() < 1e-6, \
+        "a refused update leaves the renderer as it was"
+    assert "camera.eye" in error_of(lambda: r.update(camera={"eye": [0.0, 0.0], "target": [0, 0, 0]}))
+    assert "modes" in error_of(lambda: vkshade.Renderer(sphere(), modes=["phong", "gloss"]))
+    assert vkshade.device()["contexts"] == 1
+
+
+def test_a_held_renderer_is_faster_per_image_than_render_calls():
+    scene = sphere(segments=64, width=192, height=144)
+    r = vkshade.Renderer(scene, modes=["phong"])
+    r.render()
+    vkshade.render(scene, mode="phong")
+
+    def median_ms(call, n=7):
+        times = []
+        for _ in range(n):
+            start = time.perf_counter()
+            call()
+            times.append(time.perf_counter() - start)
+        return 1e3 * sorted(times)[n // 2]
+
+    held = median_ms(r.render)
+    calls = median_ms(lambda: vkshade.render(scene, mode="phong"))
+    print(f"held renderer {held:.1f} ms, render() call {calls:.1f} ms")
+    assert held < 0.8 * calls, (held, calls)
