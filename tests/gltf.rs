@@ -710,3 +710,21 @@ fn primitive_modes_and_emissive_strength() {
         assert_close("ke", part.material.ke, DVec3::new(0.5, 1.0, 0.0), 1e-6);
     }
 }
+
+/// Buffers are counted against the memory budget before they are read: a 3 GiB buffer (a
+/// sparse file, so instant) under `--max-memory 1G` is refused without reading it.
+#[test]
+fn a_buffer_over_the_memory_budget_is_refused_before_it_is_read() {
+    let dir = folder();
+    let (mut doc, _) = twin_gltf();
+    let big = std::fs::File::create(dir.path().join("big.bin")).unwrap();
+    big.set_len(3 << 30).unwrap();
+    doc["buffers"][0] = json!({"uri": "big.bin", "byteLength": 3u64 << 30});
+    std::fs::write(dir.path().join("big.gltf"), serde_json::to_vec(&doc).unwrap()).unwrap();
+    let start = std::time::Instant::now();
+    let out = common::run_render(dir.path(), &["big.gltf", "--max-memory", "1G", "-o", "x.png"]);
+    let err = common::assert_fails(&out);
+    assert!(err.contains("1.0 GiB (--max-memory)") && err.contains("gltf.file"), "{err}");
+    assert!(start.elapsed().as_secs() < 20, "took {:?}: was the buffer read?", start.elapsed());
+    assert!(!dir.path().join("x.png").exists());
+}

@@ -99,7 +99,17 @@ pub struct GltfLight {
 /// lights of the scene's nodes. Meshes with morph targets or skins are drawn in their rest
 /// pose; textures are not read.
 pub fn load_gltf(path: &Path, normals: &NormalOptions) -> Result<LoadedGltf> {
-    let read::Read { document, buffers } = read::read(path)?;
+    load_gltf_within(path, normals, &|_| Ok(()))
+}
+
+/// As [`load_gltf`], asking `fits` before the buffers are read whether twice the bytes they
+/// declare may be held (a memory budget's check; its error is returned as it is).
+pub fn load_gltf_within(
+    path: &Path,
+    normals: &NormalOptions,
+    fits: &dyn Fn(u64) -> Result<()>,
+) -> Result<LoadedGltf> {
+    let read::Read { document, buffers } = read::read(path, fits)?;
     let problem = |message: String| Error::Mesh {
         path: path.to_path_buf(),
         message,

@@ -21,7 +21,9 @@ pub(super) struct Read {
     pub(super) buffers: Vec<Vec<u8>>,
 }
 
-pub(super) fn read(path: &Path) -> Result<Read> {
+/// Read `path` and its buffers; `fits` is asked, before any buffer is read, whether the bytes
+/// the buffers declare, twice over (the buffers and the meshes built from them), may be held.
+pub(super) fn read(path: &Path, fits: &dyn Fn(u64) -> Result<()>) -> Result<Read> {
     let bytes = input::read_bytes(
         path,
         "a glTF file",
@@ -72,6 +74,8 @@ pub(super) fn read(path: &Path) -> Result<Read> {
         })
     })?;
     drop(bytes);
+    let declared: u64 = document.buffers().map(|b| b.length() as u64).sum();
+    fits(declared.saturating_mul(2))?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut blob = blob;
     let buffers = document

@@ -317,7 +317,8 @@ impl Validator<'_> {
             let (object, extra) = self.object(&format!("objects[{i}]"), "mesh", o, base)?;
             if extra.is_some_and(|e| !(e.cameras.is_empty() && e.lights.is_empty())) {
                 log::info!(
-                    "{}: objects[{i}].mesh: the glTF file's cameras and lights are not used by                      an object: name it in [gltf] file = ... to take them",
+                    "{}: objects[{i}].mesh: the glTF file's cameras and lights are not used by an \
+                     object: name it in [gltf] file = ... to take them",
                     shown(self.file)
                 );
             }

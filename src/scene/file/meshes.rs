@@ -94,7 +94,14 @@ impl Validator<'_> {
         normals: &NormalOptions,
     ) -> Result<(Vec<Part>, SceneParts)> {
         let parsing = self.reserve_parsing(field, path)?;
-        let loaded = gltf::load_gltf(path, normals).map_err(|e| self.mesh_error(field, path, e))?;
+        let fits = |buffers: u64| {
+            self.fits(field, parsing.saturating_add(buffers))
+                .map(|_| ())
+        };
+        let loaded = gltf::load_gltf_within(path, normals, &fits).map_err(|e| match e {
+            budget @ Error::Budget { .. } => budget,
+            other => self.mesh_error(field, path, other),
+        })?;
         for w in &loaded.warnings {
             log::warn!("{w}");
         }
