@@ -720,11 +720,48 @@ fn a_buffer_over_the_memory_budget_is_refused_before_it_is_read() {
     let big = std::fs::File::create(dir.path().join("big.bin")).unwrap();
     big.set_len(3 << 30).unwrap();
     doc["buffers"][0] = json!({"uri": "big.bin", "byteLength": 3u64 << 30});
-    std::fs::write(dir.path().join("big.gltf"), serde_json::to_vec(&doc).unwrap()).unwrap();
+    std::fs::write(
+        dir.path().join("big.gltf"),
+        serde_json::to_vec(&doc).unwrap(),
+    )
+    .unwrap();
     let start = std::time::Instant::now();
-    let out = common::run_render(dir.path(), &["big.gltf", "--max-memory", "1G", "-o", "x.png"]);
+    let out = common::run_render(
+        dir.path(),
+        &["big.gltf", "--max-memory", "1G", "-o", "x.png"],
+    );
     let err = common::assert_fails(&out);
-    assert!(err.contains("1.0 GiB (--max-memory)") && err.contains("gltf.file"), "{err}");
-    assert!(start.elapsed().as_secs() < 20, "took {:?}: was the buffer read?", start.elapsed());
+    assert!(
+        err.contains("1.0 GiB (--max-memory)") && err.contains("gltf.file"),
+        "{err}"
+    );
+    assert!(
+        start.elapsed().as_secs() < 20,
+        "took {:?}: was the buffer read?",
+        start.elapsed()
+    );
     assert!(!dir.path().join("x.png").exists());
+}
+
+/// KHR_materials_unlit: the base colour is all there is, whatever the lights (ke = base,
+/// ka = kd = ks = 0); required, it is read rather than refused.
+#[test]
+fn an_unlit_material_is_its_base_colour() {
+    let dir = folder();
+    let (mut doc, bytes) = twin_gltf();
+    doc["materials"][0]["extensions"] = json!({"KHR_materials_unlit": {}});
+    doc["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_unlit"]);
+    doc["extensionsRequired"] = json!(["KHR_materials_unlit"]);
+    write_gltf(&dir.path().join("unlit.gltf"), &doc, &bytes);
+    let s = load(dir.path(), &format!("{IMAGE}\n[gltf]\nfile = \"unlit.gltf\"\n")).unwrap();
+    let m = s.objects[0].parts[0].material;
+    assert_eq!((m.ka, m.kd, m.ks), (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO));
+    assert_close("ke", m.ke, DVec3::from_array(BASE), 1e-6);
+    let frame = &common::render(&s, &[ShadingMode::Phong])[0];
+    let covered: Vec<_> = frame.pixels.iter().filter(|p| p[3] > 0.5).collect();
+    assert!(covered.len() > 1000);
+    for p in covered {
+        let got = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+        assert_close("an unlit pixel", got, DVec3::from_array(BASE), 1e-5);
+    }
 }

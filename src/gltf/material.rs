@@ -44,6 +44,18 @@ pub fn classic(
     }
 }
 
+/// An unlit material (KHR_materials_unlit) in the classic model: its base colour as the
+/// emission alone (ke = base, ka = kd = ks = 0), so lights and ambient leave it as it is.
+pub fn unlit(base: [f32; 4]) -> Material {
+    Material {
+        ka: DVec3::ZERO,
+        kd: DVec3::ZERO,
+        ks: DVec3::ZERO,
+        ke: DVec3::new(unit(base[0]), unit(base[1]), unit(base[2])),
+        shininess: 1.0,
+    }
+}
+
 /// A glTF factor held to its range [0, 1] (a number past f32's range reads as infinite).
 fn unit(x: f32) -> f64 {
     if x.is_nan() {

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use glam::DMat4;
 
-pub use material::{blinn_exponent, classic, DIELECTRIC_F0};
+pub use material::{blinn_exponent, classic, unlit, DIELECTRIC_F0};
 pub use read::MAX_GLTF_BYTES;
 
 use crate::error::{Error, Result};
@@ -171,6 +171,9 @@ pub fn load_gltf_within(
                             mesh: m,
                             material: material.index().map(|_| {
                                 let pbr = material.pbr_metallic_roughness();
+                                if material.unlit() {
+                                    return unlit(pbr.base_color_factor());
+                                }
                                 classic(
                                     pbr.base_color_factor(),
                                     pbr.metallic_factor(),

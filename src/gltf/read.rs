@@ -13,7 +13,11 @@ use crate::input::{self, escaped};
 pub const MAX_GLTF_BYTES: u64 = input::MAX_OBJ_BYTES;
 
 /// The extensions a file may require: what vkshade reads of each is in README.md (glTF).
-const SUPPORTED_REQUIRED: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_emissive_strength"];
+const SUPPORTED_REQUIRED: [&str; 3] = [
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_unlit",
+];
 
 /// A parsed, validated document and its buffers' bytes, in the document's buffer order.
 pub(super) struct Read {
@@ -47,7 +51,7 @@ pub(super) fn read(path: &Path, fits: &dyn Fn(u64) -> Result<()>) -> Result<Read
                 "requires the extension {}, which vkshade does not read (it reads {}): export \
                  without it (e.g. without Draco or meshopt compression, or quantization)",
                 escaped(required),
-                SUPPORTED_REQUIRED.join(" and ")
+                SUPPORTED_REQUIRED.join(", ")
             )));
         }
     }
