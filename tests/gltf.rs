@@ -753,7 +753,11 @@ fn an_unlit_material_is_its_base_colour() {
     doc["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_unlit"]);
     doc["extensionsRequired"] = json!(["KHR_materials_unlit"]);
     write_gltf(&dir.path().join("unlit.gltf"), &doc, &bytes);
-    let s = load(dir.path(), &format!("{IMAGE}\n[gltf]\nfile = \"unlit.gltf\"\n")).unwrap();
+    let s = load(
+        dir.path(),
+        &format!("{IMAGE}\n[gltf]\nfile = \"unlit.gltf\"\n"),
+    )
+    .unwrap();
     let m = s.objects[0].parts[0].material;
     assert_eq!((m.ka, m.kd, m.ks), (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO));
     assert_close("ke", m.ke, DVec3::from_array(BASE), 1e-6);

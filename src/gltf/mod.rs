@@ -16,7 +16,7 @@ pub use read::MAX_GLTF_BYTES;
 
 use crate::error::{Error, Result};
 use crate::input::escaped;
-use crate::mesh::{NormalOptions, ObjPart};
+use crate::mesh::{MeshPart, NormalOptions};
 use geometry::Problem;
 
 /// Whether `path` names a glTF file, by its extension (`.gltf` or `.glb`, any case).
@@ -31,7 +31,7 @@ pub fn is_gltf(path: &Path) -> bool {
 pub struct LoadedGltf {
     /// One part per primitive with triangles, in world space (the file's), with its material
     /// (None where the primitive names none).
-    pub parts: Vec<ObjPart>,
+    pub parts: Vec<MeshPart>,
     /// The cameras nodes of the scene use, in node order.
     pub cameras: Vec<GltfCamera>,
     pub lights: Vec<GltfLight>,
@@ -166,7 +166,7 @@ pub fn load_gltf_within(
                             .pbr_metallic_roughness()
                             .base_color_texture()
                             .is_some();
-                        out.parts.push(ObjPart {
+                        out.parts.push(MeshPart {
                             name,
                             mesh: m,
                             material: material.index().map(|_| {

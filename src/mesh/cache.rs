@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use xxhash_rust::xxh3::{xxh3_128, Xxh3};
 
 use super::obj::{self, Library};
-use super::{LoadedObj, Mesh, NormalOptions, ObjPart};
+use super::{LoadedObj, Mesh, MeshPart, NormalOptions};
 use crate::error::Result;
 use crate::input::shown;
 use crate::material::Material;
@@ -329,7 +329,7 @@ fn decode(r: &mut Reader) -> std::result::Result<(LoadedObj, Vec<Library>), Stri
             if mesh.indices.par_iter().any(|&i| i as usize >= count) {
                 return Err(format!("part `{name}` names a vertex it does not have"));
             }
-            Ok(ObjPart {
+            Ok(MeshPart {
                 name,
                 mesh,
                 material,

@@ -13,7 +13,7 @@ pub use normals::{
     generate_normals, vertex_normals, Generation, NormalOptions, NormalSource, Weighting,
     OBJ_WELD_DEFAULT, SHAPE_WELD_DEFAULT,
 };
-pub use obj::{load_obj, load_obj_in, load_obj_with, LoadedObj, ObjPart};
+pub use obj::{load_obj, load_obj_in, load_obj_with, LoadedObj, MeshPart};
 pub use shapes::{cube, plane, sphere, torus, Shape, MAX_TESSELLATION};
 
 /// An indexed triangle mesh in object space: one position and one unit normal per vertex,

@@ -16,9 +16,10 @@ use crate::error::{Error, Result};
 use crate::input::{self, shown};
 use crate::material::{Material, MAX_COEFFICIENT, MAX_EXPONENT};
 
-/// One object, group or material run of an OBJ file, triangulated.
+/// One part of a mesh file, triangulated: an OBJ file's object, group or material run, or a
+/// glTF primitive.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ObjPart {
+pub struct MeshPart {
     pub name: String,
     pub mesh: Mesh,
     /// The part's MTL material; `None` when it names none or its library did not load.
@@ -28,7 +29,7 @@ pub struct ObjPart {
 /// A loaded OBJ file: its parts and anything that was wrong but not fatal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedObj {
-    pub parts: Vec<ObjPart>,
+    pub parts: Vec<MeshPart>,
     pub warnings: Vec<String>,
 }
 
@@ -276,9 +277,9 @@ pub(super) fn load_text(
     }
     stages.lap("normals");
     stages.log(path);
-    let parts: Vec<ObjPart> = loaded
+    let parts: Vec<MeshPart> = loaded
         .into_iter()
-        .map(|(name, mesh, material)| ObjPart {
+        .map(|(name, mesh, material)| MeshPart {
             name,
             mesh,
             material,

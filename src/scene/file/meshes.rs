@@ -9,7 +9,7 @@ use crate::budget;
 use crate::error::{Error, Result};
 use crate::gltf::{self, GltfCamera, GltfLight};
 use crate::input::shown;
-use crate::mesh::{self, NormalOptions, ObjPart};
+use crate::mesh::{self, MeshPart, NormalOptions};
 use crate::scene::Part;
 
 /// What a glTF file holds beside its parts: the scene's `[gltf]` uses them.
@@ -48,7 +48,7 @@ impl Validator<'_> {
 
     /// Count the loaded parts' geometry (or what parsing held, if more) against the budget,
     /// and make them scene parts (vkshade's default material where the file gives none).
-    fn placed_parts(&self, field: &str, parts: Vec<ObjPart>, parsing: u64) -> Result<Vec<Part>> {
+    fn placed_parts(&self, field: &str, parts: Vec<MeshPart>, parsing: u64) -> Result<Vec<Part>> {
         let (vertices, triangles) = parts.iter().fold((0, 0), |(v, t), p| {
             (
                 v + p.mesh.positions.len() as u64,
