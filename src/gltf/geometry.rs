@@ -28,15 +28,7 @@ pub(super) fn primitive_mesh(
     let Some(position) = p.get(&Semantic::Positions) else {
         return Err(Problem::Dropped("has no POSITION: dropped".into()));
     };
-    float_vec3(&position, "POSITION")?;
-    readable(&position, buffers)?;
-    let positions: Vec<[f32; 3]> = reader
-        .read_positions()
-        .ok_or_else(|| outside(&position))?
-        .collect();
-    if positions.len() != position.count() {
-        return Err(outside(&position));
-    }
+    let positions = vec3s(&position, "POSITION", buffers, || reader.read_positions())?;
     let corners: Vec<u32> = match p.indices() {
         Some(accessor) => {
             if !matches!(
@@ -98,14 +90,15 @@ pub(super) fn primitive_mesh(
 
     let file_normals = match (normals.source, p.get(&Semantic::Normals)) {
         (NormalSource::File, Some(accessor)) if det.is_normal() => {
-            float_vec3(&accessor, "NORMAL")?;
-            readable(&accessor, buffers)?;
-            let read: Vec<[f32; 3]> = reader
-                .read_normals()
-                .ok_or_else(|| outside(&accessor))?
-                .collect();
+            let read = vec3s(&accessor, "NORMAL", buffers, || reader.read_normals())?;
             if read.len() != positions.len() {
-                return Err(outside(&accessor));
+                return Err(Problem::Fatal(format!(
+                    "NORMAL (accessor {}) has {} elements for {} positions: glTF gives every \
+                     vertex one of each; re-export the mesh",
+                    accessor.index(),
+                    read.len(),
+                    positions.len()
+                )));
             }
             let carry = linear.inverse().transpose();
             read.iter()
@@ -126,6 +119,23 @@ pub(super) fn primitive_mesh(
         },
         None => generate_normals(&placed, &indices, &[], &normals.generation(false)),
     })
+}
+
+/// The float VEC3s of accessor `a` (the primitive's `semantic`), checked before `read` reads
+/// them.
+fn vec3s<I: Iterator<Item = [f32; 3]>>(
+    a: &gltf::Accessor,
+    semantic: &str,
+    buffers: &[Vec<u8>],
+    read: impl FnOnce() -> Option<I>,
+) -> Result<Vec<[f32; 3]>, Problem> {
+    float_vec3(a, semantic)?;
+    readable(a, buffers)?;
+    let values: Vec<[f32; 3]> = read().ok_or_else(|| outside(a))?.collect();
+    if values.len() != a.count() {
+        return Err(outside(a));
+    }
+    Ok(values)
 }
 
 /// The accessor must hold float VEC3s (not KHR_mesh_quantization's integers).
