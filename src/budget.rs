@@ -23,6 +23,10 @@ pub const VERTEX_BYTES: u64 = 112;
 /// What parsing an OBJ file holds at once, per byte of the file (2.7 measured on a 127 MB
 /// file with normals and texture coordinates).
 pub const OBJ_PARSE_BYTES_PER_BYTE: u64 = 3;
+/// Compiling each mode's pipelines beyond the first (FIXED_BYTES holds one): lavapipe's LLVM
+/// holds about 5 MiB more per mode, measured cold (an empty shader cache) with flat, Gouraud,
+/// Phong, quadratic and adaptive against Phong alone (112 against 93 MiB peak).
+pub const MODE_BYTES: u64 = 8 << 20;
 /// A float RGBA frame as read back, per pixel.
 const FRAME_TEXEL: u64 = 16;
 
@@ -100,6 +104,8 @@ impl Budget {
 /// What a job needs, by part, in bytes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Need {
+    /// Shader compilation beyond the fixed part's one mode.
+    pub pipelines: u64,
     pub geometry: u64,
     pub targets: u64,
     pub frames: u64,
@@ -109,6 +115,7 @@ pub struct Need {
 impl Need {
     pub fn total(&self) -> u64 {
         FIXED_BYTES
+            .saturating_add(self.pipelines)
             .saturating_add(self.geometry)
             .saturating_add(self.targets)
             .saturating_add(self.frames)
@@ -117,6 +124,7 @@ impl Need {
 
     fn parts(&self) -> String {
         let named = [
+            ("pipelines", self.pipelines),
             ("geometry", self.geometry),
             ("render targets", self.targets),
             ("frames", self.frames),
@@ -166,6 +174,7 @@ impl Pixels {
             .saturating_mul(self.images)
             .saturating_add(big);
         Need {
+            pipelines: 0,
             geometry,
             targets,
             frames,
@@ -177,7 +186,7 @@ impl Pixels {
 /// What rendering `scene` in `modes` modes into a color target of `texel` bytes and writing
 /// them as `format` needs.
 pub fn render_need(scene: &Scene, modes: usize, texel: u64, format: ImageFormat) -> Need {
-    Pixels {
+    let need = Pixels {
         width: scene.width,
         height: scene.height,
         supersample: scene.antialias.supersample,
@@ -186,7 +195,11 @@ pub fn render_need(scene: &Scene, modes: usize, texel: u64, format: ImageFormat)
         images: modes as u64,
         output_texel: output_texel(format, modes as u64),
     }
-    .need(scene_geometry(scene))
+    .need(scene_geometry(scene));
+    Need {
+        pipelines: (modes.max(1) as u64 - 1).saturating_mul(MODE_BYTES),
+        ..need
+    }
 }
 
 /// The geometry of a loaded scene: its meshes as built, or what loading them held, if more.
