@@ -651,6 +651,11 @@ fn broken_gltf_files_fail_with_the_file_and_the_field() {
         e.contains("gltf.camera") && e.contains("[camera] replaces"),
         "{e}"
     );
+    let e = load(d, &scene("teapot.obj")).unwrap_err().to_string();
+    assert!(
+        e.contains("gltf.file") && e.contains("not a glTF file") && e.contains("[[objects]]"),
+        "{e}"
+    );
     let e = load(d, "[image]\nwidth = 10\n").unwrap_err().to_string();
     assert!(
         e.contains("missing field `camera`") && e.contains("[gltf]"),

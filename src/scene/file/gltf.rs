@@ -38,6 +38,15 @@ impl Validator<'_> {
                 ),
             ));
         }
+        if !crate::gltf::is_gltf(&g.file) {
+            return Err(self.err(
+                "gltf.file",
+                format!(
+                    "{} is not a glTF file (.gltf or .glb): an OBJ belongs in [[objects]] mesh = ...",
+                    super::one_line(&crate::input::shown(&g.file), 1000)
+                ),
+            ));
+        }
         let as_object = ObjectFile {
             name: None,
             mesh: Some(g.file.clone()),
