@@ -8,7 +8,7 @@
 //! overwritten. Loading it as a scene's `[gltf]` must return a scene whose meshes, materials,
 //! camera and lights are well formed, or a one-line error naming the scene file.
 //!
-//! Bounded for CI: `common::fuzz::CASES / 20` cases per test (`VKSHADE_FUZZ_CASES` overrides
+//! Bounded for CI: `common::fuzz::CASES / 20` cases per test (`run_share`) (`VKSHADE_FUZZ_CASES` overrides
 //! the base, as for the other fuzz tests; `PROPTEST_RNG_SEED` replays a run).
 
 mod common;
@@ -22,7 +22,7 @@ use serde_json::{json, Value};
 
 use vkshade::scene::{self, LightKind};
 
-use common::fuzz::{check_material, check_mesh, Tally, TempDir};
+use common::fuzz::{check_material, check_mesh, run_share, Tally, TempDir};
 use common::gltf_file::{write_glb, write_gltf, Buffer};
 
 /// The scene every case starts from.
@@ -237,21 +237,8 @@ fn check(dir: &std::path::Path, file: &str, tally: &Tally) -> Result<(), TestCas
     Ok(())
 }
 
-fn cases() -> u32 {
-    let base = std::env::var("VKSHADE_FUZZ_CASES")
-        .ok()
-        .and_then(|n| n.trim().parse().ok())
-        .unwrap_or(common::fuzz::CASES);
-    (base / 20).max(1)
-}
-
-fn runner() -> proptest::test_runner::TestRunner {
-    proptest::test_runner::TestRunner::new(ProptestConfig {
-        cases: cases(),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })
-}
+/// A twentieth of the other fuzz tests' cases: each writes and parses a glTF file.
+const SHARE: u32 = 20;
 
 #[test]
 fn hostile_fields_fail_cleanly_or_load_well_formed() {
@@ -262,7 +249,7 @@ fn hostile_fields_fail_cleanly_or_load_well_formed() {
     write_gltf(&dir.path().join("valid.gltf"), &doc, &bytes);
     check(dir.path(), "valid.gltf", &tally).unwrap();
     let strategy = prop::collection::vec((select(FIELDS), hostile()), 1..=3);
-    let result = runner().run(&strategy, |mutations| {
+    run_share("gltf fields", SHARE, strategy, |mutations| {
         let mut doc = doc.clone();
         for (field, value) in mutations {
             mutate(&mut doc, field, value);
@@ -271,9 +258,6 @@ fn hostile_fields_fail_cleanly_or_load_well_formed() {
         check(dir.path(), "case.gltf", &tally)
     });
     tally.report("gltf fields");
-    if let Err(e) = result {
-        panic!("{e}");
-    }
 }
 
 #[test]
@@ -286,7 +270,7 @@ fn overwritten_glb_bytes_fail_cleanly_or_load_well_formed() {
     let original = std::fs::read(&glb).unwrap();
     check(dir.path(), "valid.glb", &tally).unwrap();
     let strategy = prop::collection::vec((any::<Index>(), any::<u8>()), 1..=8);
-    let result = runner().run(&strategy, |writes| {
+    run_share("glb bytes", SHARE, strategy, |writes| {
         let mut data = original.clone();
         for (at, byte) in writes {
             let i = at.index(data.len());
@@ -296,7 +280,4 @@ fn overwritten_glb_bytes_fail_cleanly_or_load_well_formed() {
         check(dir.path(), "case.glb", &tally)
     });
     tally.report("glb bytes");
-    if let Err(e) = result {
-        panic!("{e}");
-    }
 }

@@ -20,8 +20,9 @@ use vkshade::scene::Material;
 /// 0.17 ms a case).
 pub const CASES: u32 = 80_000;
 
-/// [`CASES`] cases per test, or `VKSHADE_FUZZ_CASES` where set; no failure persistence.
-fn config() -> ProptestConfig {
+/// [`CASES`] cases per test, or `VKSHADE_FUZZ_CASES` where set, divided by `share` (at least
+/// one); no failure persistence.
+fn config(share: u32) -> ProptestConfig {
     let cases = match std::env::var("VKSHADE_FUZZ_CASES") {
         Ok(n) => n
             .trim()
@@ -30,7 +31,7 @@ fn config() -> ProptestConfig {
         Err(_) => CASES,
     };
     ProptestConfig {
-        cases,
+        cases: (cases / share).max(1),
         failure_persistence: None,
         ..ProptestConfig::default()
     }
@@ -43,7 +44,20 @@ where
     S: Strategy,
     S::Value: Debug,
 {
-    let mut runner = TestRunner::new(config());
+    run_share(name, 1, strategy, test)
+}
+
+/// As [`run`], on a `share`-th of the cases (for inputs that cost more per case).
+pub fn run_share<S>(
+    name: &str,
+    share: u32,
+    strategy: S,
+    test: impl Fn(S::Value) -> Result<(), TestCaseError>,
+) where
+    S: Strategy,
+    S::Value: Debug,
+{
+    let mut runner = TestRunner::new(config(share));
     if let Err(e) = runner.run(&strategy, test) {
         panic!("{name}: {e}");
     }
