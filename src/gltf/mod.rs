@@ -15,7 +15,8 @@ pub use material::{blinn_exponent, classic, unlit, DIELECTRIC_F0};
 pub use read::MAX_GLTF_BYTES;
 
 use crate::error::{Error, Result};
-use crate::input::escaped;
+use crate::input::{escaped, shown};
+use crate::material::Material;
 use crate::mesh::{MeshPart, NormalOptions};
 use geometry::Problem;
 
@@ -158,7 +159,7 @@ pub fn load_gltf_within(
                 match geometry::primitive_mesh(&p, &world, &buffers, normals) {
                     Ok(m) if m.indices.is_empty() => out.warnings.push(format!(
                         "{}: {field}: has no triangles: dropped",
-                        path.display()
+                        shown(path)
                     )),
                     Ok(m) => {
                         let material = p.material();
@@ -169,76 +170,21 @@ pub fn load_gltf_within(
                         out.parts.push(MeshPart {
                             name,
                             mesh: m,
-                            material: material.index().map(|_| {
-                                let pbr = material.pbr_metallic_roughness();
-                                if material.unlit() {
-                                    return unlit(pbr.base_color_factor());
-                                }
-                                classic(
-                                    pbr.base_color_factor(),
-                                    pbr.metallic_factor(),
-                                    pbr.roughness_factor(),
-                                    material.emissive_factor(),
-                                    material.emissive_strength().unwrap_or(1.0),
-                                )
-                            }),
+                            material: part_material(&material),
                         });
                     }
-                    Err(Problem::Dropped(m)) => out
-                        .warnings
-                        .push(format!("{}: {field}: {m}", crate::input::shown(path))),
+                    Err(Problem::Dropped(m)) => {
+                        out.warnings.push(format!("{}: {field}: {m}", shown(path)))
+                    }
                     Err(Problem::Fatal(m)) => return Err(problem(format!("{field}: {m}"))),
                 }
             }
         }
         if let Some(camera) = node.camera() {
-            out.cameras.push(GltfCamera {
-                index: camera.index(),
-                name: camera
-                    .name()
-                    .map(escaped)
-                    .unwrap_or_else(|| node_name.clone()),
-                world,
-                projection: match camera.projection() {
-                    gltf::camera::Projection::Perspective(p) => CameraProjection::Perspective {
-                        yfov_rad: p.yfov() as f64,
-                        aspect: p.aspect_ratio().map(f64::from),
-                        znear: p.znear() as f64,
-                        zfar: p.zfar().map(f64::from),
-                    },
-                    gltf::camera::Projection::Orthographic(o) => CameraProjection::Orthographic {
-                        xmag: o.xmag() as f64,
-                        ymag: o.ymag() as f64,
-                        znear: o.znear() as f64,
-                        zfar: o.zfar() as f64,
-                    },
-                },
-            });
+            out.cameras.push(placed_camera(&camera, world, &node_name));
         }
         if let Some(light) = node.light() {
-            use gltf::khr_lights_punctual::Kind;
-            out.lights.push(GltfLight {
-                index: light.index(),
-                name: light
-                    .name()
-                    .map(escaped)
-                    .unwrap_or_else(|| node_name.clone()),
-                world,
-                kind: match light.kind() {
-                    Kind::Point => GltfLightKind::Point,
-                    Kind::Directional => GltfLightKind::Directional,
-                    Kind::Spot {
-                        inner_cone_angle,
-                        outer_cone_angle,
-                    } => GltfLightKind::Spot {
-                        inner_cone_rad: inner_cone_angle as f64,
-                        outer_cone_rad: outer_cone_angle as f64,
-                    },
-                },
-                color: light.color().map(f64::from),
-                intensity: light.intensity() as f64,
-                range: light.range().map(f64::from),
-            });
+            out.lights.push(placed_light(&light, world, &node_name));
         }
         let children: Vec<_> = node.children().map(|c| (c, world)).collect();
         stack.extend(children.into_iter().rev());
@@ -246,8 +192,75 @@ pub fn load_gltf_within(
     if textured {
         out.warnings.push(format!(
             "{}: texture maps are not read: each material's base colour factor is used",
-            crate::input::shown(path)
+            shown(path)
         ));
     }
     Ok(out)
+}
+
+/// A primitive's material in the classic model (`material.rs`); None where it names none.
+fn part_material(material: &gltf::Material) -> Option<Material> {
+    material.index()?;
+    let pbr = material.pbr_metallic_roughness();
+    if material.unlit() {
+        return Some(unlit(pbr.base_color_factor()));
+    }
+    Some(classic(
+        pbr.base_color_factor(),
+        pbr.metallic_factor(),
+        pbr.roughness_factor(),
+        material.emissive_factor(),
+        material.emissive_strength().unwrap_or(1.0),
+    ))
+}
+
+/// A camera where its node puts it, named after the node where it has no name.
+fn placed_camera(camera: &gltf::Camera, world: DMat4, node_name: &str) -> GltfCamera {
+    GltfCamera {
+        index: camera.index(),
+        name: camera.name().map_or_else(|| node_name.to_string(), escaped),
+        world,
+        projection: match camera.projection() {
+            gltf::camera::Projection::Perspective(p) => CameraProjection::Perspective {
+                yfov_rad: p.yfov() as f64,
+                aspect: p.aspect_ratio().map(f64::from),
+                znear: p.znear() as f64,
+                zfar: p.zfar().map(f64::from),
+            },
+            gltf::camera::Projection::Orthographic(o) => CameraProjection::Orthographic {
+                xmag: o.xmag() as f64,
+                ymag: o.ymag() as f64,
+                znear: o.znear() as f64,
+                zfar: o.zfar() as f64,
+            },
+        },
+    }
+}
+
+/// A KHR_lights_punctual light where its node puts it, named as a camera is.
+fn placed_light(
+    light: &gltf::khr_lights_punctual::Light,
+    world: DMat4,
+    node_name: &str,
+) -> GltfLight {
+    use gltf::khr_lights_punctual::Kind;
+    GltfLight {
+        index: light.index(),
+        name: light.name().map_or_else(|| node_name.to_string(), escaped),
+        world,
+        kind: match light.kind() {
+            Kind::Point => GltfLightKind::Point,
+            Kind::Directional => GltfLightKind::Directional,
+            Kind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => GltfLightKind::Spot {
+                inner_cone_rad: inner_cone_angle as f64,
+                outer_cone_rad: outer_cone_angle as f64,
+            },
+        },
+        color: light.color().map(f64::from),
+        intensity: light.intensity() as f64,
+        range: light.range().map(f64::from),
+    }
 }
