@@ -365,7 +365,7 @@ fn render_takes_a_gltf_file_as_the_scene() {
     let dir = folder();
     let (doc, bytes) = twin_gltf();
     write_glb(&dir.path().join("twin.glb"), &doc, &bytes);
-    let out = common::run_render(dir.path(), &["twin.glb", "-o", "twin.png"]);
+    let out = common::run_render(dir.path(), &["twin.glb", "--validate", "-o", "twin.png"]);
     common::assert_ok(&out);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
