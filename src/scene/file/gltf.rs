@@ -59,7 +59,8 @@ impl Validator<'_> {
             normals: g.normals,
         };
         let shown_file = super::one_line(&crate::input::shown(&base.join(&g.file)), 1000);
-        let in_file = |what: String| format!("gltf.file: {shown_file}: {what}");
+        // Fields inside the file are named after it: `gltf.file: x.glb: lights[2] (spot)`.
+        let in_file = format!("gltf.file: {shown_file}: ");
         let (object, parts) = self.object("gltf", "file", as_object, base)?;
         let SceneParts { cameras, lights } = parts.unwrap_or(SceneParts {
             cameras: Vec::new(),
@@ -129,7 +130,7 @@ impl Validator<'_> {
         aspect: f64,
         lo: DVec3,
         hi: DVec3,
-        in_file: &dyn Fn(String) -> String,
+        in_file: &str,
     ) -> Result<Camera> {
         let eye = c.world.transform_point3(DVec3::ZERO);
         let forward = unit_vector(c.world.transform_vector3(DVec3::NEG_Z)).unwrap_or(DVec3::NEG_Z);
@@ -140,7 +141,7 @@ impl Validator<'_> {
             .iter()
             .map(|p| (*p - eye).length())
             .fold(0.0_f64, f64::max);
-        let field = in_file(format!("cameras[{}] ({})", c.index, c.name));
+        let field = format!("{in_file}cameras[{}] ({})", c.index, c.name);
         let (fov_y_deg, near, far, projection, file_aspect) = match c.projection {
             CameraProjection::Perspective {
                 yfov_rad,
@@ -199,13 +200,8 @@ impl Validator<'_> {
     /// `scale` / π, no ambient part; point and spot lights fall off as 1/d² (attenuation
     /// [0, 0, 1]); a spot's cones become the soft spot's cutoff and inner cone, with no cos^e
     /// falloff. `range` has no counterpart: it is warned about and ignored.
-    fn file_light(
-        &self,
-        l: &GltfLight,
-        scale: f64,
-        in_file: &dyn Fn(String) -> String,
-    ) -> Result<Light> {
-        let field = in_file(format!("lights[{}] ({})", l.index, l.name));
+    fn file_light(&self, l: &GltfLight, scale: f64, in_file: &str) -> Result<Light> {
+        let field = format!("{in_file}lights[{}] ({})", l.index, l.name);
         let intensity = l.intensity * scale / PI;
         let rgb = DVec3::from_array(l.color) * intensity;
         let rgb = self.color(&format!("{field}.color·intensity"), &rgb.to_array())?;
