@@ -1,7 +1,7 @@
 //! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
-//! file:line message. Stages that include interpolation.glsl get a screen-linear variant too,
-//! and stages with varyings for two-sided lighting a two-sided one.
+//! file:line message. A stage that tests one of `VARIANTS`' defines (itself or through an
+//! include) gets a variant compiled with it: screen-linear, two-sided, generic.
 //! `#include "interface.glsl"` is generated from src/gpu/interface.rs, the one place where the
 //! binding numbers, light-kind codes and specialization constants are written.
 
@@ -10,11 +10,42 @@ use std::path::{Path, PathBuf};
 #[allow(dead_code)] // the renderer uses the rest of it
 #[path = "src/gpu/interface.rs"]
 mod interface;
+#[allow(dead_code)]
+#[path = "src/pass.rs"]
+mod pass;
+
+/// The defines a stage may be compiled with, and the suffix of the variant each makes:
+/// noperspective interpolation (interpolation.glsl), the varyings of two-sided lighting
+/// (Gouraud's back colors, which cost a one-sided frame 3 to 7 % on lavapipe), and a runtime
+/// light loop for the generic path only (criterion.glsl: GPU-assisted validation's
+/// instrumentation of it is refused by lavapipe, so the specialised variant goes without).
+const VARIANTS: [(&str, &str); 3] = [
+    ("SCREEN_LINEAR", "-screen-linear"),
+    ("TWO_SIDED_VARYINGS", "-two-sided"),
+    ("GENERIC_LIGHT_LOOP", "-generic"),
+];
+
+/// `source` with the files it includes from glsl/ (recursively) appended, to find the defines
+/// it tests; the generated interface.glsl tests none.
+fn with_includes(glsl: &Path, source: &str) -> String {
+    let mut text = source.to_string();
+    for line in source.lines() {
+        let Some(name) = line.trim().strip_prefix("#include \"") else {
+            continue;
+        };
+        let name = name.trim_end_matches('"');
+        if let Ok(included) = std::fs::read_to_string(glsl.join(name)) {
+            text.push_str(&with_includes(glsl, &included));
+        }
+    }
+    text
+}
 
 fn main() {
     let glsl = Path::new("glsl");
     println!("cargo:rerun-if-changed=glsl");
     println!("cargo:rerun-if-changed=src/gpu/interface.rs");
+    println!("cargo:rerun-if-changed=src/pass.rs");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let header = interface::glsl_header();
     // Written out too, for a person reading the shaders.
@@ -38,35 +69,16 @@ fn main() {
         };
         let source = std::fs::read_to_string(&path).expect("unreadable shader");
         let file_name = path.file_name().unwrap().to_string_lossy().into_owned();
-        // A qualifier cannot be a specialization constant: a stage that includes
-        // interpolation.glsl is compiled a second time with SCREEN_LINEAR defined
-        // (gouraud.vert -> gouraud.vert.spv and gouraud-screen-linear.vert.spv). Nor can a
-        // varying: a stage with varyings for two-sided lighting only (Gouraud's back colors,
-        // which cost a one-sided frame 3 to 7 % on lavapipe) is compiled with and without
-        // TWO_SIDED_VARYINGS too (gouraud-two-sided.vert, gouraud-screen-linear-two-sided.vert).
-        // And the adaptive pass has a -generic variant, with the runtime light loop.
+        // A qualifier cannot be a specialization constant, nor can a varying or a loop over
+        // a runtime count that must not exist in the specialised code: a stage whose source,
+        // with its includes, tests one of these defines is compiled once more with it defined,
+        // for each (gouraud.vert -> gouraud.vert.spv, gouraud-screen-linear.vert.spv,
+        // gouraud-two-sided.vert.spv, gouraud-screen-linear-two-sided.vert.spv).
+        let expanded = with_includes(glsl, &source);
         let (stem, ext) = file_name.split_once('.').expect("a stage has an extension");
         let mut variants = vec![(stem.to_string(), Vec::new())];
-        for (marker, suffix, define) in [
-            (
-                "#include \"interpolation.glsl\"",
-                "-screen-linear",
-                "SCREEN_LINEAR",
-            ),
-            (
-                "#ifdef TWO_SIDED_VARYINGS",
-                "-two-sided",
-                "TWO_SIDED_VARYINGS",
-            ),
-            // The adaptive mode's runtime light loop, for the generic path only (see
-            // glsl/criterion.glsl): adaptive.comp and adaptive-generic.comp.
-            (
-                "#include \"criterion.glsl\"",
-                "-generic",
-                "GENERIC_LIGHT_LOOP",
-            ),
-        ] {
-            if source.contains(marker) {
+        for (define, suffix) in VARIANTS {
+            if expanded.contains(&format!("#ifdef {define}")) {
                 let more: Vec<_> = variants
                     .iter()
                     .map(|(name, defines)| {

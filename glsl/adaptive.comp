@@ -12,9 +12,9 @@
 layout(local_size_x = FLAT_GROUP_SIZE) in;
 // x: the bound (color units), y: 1 where the triangle is shaded per fragment. Read back by
 // Renderer::adaptive_bounds.
-layout(std430, set = 0, binding = BINDING_TRIANGLE_COLORS) writeonly buffer Bounds { vec4 triangle_bounds[]; };
-layout(std430, set = 0, binding = BINDING_GOURAUD_INDICES) writeonly buffer GouraudList { uint gouraud_indices[]; };
-layout(std430, set = 0, binding = BINDING_PHONG_INDICES) writeonly buffer PhongList { uint phong_indices[]; };
+layout(std430, set = 0, binding = BINDING_TRIANGLE_VALUES) writeonly buffer Bounds { vec4 triangle_bounds[]; };
+layout(std430, set = 0, binding = BINDING_PER_VERTEX_LIST) writeonly buffer GouraudList { uint gouraud_indices[]; };
+layout(std430, set = 0, binding = BINDING_PER_FRAGMENT_LIST) writeonly buffer PhongList { uint phong_indices[]; };
 
 void main() {
     uint t = gl_GlobalInvocationID.x;

@@ -9,7 +9,7 @@
 #include "vertex_pull.glsl"
 
 layout(local_size_x = FLAT_GROUP_SIZE) in;
-layout(std430, set = 0, binding = BINDING_TRIANGLE_COLORS) writeonly buffer Colors { vec4 triangle_colors[]; };
+layout(std430, set = 0, binding = BINDING_TRIANGLE_VALUES) writeonly buffer Colors { vec4 triangle_colors[]; };
 
 void main() {
     uint t = gl_GlobalInvocationID.x;

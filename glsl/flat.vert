@@ -4,7 +4,7 @@
 #include "scene.glsl"
 #include "vertex_pull.glsl"
 
-layout(std430, set = 0, binding = BINDING_TRIANGLE_COLORS) readonly buffer Colors { vec4 triangle_colors[]; };
+layout(std430, set = 0, binding = BINDING_TRIANGLE_VALUES) readonly buffer Colors { vec4 triangle_colors[]; };
 layout(location = 0) flat out vec3 out_color;
 
 void main() {

@@ -6,8 +6,36 @@ use image::{Rgb, RgbImage};
 use rayon::prelude::*;
 
 use crate::frame::Frame;
-use crate::gpu::TriangleSort;
 use crate::reference::Reference;
+
+/// How the adaptive mode's compute pass sorted one triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleSort {
+    /// The criterion's bound on |Gouraud − Phong| inside it, in color units (1 = 255 steps);
+    /// very large where the criterion does not cover the triangle. For a triangle shaded per
+    /// fragment, the pass stops adding lights once the bound passes the tolerance: the value
+    /// is then a part of the bound, above the tolerance.
+    pub bound: f32,
+    /// Shaded per fragment (Phong's list), not per vertex.
+    pub per_fragment: bool,
+}
+
+/// The sort as glsl/adaptive.comp writes it, one vec4 per triangle (x: the bound, y: 1 where
+/// shaded per fragment), from `Renderer::triangle_values` after an adaptive frame.
+pub fn sort(values: &[Vec<[f32; 4]>]) -> Vec<Vec<TriangleSort>> {
+    values
+        .iter()
+        .map(|object| {
+            object
+                .iter()
+                .map(|v| TriangleSort {
+                    bound: v[0],
+                    per_fragment: v[1] != 0.0,
+                })
+                .collect()
+        })
+        .collect()
+}
 
 /// A frame's sort, summed up.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,7 +10,8 @@ use crate::eye::EyeScene;
 use crate::gpu::interface::{constant, CONSTANTS, CONSTANT_COUNT};
 use crate::scene::{Attenuation, LightKind};
 use crate::shading::{
-    Cull, Fetch, Interpolation, LightAmbient, Overflow, ShadingMode, SpecularModel, Viewer, MODES,
+    Cull, Evaluation, Interpolation, LightAmbient, Overflow, ShadingMode, SpecularModel, Viewer,
+    MODES,
 };
 
 #[derive(Debug, Clone, PartialEq)]
@@ -52,7 +53,7 @@ pub struct Features {
 fn pulled_modes() -> String {
     let names: Vec<_> = MODES
         .iter()
-        .filter(|m| m.fetch == Fetch::Pulled || m.compute_pass)
+        .filter(|m| m.pulls_vertices())
         .map(|m| m.name)
         .collect();
     match names.split_last() {
@@ -167,22 +168,18 @@ impl Features {
     /// Modes that pull their triangles (flat, quadratic, adaptive's compute pass) read vertices
     /// and indices from storage buffers.
     pub fn needs_vertex_storage(&self) -> bool {
-        self.modes
-            .iter()
-            .any(|m| m.spec().fetch == Fetch::Pulled || m.spec().compute_pass)
+        self.modes.iter().any(|m| m.spec().pulls_vertices())
     }
 
     /// Modes drawn from vertex attributes (Gouraud, Phong), and the depth pre-pass of the
     /// per-fragment modes (quadratic's too), read vertex attributes through the index buffer.
     pub fn needs_vertex_input(&self) -> bool {
-        self.modes
-            .iter()
-            .any(|m| m.spec().fetch == Fetch::Attributes || m.spec().per_fragment)
+        self.modes.iter().any(|m| m.spec().reads_attributes())
     }
 
     /// The terms the adaptive mode's criterion bounds for this scene (glsl/criterion.glsl is
     /// specialised like the pipelines, so the others are not evaluated).
-    fn explain_criterion(&self) -> String {
+    fn explain_criterion(&self, mode: &str) -> String {
         let mut terms =
             vec!["diffuse max(N·L, 0) across each triangle (the normal's and the light's turn)"];
         if self.specular {
@@ -223,9 +220,10 @@ impl Features {
         if self.depth_cue {
             terms.push("depth cueing: the cue's change across a triangle");
         }
-        let mut s = String::from(
-            "adaptive:     a triangle is shaded per vertex where the bound on |Gouraud − Phong| \
-             is within the tolerance; the bound's terms:\n",
+        let mut s = format!(
+            "{:<13} a triangle is shaded per vertex where the bound on |Gouraud − Phong| is \
+             within the tolerance; the bound's terms:\n",
+            format!("{mode}:")
         );
         for t in terms {
             let _ = writeln!(s, "                - {t}");
@@ -326,8 +324,10 @@ impl Features {
                     "screen-linear (noperspective; flat mode is unaffected)",
             }
         );
-        if self.modes.contains(&ShadingMode::Adaptive) {
-            s.push_str(&self.explain_criterion());
+        for m in &self.modes {
+            if m.spec().evaluation == Evaluation::Sorted {
+                s.push_str(&self.explain_criterion(m.name()));
+            }
         }
         s.push_str("left out:\n");
         let mut out = Vec::new();

@@ -21,6 +21,7 @@ pub mod input;
 pub mod material;
 pub mod metrics;
 pub mod output;
+pub mod pass;
 pub mod plan;
 pub mod reference;
 pub mod shaders;

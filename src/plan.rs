@@ -7,7 +7,8 @@
 use crate::antialias::Antialias;
 use crate::eye::EyeScene;
 use crate::features::Features;
-use crate::shading::{Fetch, ShadingMode};
+use crate::pass::{self, Buffer, Pass};
+use crate::shading::ShadingMode;
 
 /// What a pipeline draws: a shading mode, or the unlit floor the benchmark measures against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -24,25 +25,20 @@ impl Program {
         }
     }
 
-    /// Lights per fragment, where shading a hidden surface costs the most.
-    pub fn shades_per_fragment(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().per_fragment)
+    /// What a frame with this program runs, as declared (the mode table's row).
+    pub fn passes(self) -> &'static [Pass] {
+        match self {
+            Program::Shade(m) => m.spec().passes,
+            Program::Floor => pass::FLOOR,
+        }
     }
 
-    /// Pulls its triangles from the vertex and index storage buffers (its draw, or its
-    /// compute pass).
-    pub fn pulls_vertices(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().fetch == Fetch::Pulled || m.spec().compute_pass)
-    }
-
-    /// A compute pass over the triangles before the draw (flat lights them, adaptive sorts them).
-    pub fn has_compute_pass(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().compute_pass)
-    }
-
-    /// Draws two index lists that its compute pass writes (adaptive).
-    pub fn splits(self) -> bool {
-        matches!(self, Program::Shade(m) if m.spec().split)
+    /// Shades per fragment after a depth pre-pass, where shading a hidden surface costs the
+    /// most.
+    pub fn has_prepass(self) -> bool {
+        self.passes()
+            .iter()
+            .any(|p| matches!(p, Pass::DepthPrepass(_)))
     }
 }
 
@@ -120,11 +116,39 @@ impl Default for RenderOptions {
     }
 }
 
+/// How a plan's passes use one storage buffer: what the renderer creates it with and binds it
+/// to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BufferUse {
+    /// Read or written by a compute pass.
+    pub compute: bool,
+    /// Read by a draw's vertex shader.
+    pub vertex: bool,
+    /// Drawn from as an index buffer.
+    pub index: bool,
+    /// Read by the host after a frame.
+    pub host: bool,
+}
+
+impl BufferUse {
+    /// Bound as a storage buffer.
+    pub fn storage(&self) -> bool {
+        self.compute || self.vertex
+    }
+
+    /// The plan has the buffer at all.
+    pub fn any(&self) -> bool {
+        self.storage() || self.index || self.host
+    }
+}
+
 /// Everything a renderer needs decided, for one scene and one set of programs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderPlan {
     /// What to draw, in the order asked, without repeats.
     pub programs: Vec<Program>,
+    /// Each program's passes as this plan runs them (`pass::resolve`), in `programs` order.
+    pub passes: Vec<Vec<Pass>>,
     /// What the scene needs, for the modes among `programs`: the specialization constants.
     pub features: Features,
     /// The color target asked for.
@@ -132,7 +156,7 @@ pub struct RenderPlan {
     pub antialias: Antialias,
     /// Every feature on and a runtime light loop, instead of pipelines specialised by `features`.
     pub generic: bool,
-    /// A depth-only pass before the per-fragment modes: asked for, and some program needs it.
+    /// A depth-only pass before the per-fragment draws: asked for, and some program has one.
     pub depth_prepass: bool,
 }
 
@@ -151,39 +175,71 @@ impl RenderPlan {
                 Program::Floor => None,
             })
             .collect();
+        let depth_prepass = options.depth_prepass && unique.iter().any(|p| p.has_prepass());
         RenderPlan {
             features: Features::of(scene, &modes),
             target: options.color_target(),
             antialias: scene.antialias,
             generic: options.generic,
-            depth_prepass: options.depth_prepass && unique.iter().any(|p| p.shades_per_fragment()),
+            depth_prepass,
+            passes: unique
+                .iter()
+                .map(|p| pass::resolve(p.passes(), depth_prepass))
+                .collect(),
             programs: unique,
         }
     }
 
-    /// Some program pulls vertices from storage buffers: they exist and are bound.
-    pub fn pulls_vertices(&self) -> bool {
-        self.programs.iter().any(|p| p.pulls_vertices())
+    /// `program`'s passes as this plan runs them (empty if it is not among the plan's).
+    pub fn passes_of(&self, program: Program) -> &[Pass] {
+        self.programs
+            .iter()
+            .position(|&p| p == program)
+            .map_or(&[], |i| &self.passes[i])
     }
 
-    /// Some program reads vertex attributes through the index buffer (the depth pre-pass does,
-    /// for every mode).
+    /// Every pass of every program.
+    pub fn all_passes(&self) -> impl Iterator<Item = &Pass> {
+        self.passes.iter().flatten()
+    }
+
+    /// How the plan's passes use `buffer`.
+    pub fn buffer_use(&self, buffer: Buffer) -> BufferUse {
+        let mut u = BufferUse::default();
+        for p in self.all_passes() {
+            if p.storage().iter().any(|&(b, _)| b == buffer) {
+                match p {
+                    Pass::Compute(_) => u.compute = true,
+                    _ => u.vertex = true,
+                }
+            }
+            u.index |= p.index_list() == Some(buffer);
+            u.host |= *p == Pass::Readback(buffer);
+        }
+        u
+    }
+
+    /// Some pass reads vertex attributes through an index buffer (a draw that does not pull,
+    /// or the depth pre-pass).
     pub fn reads_attributes(&self) -> bool {
-        self.depth_prepass
-            || self.programs.iter().any(|p| match p {
-                Program::Shade(m) => m.spec().fetch == Fetch::Attributes,
-                Program::Floor => true,
-            })
+        self.all_passes().any(Pass::reads_attributes)
     }
 
-    /// A compute pass and its per-triangle buffer exist.
+    /// Some program has a compute pass.
     pub fn has_compute_pass(&self) -> bool {
-        self.programs.iter().any(|p| p.has_compute_pass())
+        self.all_passes().any(|p| matches!(p, Pass::Compute(_)))
     }
 
-    /// The adaptive mode's two index lists exist.
-    pub fn splits(&self) -> bool {
-        self.programs.iter().any(|p| p.splits())
+    /// What each program's frame runs, in plain words (`render --explain`).
+    pub fn explain_passes(&self) -> String {
+        let mut s = String::from("passes:\n");
+        for (program, passes) in self.programs.iter().zip(&self.passes) {
+            s.push_str(&format!("  {}:\n", program.name()));
+            for p in passes {
+                s.push_str(&format!("    - {}\n", p.describe()));
+            }
+        }
+        s
     }
 
     /// The supersampling factor (1: none).

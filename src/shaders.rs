@@ -1,6 +1,7 @@
-//! SPIR-V compiled from glsl/ by build.rs, found by the mode table's shader names.
+//! SPIR-V compiled from glsl/ by build.rs, found by the shader names the passes declare.
 
-use crate::shading::{Interpolation, ShadingMode};
+use crate::pass::{Compute, Draw};
+use crate::shading::Interpolation;
 
 // `SPIRV`: (file name, bytes) of every stage build.rs compiled.
 include!(concat!(env!("OUT_DIR"), "/spirv.rs"));
@@ -11,85 +12,99 @@ fn stage(name: &str) -> &'static [u8] {
         .iter()
         .find(|(n, _)| *n == name)
         .map(|(_, bytes)| *bytes)
-        // build.rs compiles every stage in glsl/; `every_mode_has_its_stages` proves the names.
+        // build.rs compiles every stage in glsl/; `every_pass_has_its_stages` proves the names.
         .unwrap_or_else(|| panic!("{name} is not among the compiled shaders"))
 }
 
-/// The vertex and fragment SPIR-V of a shading mode, as bytes. A mode that interpolates has a
-/// screen-linear (noperspective) variant; flat mode interpolates nothing. A mode with varyings
+/// The vertex and fragment SPIR-V of a draw, as bytes. A draw that interpolates has a
+/// screen-linear (noperspective) variant; flat's interpolates nothing. A draw with varyings
 /// for two-sided lighting only has a variant with them, for `two_sided` (one that may light
 /// back faces: the scene asks for it, or the generic path decides at run time).
 pub fn stages(
-    mode: ShadingMode,
+    draw: &Draw,
     interpolation: Interpolation,
     two_sided: bool,
 ) -> (&'static [u8], &'static [u8]) {
-    let spec = mode.spec();
     let screen_linear = match interpolation {
-        Interpolation::ScreenLinear if spec.interpolates => "-screen-linear",
+        Interpolation::ScreenLinear if draw.interpolates => "-screen-linear",
         _ => "",
     };
-    let sides = if two_sided && spec.two_sided_varyings {
+    let sides = if two_sided && draw.two_sided_varyings {
         "-two-sided"
     } else {
         ""
     };
     (
-        stage(&format!("{}{screen_linear}{sides}.vert", spec.shaders)),
-        stage(&format!("{}{screen_linear}{sides}.frag", spec.shaders)),
+        stage(&format!("{}{screen_linear}{sides}.vert", draw.shaders)),
+        stage(&format!("{}{screen_linear}{sides}.frag", draw.shaders)),
     )
 }
 
-/// The floor pipeline's stages: geometry only, one constant color (the benchmark's baseline).
-pub fn floor_stages() -> (&'static [u8], &'static [u8]) {
-    (stage("floor.vert"), stage("floor.frag"))
+/// The depth pre-pass's vertex stage: positions only (the floor's, whose `clip_position` every
+/// draw shares bit for bit).
+pub fn depth_only() -> &'static [u8] {
+    stage("floor.vert")
 }
 
-/// A mode's compute pass (flat: one color per triangle; adaptive: the triangles sorted), in
-/// its `-generic` variant for the generic path where it has one (adaptive: the runtime light
-/// loop, which the specialised variant goes without).
-pub fn compute(mode: ShadingMode, generic: bool) -> &'static [u8] {
-    let name = mode.spec().shaders;
-    let variant = format!("{name}-generic.comp");
+/// A compute pass, in its `-generic` variant for the generic path where build.rs made one (a
+/// stage with a `GENERIC_LIGHT_LOOP` section: adaptive's runtime light loop, which the
+/// specialised variant goes without).
+pub fn compute(pass: &Compute, generic: bool) -> &'static [u8] {
+    let variant = format!("{}-generic.comp", pass.shader);
     match SPIRV.iter().find(|(n, _)| generic && *n == variant) {
         Some((_, bytes)) => bytes,
-        None => stage(&format!("{name}.comp")),
+        None => stage(&format!("{}.comp", pass.shader)),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pass::{Pass, FLOOR};
+    use crate::shading::MODES;
+
+    const MAGIC: [u8; 4] = [0x03, 0x02, 0x23, 0x07]; // SPIR-V's, little-endian
 
     #[test]
-    fn every_mode_has_its_stages() {
-        for mode in ShadingMode::ALL {
-            if mode.spec().compute_pass {
-                for generic in [false, true] {
-                    assert_eq!(
-                        compute(mode, generic)[..4],
-                        [0x03, 0x02, 0x23, 0x07],
-                        "{mode:?}"
-                    );
+    fn every_pass_has_its_stages() {
+        let passes = MODES.iter().flat_map(|m| m.passes).chain(FLOOR);
+        for pass in passes {
+            match pass {
+                Pass::Compute(c) => {
+                    for generic in [false, true] {
+                        assert_eq!(compute(c, generic)[..4], MAGIC, "{}", c.shader);
+                    }
                 }
-            }
-            if mode.spec().split {
-                continue; // drawn with Gouraud's and Phong's stages
-            }
-            for interpolation in [Interpolation::Perspective, Interpolation::ScreenLinear] {
-                for two_sided in [false, true] {
-                    let (vert, frag) = stages(mode, interpolation, two_sided);
-                    // SPIR-V's magic number, little-endian.
-                    assert_eq!(vert[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
-                    assert_eq!(frag[..4], [0x03, 0x02, 0x23, 0x07], "{mode:?}");
+                Pass::Draw(d) => {
+                    for interpolation in [Interpolation::Perspective, Interpolation::ScreenLinear] {
+                        for two_sided in [false, true] {
+                            let (vert, frag) = stages(d, interpolation, two_sided);
+                            assert_eq!(vert[..4], MAGIC, "{}", d.shaders);
+                            assert_eq!(frag[..4], MAGIC, "{}", d.shaders);
+                        }
+                    }
                 }
+                Pass::DepthPrepass(_) | Pass::Readback(_) => {}
             }
         }
-        assert!(!floor_stages().0.is_empty());
-        // Adaptive's generic variant carries the runtime light loop the specialised one lacks.
-        assert_ne!(
-            compute(ShadingMode::Adaptive, true),
-            compute(ShadingMode::Adaptive, false)
-        );
+        assert_eq!(depth_only()[..4], MAGIC);
+    }
+
+    /// A stage with a GENERIC_LIGHT_LOOP section gets a generic variant that differs.
+    #[test]
+    fn generic_variants_differ() {
+        let with_variant: Vec<&str> = SPIRV
+            .iter()
+            .filter_map(|(n, _)| n.strip_suffix("-generic.comp"))
+            .collect();
+        assert!(!with_variant.is_empty());
+        for shader in with_variant {
+            let c = Compute {
+                shader,
+                reads: &[],
+                writes: &[],
+            };
+            assert_ne!(compute(&c, true), compute(&c, false), "{shader}");
+        }
     }
 }

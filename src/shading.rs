@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::pass::{Buffer, Compute, Depth, Draw, Fetch, Pass, Triangles};
+
 /// Where the lighting model is evaluated. Each mode is its own graphics pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -43,38 +45,88 @@ pub fn tolerance_problem(steps: f64) -> Option<String> {
     })
 }
 
-/// How a mode's draw gets its triangles' corners.
+/// What a mode's image holds, which the reference evaluates exactly (src/reference/raycast.rs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Fetch {
-    /// Vertex attributes (position, normal) through the index buffer.
-    Attributes,
-    /// The vertex shader pulls its whole triangle from the vertex and index storage buffers
-    /// (drawn without an index buffer), so it can pass per-triangle values on `flat`.
-    Pulled,
+pub enum Evaluation {
+    /// The lighting model once per triangle (the scene's flat method).
+    PerTriangle,
+    /// The model at the vertices, colors interpolated.
+    PerVertex,
+    /// The model per point, with the interpolated unit normal.
+    PerFragment,
+    /// The model per point, with the quadratic normal field's unit normal.
+    QuadraticField,
+    /// Per vertex where the adaptive criterion's bound is within the tolerance, else per
+    /// fragment.
+    Sorted,
 }
 
-/// One shading mode, everything the renderer, the command line and `--explain` derive from:
-/// adding a mode is a row here, its shaders in glsl/, and its exact evaluation in the reference.
+/// One shading mode, everything the renderer, the command line, `--explain` and the reports
+/// derive from: adding a mode is a row here, its shaders in glsl/, its tests and its docs.
 #[derive(Debug)]
 pub struct ModeSpec {
     pub mode: ShadingMode,
     /// The name on the command line, in scene files, output names and reports.
     pub name: &'static str,
-    /// The shader pair in glsl/: `<shaders>.vert` and `<shaders>.frag`.
-    pub shaders: &'static str,
-    pub fetch: Fetch,
-    /// A compute pass before the draw (flat: lights each triangle once into a color buffer).
-    pub compute_pass: bool,
-    /// Lights per fragment, so the depth pre-pass pays: each pixel is shaded once.
-    pub per_fragment: bool,
-    /// Interpolates something across the triangle, so it has a screen-linear variant.
-    pub interpolates: bool,
-    /// Needs varyings of its own for two-sided lighting (Gouraud's back colors), so its shaders
-    /// have a two-sided variant (`#ifdef TWO_SIDED_VARYINGS`) and the one-sided one goes without.
-    pub two_sided_varyings: bool,
-    /// Its compute pass sorts the triangles into two index lists, drawn with Gouraud's and
-    /// Phong's shaders (adaptive); `shaders` then names only the compute pass.
-    pub split: bool,
+    /// What a frame runs, in order (src/pass.rs).
+    pub passes: &'static [Pass],
+    pub evaluation: Evaluation,
+    /// Evaluates the lighting model, so it is among `--mode all`, the benchmark's sweep and
+    /// the error measures (the normals view is not).
+    pub lit: bool,
+    /// Its color in the benchmark's plots (sRGB).
+    pub color: [u8; 3],
+}
+
+impl ModeSpec {
+    /// Some draw lights per fragment after the depth pre-pass, where shading a hidden
+    /// surface costs the most.
+    pub fn has_prepass(&self) -> bool {
+        self.passes
+            .iter()
+            .any(|p| matches!(p, Pass::DepthPrepass(_)))
+    }
+
+    /// Some pass pulls the mesh from the vertex and index storage buffers.
+    pub fn pulls_vertices(&self) -> bool {
+        self.passes
+            .iter()
+            .any(|p| p.storage().iter().any(|&(b, _)| b == Buffer::Vertices))
+    }
+
+    /// Some pass reads vertex attributes through an index buffer.
+    pub fn reads_attributes(&self) -> bool {
+        self.passes.iter().any(Pass::reads_attributes)
+    }
+
+    /// Its draws, in order.
+    pub fn draws(&self) -> impl Iterator<Item = &'static Draw> {
+        self.passes.iter().filter_map(|p| match p {
+            Pass::Draw(d) => Some(d),
+            _ => None,
+        })
+    }
+}
+
+/// A draw through the vertex attributes over `triangles`, in the ordinary way.
+const fn attributes(shaders: &'static str, triangles: Triangles, depth: Depth) -> Draw {
+    Draw {
+        shaders,
+        fetch: Fetch::Attributes,
+        triangles,
+        reads: &[],
+        depth,
+        interpolates: true,
+        two_sided_varyings: false,
+    }
+}
+
+/// Gouraud's draw: its colors interpolated, with back colors for two-sided lighting.
+const fn gouraud(triangles: Triangles) -> Draw {
+    Draw {
+        two_sided_varyings: true,
+        ..attributes("gouraud", triangles, Depth::Write)
+    }
 }
 
 /// Every shading mode, in `ShadingMode::ALL` order.
@@ -82,70 +134,126 @@ pub const MODES: [ModeSpec; 5] = [
     ModeSpec {
         mode: ShadingMode::Flat,
         name: "flat",
-        shaders: "flat",
-        fetch: Fetch::Pulled,
-        compute_pass: true,
-        per_fragment: false,
-        interpolates: false,
-        two_sided_varyings: false,
-        split: false,
+        passes: &[
+            // Lights each triangle once into its color...
+            Pass::Compute(Compute {
+                shader: "flat",
+                reads: &[Buffer::Vertices, Buffer::Indices],
+                writes: &[Buffer::TriangleValues],
+            }),
+            // ...which the draw passes on `flat`.
+            Pass::Draw(Draw {
+                shaders: "flat",
+                fetch: Fetch::Pulled,
+                triangles: Triangles::Scene,
+                reads: &[Buffer::TriangleValues],
+                depth: Depth::Write,
+                interpolates: false,
+                two_sided_varyings: false,
+            }),
+        ],
+        evaluation: Evaluation::PerTriangle,
+        lit: true,
+        color: [214, 96, 77],
     },
     ModeSpec {
         mode: ShadingMode::Gouraud,
         name: "gouraud",
-        shaders: "gouraud",
-        fetch: Fetch::Attributes,
-        compute_pass: false,
-        per_fragment: false,
-        interpolates: true,
-        two_sided_varyings: true,
-        split: false,
+        passes: &[Pass::Draw(gouraud(Triangles::Scene))],
+        evaluation: Evaluation::PerVertex,
+        lit: true,
+        color: [67, 147, 195],
     },
     ModeSpec {
         mode: ShadingMode::Phong,
         name: "phong",
-        shaders: "phong",
-        fetch: Fetch::Attributes,
-        compute_pass: false,
-        per_fragment: true,
-        interpolates: true,
-        two_sided_varyings: false,
-        split: false,
+        passes: &[
+            Pass::DepthPrepass(Triangles::Scene),
+            Pass::Draw(attributes("phong", Triangles::Scene, Depth::AfterPrepass)),
+        ],
+        evaluation: Evaluation::PerFragment,
+        lit: true,
+        color: [77, 172, 38],
     },
     ModeSpec {
         mode: ShadingMode::Quadratic,
         name: "quadratic",
-        shaders: "quadratic",
-        fetch: Fetch::Pulled,
-        compute_pass: false,
-        per_fragment: true,
-        interpolates: true,
-        two_sided_varyings: false,
-        split: false,
+        passes: &[
+            Pass::DepthPrepass(Triangles::Scene),
+            Pass::Draw(Draw {
+                shaders: "quadratic",
+                fetch: Fetch::Pulled,
+                triangles: Triangles::Scene,
+                reads: &[],
+                depth: Depth::AfterPrepass,
+                interpolates: true,
+                two_sided_varyings: false,
+            }),
+        ],
+        evaluation: Evaluation::QuadraticField,
+        lit: true,
+        color: [152, 78, 163],
     },
     ModeSpec {
         mode: ShadingMode::Adaptive,
         name: "adaptive",
-        shaders: "adaptive",
-        fetch: Fetch::Attributes,
-        compute_pass: true,
-        // Its Phong list does: without the depth pre-pass it shades hidden surfaces too
-        // (measured 1.5× Phong's frame on spheres at tolerance 0).
-        per_fragment: true,
-        interpolates: true,
-        two_sided_varyings: true,
-        split: true,
+        passes: &[
+            // Bounds each triangle's |Gouraud − Phong| and sorts it into one of two lists.
+            Pass::Compute(Compute {
+                shader: "adaptive",
+                reads: &[Buffer::Vertices, Buffer::Indices],
+                writes: &[
+                    Buffer::TriangleValues,
+                    Buffer::PerVertexList,
+                    Buffer::PerFragmentList,
+                ],
+            }),
+            // Gouraud's list first, laying down depth; then the pre-pass over Phong's list
+            // alone, so each of its pixels is shaded once (all three compute bit-identical
+            // depths: clip_position). Without the pre-pass Phong's list shades hidden surfaces
+            // too (measured 1.5× Phong's frame on spheres at tolerance 0).
+            Pass::Draw(gouraud(Triangles::List(Buffer::PerVertexList))),
+            Pass::DepthPrepass(Triangles::List(Buffer::PerFragmentList)),
+            Pass::Draw(attributes(
+                "phong",
+                Triangles::List(Buffer::PerFragmentList),
+                Depth::AfterPrepass,
+            )),
+            // Each triangle's bound and list, for the promotion map and the reports.
+            Pass::Readback(Buffer::TriangleValues),
+        ],
+        evaluation: Evaluation::Sorted,
+        lit: true,
+        color: [230, 159, 0],
     },
 ];
 
 impl ShadingMode {
-    pub const ALL: [ShadingMode; 5] = [
-        ShadingMode::Flat,
-        ShadingMode::Gouraud,
-        ShadingMode::Phong,
-        ShadingMode::Quadratic,
-        ShadingMode::Adaptive,
-    ];
+    /// Every mode, in the table's order.
+    pub const ALL: [ShadingMode; MODES.len()] = {
+        let mut all = [ShadingMode::Flat; MODES.len()];
+        let mut i = 0;
+        while i < MODES.len() {
+            all[i] = MODES[i].mode;
+            i += 1;
+        }
+        all
+    };
+
+    /// The modes that evaluate the lighting model (`--mode all`, the benchmark, the error
+    /// measures), in the table's order.
+    pub const LIT: [ShadingMode; lit_count()] = {
+        let mut lit = [ShadingMode::Flat; lit_count()];
+        let (mut i, mut n) = (0, 0);
+        while i < MODES.len() {
+            if MODES[i].lit {
+                lit[n] = MODES[i].mode;
+                n += 1;
+            }
+            i += 1;
+        }
+        lit
+    };
 
     /// This mode's row of `MODES`.
     pub fn spec(self) -> &'static ModeSpec {
@@ -160,10 +268,27 @@ impl ShadingMode {
         MODES.iter().find(|m| m.name == name).map(|m| m.mode)
     }
 
+    /// Sorts its triangles per frame into per-vertex and per-fragment shading, and reads the
+    /// sort back (`Evaluation::Sorted`: what `--promotion-map` shows).
+    pub fn sorts(self) -> bool {
+        self.spec().evaluation == Evaluation::Sorted
+    }
+
     /// The names, as a user would list them: "flat, gouraud, phong, quadratic".
     pub fn names() -> String {
         MODES.map(|m| m.name).join(", ")
     }
+}
+
+const fn lit_count() -> usize {
+    let (mut i, mut n) = (0, 0);
+    while i < MODES.len() {
+        if MODES[i].lit {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
 }
 
 /// The specular term S.
@@ -289,6 +414,72 @@ mod tests {
             assert_eq!(mode.spec().mode, mode);
             assert_eq!(ShadingMode::from_name(mode.name()), Some(mode));
         }
+    }
+
+    /// What the renderer assumes of every row: compute passes first (they run before the
+    /// render pass), an after-pre-pass draw preceded by the pre-pass over its triangles, a list
+    /// drawn, read or read back only after a compute pass of the same mode wrote it, and at
+    /// least one draw.
+    #[test]
+    fn every_row_declares_passes_the_renderer_can_run() {
+        for spec in &MODES {
+            let passes = spec.passes;
+            let first_other = passes
+                .iter()
+                .position(|p| !matches!(p, Pass::Compute(_)))
+                .unwrap_or(passes.len());
+            assert!(
+                passes[first_other..]
+                    .iter()
+                    .all(|p| !matches!(p, Pass::Compute(_))),
+                "{}: a compute pass after a draw",
+                spec.name
+            );
+            assert!(spec.draws().count() > 0, "{}: no draw", spec.name);
+            let written_before = |i: usize, b: Buffer| {
+                matches!(b, Buffer::Vertices | Buffer::Indices)
+                    || passes[..i]
+                        .iter()
+                        .any(|p| matches!(p, Pass::Compute(c) if c.writes.contains(&b)))
+            };
+            for (i, p) in passes.iter().enumerate() {
+                match p {
+                    Pass::Draw(d) => {
+                        if d.depth == Depth::AfterPrepass {
+                            assert!(
+                                passes[..i].contains(&Pass::DepthPrepass(d.triangles)),
+                                "{}: {} draws after a pre-pass it lacks",
+                                spec.name,
+                                d.shaders
+                            );
+                        }
+                        if let Triangles::List(b) = d.triangles {
+                            assert!(b.is_index_list() && written_before(i, b), "{}", spec.name);
+                            assert_ne!(d.fetch, Fetch::Pulled, "{}: a pulled list", spec.name);
+                        }
+                        for &b in d.reads {
+                            assert!(written_before(i, b), "{}: reads {b:?}", spec.name);
+                        }
+                    }
+                    Pass::DepthPrepass(Triangles::List(b)) | Pass::Readback(b) => {
+                        assert!(written_before(i, *b), "{}: {b:?} unwritten", spec.name);
+                    }
+                    Pass::Compute(c) => {
+                        for &b in c.reads {
+                            assert!(written_before(i, b), "{}: reads {b:?}", spec.name);
+                        }
+                    }
+                    Pass::DepthPrepass(Triangles::Scene) => {}
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn all_and_lit_follow_the_table() {
+        assert_eq!(ShadingMode::ALL.len(), MODES.len());
+        let lit: Vec<_> = MODES.iter().filter(|m| m.lit).map(|m| m.mode).collect();
+        assert_eq!(ShadingMode::LIT.to_vec(), lit);
     }
 
     /// Scene files name modes through serde; those names are the table's.

@@ -6,9 +6,10 @@
 
 mod common;
 
+use vkshade::adaptive::TriangleSort;
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{Renderer, TriangleSort};
+use vkshade::gpu::Renderer;
 use vkshade::reference::Reference;
 use vkshade::scene::Scene;
 use vkshade::shading::ShadingMode;
@@ -20,7 +21,10 @@ fn adaptive(scene: &Scene) -> (Frame, Vec<Vec<TriangleSort>>) {
     let result = {
         let mut renderer = Renderer::new(&ctx, &eye, &[ShadingMode::Adaptive]).unwrap();
         let frame = renderer.render(ShadingMode::Adaptive).unwrap();
-        (frame, renderer.adaptive_sort().unwrap())
+        (
+            frame,
+            vkshade::adaptive::sort(&renderer.triangle_values().unwrap()),
+        )
     };
     common::assert_validation_clean(&ctx);
     result

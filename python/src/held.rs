@@ -32,7 +32,7 @@ fn mode_list(modes: Option<&Bound<'_, PyAny>>, scene: &Scene) -> PyResult<Vec<Sh
         return Ok(vec![scene.mode]);
     };
     let names: Vec<String> = match modes.extract::<String>() {
-        Ok(all) if all == "all" => return Ok(ShadingMode::ALL.to_vec()),
+        Ok(all) if all == "all" => return Ok(ShadingMode::LIT.to_vec()),
         Ok(one) => vec![one],
         Err(_) => modes.extract().map_err(|_| {
             error("modes: give a list of mode names, e.g. [\"gouraud\", \"phong\"], or \"all\"")

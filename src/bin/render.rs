@@ -55,8 +55,7 @@ struct Args {
     /// such as /dev/null or a folder is refused). Default: out/<scene name>.png
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Shading mode: flat, gouraud, phong, quadratic or adaptive (default: the scene's); a
-    /// comma-separated list (e.g. phong,quadratic) or all renders each and a side-by-side sheet.
+    /// Shading mode (its help lists the mode table's names: `parse_args`).
     #[arg(long, value_parser = parse_modes)]
     mode: Option<Modes>,
     /// Override the image width in pixels (1 to 16384; the device may allow less).
@@ -75,8 +74,7 @@ struct Args {
     /// specialised for the scene: for comparison.
     #[arg(long)]
     generic: bool,
-    /// Shade Phong, quadratic and adaptive modes without the depth pre-pass (hidden surfaces
-    /// are then shaded too).
+    /// Without the depth pre-pass (its help names the modes that have one: `parse_args`).
     #[arg(long)]
     no_depth_prepass: bool,
     /// The adaptive mode's tolerance in 8-bit steps (0 to 255): a triangle is shaded per vertex
@@ -157,9 +155,40 @@ fn parse_encoding(text: &str) -> std::result::Result<Encoding, String> {
 /// quiet success, as a Unix tool that stops when nobody reads on.
 const STDOUT_CLOSED: ExitCode = ExitCode::SUCCESS;
 
+/// The command line, with the help texts that list modes read off the mode table.
+fn parse_args() -> std::result::Result<Args, clap::Error> {
+    use clap::{CommandFactory, FromArgMatches};
+    let names = |modes: Vec<&str>| match modes.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => modes.join(""),
+    };
+    let all: Vec<&str> = ShadingMode::ALL.iter().map(|m| m.name()).collect();
+    let with_prepass: Vec<&str> = vkshade::shading::MODES
+        .iter()
+        .filter(|m| m.has_prepass())
+        .map(|m| m.name)
+        .collect();
+    let command = Args::command()
+        .mut_arg("mode", |a| {
+            a.help(format!(
+                "Shading mode: {} (default: the scene's); a comma-separated list (e.g. \
+                 phong,quadratic) or all (every lit mode) renders each and a side-by-side sheet",
+                names(all)
+            ))
+        })
+        .mut_arg("no_depth_prepass", |a| {
+            a.help(format!(
+                "Shade the {} modes without the depth pre-pass (hidden surfaces are then \
+                 shaded too)",
+                names(with_prepass).replace(" or ", " and ")
+            ))
+        });
+    Args::from_arg_matches_mut(&mut command.try_get_matches()?)
+}
+
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let args = match Args::try_parse() {
+    let args = match parse_args() {
         Ok(args) => args,
         // --help and --version go to standard output, which may be closed or full.
         Err(e) if !e.use_stderr() => {
@@ -333,7 +362,7 @@ fn run(args: &Args) -> Result<()> {
     };
     // The sheet is for looking at: always an 8-bit PNG.
     let sheet = (modes.len() > 1).then(|| with_suffix(&base, "sheet", "png"));
-    if args.promotion_map.is_some() && !modes.contains(&ShadingMode::Adaptive) {
+    if args.promotion_map.is_some() && !modes.iter().any(|m| m.sorts()) {
         bail!(
             "--promotion-map shows how the adaptive mode shaded each triangle, and this run \
              renders {}: add it (--mode adaptive, or a list with adaptive)",
@@ -394,6 +423,7 @@ fn run(args: &Args) -> Result<()> {
     )?;
     if args.explain {
         say!("{}", plan.features.explain().trim_end_matches('\n'));
+        say!("{}", plan.explain_passes().trim_end_matches('\n'));
         say!(
             "{}",
             explain_target(plan.target, format, &scene, args.generic)
@@ -440,8 +470,8 @@ fn run(args: &Args) -> Result<()> {
         for (&mode, path) in modes.iter().zip(&outputs) {
             let t = Instant::now();
             let frame = renderer.render_for_file(mode.into(), png8)?;
-            if mode == ShadingMode::Adaptive && args.promotion_map.is_some() {
-                sort = Some(renderer.adaptive_sort()?);
+            if mode.sorts() && args.promotion_map.is_some() {
+                sort = Some(vkshade::adaptive::sort(&renderer.triangle_values()?));
             }
             let timings = frame.timings();
             say!(
@@ -491,7 +521,7 @@ fn run(args: &Args) -> Result<()> {
     }
     if let (Some(path), Some(sort)) = (&args.promotion_map, &sort) {
         let t = Instant::now();
-        let i = modes.iter().position(|&m| m == ShadingMode::Adaptive);
+        let i = modes.iter().position(|m| m.sorts());
         let frame = frames[i.expect("checked above")].to_frame();
         // Which triangle each pixel shows: the f64 reference's rays, at the pixel centers.
         let reference = vkshade::reference::Reference::new(&eye);
@@ -641,7 +671,7 @@ struct Modes(Vec<ShadingMode>);
 
 fn parse_modes(text: &str) -> std::result::Result<Modes, String> {
     if text == "all" {
-        return Ok(Modes(ShadingMode::ALL.to_vec()));
+        return Ok(Modes(ShadingMode::LIT.to_vec()));
     }
     let mut modes = Vec::new();
     for name in text.split(',') {

@@ -16,5 +16,5 @@ pub use context::{
     Context, ContextOptions, ValidationReport, ValidationWatch, FILTERED_MESSAGES, VALIDATE_ENV,
 };
 pub use limits::DeviceLimits;
-pub use renderer::{msaa_sample_counts, Renderer, TriangleSort};
+pub use renderer::{msaa_sample_counts, Renderer};
 pub use target::ColorTarget;

@@ -16,20 +16,20 @@ use std::time::{Duration, Instant};
 
 use ash::vk;
 
-use self::bindings::{
-    Descriptors, SceneBuffers, COLORS_BUFFER, DRAWS_BUFFER, FRAME_BUFFER, LIGHTS_BUFFER,
-};
+use self::bindings::{Descriptors, SceneBuffers};
 use self::fit::Shape;
 use self::pipelines::Pipelines;
 use self::record::Commands;
 use self::targets::Targets;
 use super::context::Context;
+use super::interface::Holds;
 use super::upload;
 use crate::antialias;
 use crate::error::{Error, Result, VkContext};
 use crate::eye::EyeScene;
 use crate::features::Features;
 use crate::frame::{AnyFrame, Frame, Frame8, FrameTimings};
+use crate::pass::{self, Pass};
 use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use crate::shading::ShadingMode;
 
@@ -46,8 +46,8 @@ pub struct Renderer<'c> {
     /// What the plan came to on this device.
     shape: Shape,
     clear_color: [f32; 4],
-    /// The last frame was drawn in the adaptive mode: its bounds can be read back.
-    sorted: bool,
+    /// The last frame's program read a buffer back (`Pass::Readback`): it can be read.
+    read_back: Option<pass::Buffer>,
     // The Vulkan objects, in the order they are destroyed: fields drop in declaration order,
     // after `Drop::drop` has waited for the device. Each part only refers to the ones below it.
     commands: Commands<'c>,
@@ -107,7 +107,7 @@ impl<'c> Renderer<'c> {
             shape,
             // Alpha 0 marks background pixels: coverage is exact in the read-back frame.
             clear_color: [bg.x, bg.y, bg.z, 0.0],
-            sorted: false,
+            read_back: None,
             commands,
             pipelines,
             descriptors,
@@ -147,14 +147,14 @@ impl<'c> Renderer<'c> {
         let u = upload::pack_uniforms(scene);
         let (lights, draws) = self.shape.uniforms.bytes(&u.lights, &u.draws);
         let frame = bytemuck::bytes_of(&u.frame).to_vec();
-        for (slot, name, bytes) in [
-            (FRAME_BUFFER, "frame", frame),
-            (LIGHTS_BUFFER, "lights", lights),
-            (DRAWS_BUFFER, "draws", draws),
+        for (holds, name, bytes) in [
+            (Holds::Frame, "frame", frame),
+            (Holds::Lights, "lights", lights),
+            (Holds::Draws, "draws", draws),
         ] {
             // A plain copy into mapped memory the GPU is not using (the last frame's
             // fence was waited on in `render`).
-            self.scene.buffers[slot].mapped_mut(name)?[..bytes.len()].copy_from_slice(&bytes);
+            self.scene.buffer_mut(holds)?.mapped_mut(name)?[..bytes.len()].copy_from_slice(&bytes);
         }
         Ok(())
     }
@@ -260,20 +260,28 @@ impl<'c> Renderer<'c> {
         self.render_program(program).map(AnyFrame::Float)
     }
 
-    /// After a frame in the adaptive mode: for each object (in scene order), each triangle's
-    /// bound on |Gouraud − Phong| and whether it was shaded per fragment, as the GPU decided.
-    pub fn adaptive_sort(&self) -> Result<Vec<Vec<TriangleSort>>> {
-        if !self.sorted {
-            return Err(Error::Usage(
-                "the adaptive sort is read after a frame rendered in the adaptive mode".into(),
-            ));
+    /// After a frame whose program reads per-triangle values back (`Pass::Readback`, the
+    /// adaptive mode's bounds): for each object (in scene order), each triangle's vec4.
+    pub fn triangle_values(&self) -> Result<Vec<Vec<[f32; 4]>>> {
+        let buffer = pass::Buffer::TriangleValues;
+        if self.read_back != Some(buffer) {
+            return Err(Error::Usage(format!(
+                "the {} are read after a frame rendered in a mode that reads them back ({})",
+                buffer.name(),
+                crate::shading::MODES
+                    .iter()
+                    .filter(|m| m.passes.contains(&Pass::Readback(buffer)))
+                    .map(|m| m.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
         }
-        let bytes = self.scene.buffers[COLORS_BUFFER].mapped("triangle bounds")?;
+        let bytes = self
+            .scene
+            .buffer(Holds::Storage(buffer))?
+            .mapped(buffer.name())?;
         let values: &[[f32; 4]] = bytemuck::cast_slice(&bytes[..bytes.len() / 16 * 16]);
-        let mut rows = values.iter().map(|v| TriangleSort {
-            bound: v[0],
-            per_fragment: v[1] != 0.0,
-        });
+        let mut rows = values.iter().copied();
         Ok(self
             .scene
             .index_counts
@@ -292,12 +300,8 @@ impl<'c> Renderer<'c> {
     /// Record and submit a frame with `program`, and wait for it: the draw's timings (the
     /// readback and downsampling ones are left 0 for the caller).
     fn draw(&mut self, program: Program) -> Result<FrameTimings> {
-        let pipeline = self
-            .pipelines
-            .for_program(program)
-            .ok_or_else(|| Error::Usage(format!("no pipeline was built for {}", program.name())))?;
-        self.record(pipeline, program)?;
-        self.sorted = false;
+        self.record(program)?;
+        self.read_back = None;
         let device = self.ctx.device.clone();
         let command_buffers = [self.commands.buffer];
         let fence = self.commands.fence.raw();
@@ -322,7 +326,10 @@ impl<'c> Renderer<'c> {
             }
         }
         let submit_to_fence_ms = start.elapsed().as_secs_f64() * 1e3;
-        self.sorted = program.splits();
+        self.read_back = self.plan.passes_of(program).iter().find_map(|p| match p {
+            Pass::Readback(b) => Some(*b),
+            _ => None,
+        });
         unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
         Ok(FrameTimings {
             gpu_draw_ms: self.gpu_draw_ms()?,
@@ -358,18 +365,6 @@ impl<'c> Renderer<'c> {
             elapsed as f64 * self.ctx.properties.limits.timestamp_period as f64 * 1e-6,
         ))
     }
-}
-
-/// How the adaptive mode's compute pass sorted one triangle.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriangleSort {
-    /// The criterion's bound on |Gouraud − Phong| inside it, in color units (1 = 255 steps);
-    /// very large where the criterion does not cover the triangle. For a triangle shaded per
-    /// fragment, the pass stops adding lights once the bound passes the tolerance: the value
-    /// is then a part of the bound, above the tolerance.
-    pub bound: f32,
-    /// Shaded per fragment (Phong's list), not per vertex.
-    pub per_fragment: bool,
 }
 
 impl Drop for Renderer<'_> {

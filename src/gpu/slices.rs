@@ -235,7 +235,7 @@ fn gcd(a: u64, b: u64) -> u64 {
 pub struct WindowSizes {
     pub vertices: Option<WindowSize>,
     pub indices: Option<WindowSize>,
-    pub colors: Option<WindowSize>,
+    pub triangles: Option<WindowSize>,
 }
 
 /// One window: where each storage buffer's descriptor starts, in elements.
@@ -255,7 +255,7 @@ pub fn windows(slices: &[Slice], sizes: &WindowSizes) -> (Vec<Window>, Vec<usize
             .map_or(0, |w| w.start(s.vertex_offset.into())),
         first_index: sizes.indices.map_or(0, |w| w.start(s.first_index.into())),
         first_triangle: sizes
-            .colors
+            .triangles
             .map_or(0, |w| w.start(s.first_triangle().into())),
     };
     let within = |size: Option<WindowSize>, first: u64, begin: u32, count: u32| {
@@ -273,7 +273,7 @@ pub fn windows(slices: &[Slice], sizes: &WindowSizes) -> (Vec<Window>, Vec<usize
                 s.vertex_count,
             ) && within(sizes.indices, w.first_index, s.first_index, s.index_count)
                 && within(
-                    sizes.colors,
+                    sizes.triangles,
                     w.first_triangle,
                     s.first_triangle(),
                     s.triangle_count(),
@@ -385,7 +385,7 @@ mod tests {
         let sizes = WindowSizes {
             vertices: Some(WindowSize::new(24, 24 * 90, 16)),
             indices: Some(WindowSize::new(4, 4 * 200, 64)),
-            colors: Some(WindowSize::new(16, 16 * 100, 256)),
+            triangles: Some(WindowSize::new(16, 16 * 100, 256)),
         };
         let (windows, of) = windows(&s.slices, &sizes);
         assert!(windows.len() > 1);
@@ -394,7 +394,7 @@ mod tests {
             let (v, i, c) = (
                 sizes.vertices.unwrap(),
                 sizes.indices.unwrap(),
-                sizes.colors.unwrap(),
+                sizes.triangles.unwrap(),
             );
             assert!(w.first_vertex % v.step == 0 && w.first_index % i.step == 0);
             assert!(w.first_triangle % c.step == 0);
@@ -408,7 +408,7 @@ mod tests {
         let none = WindowSizes {
             vertices: None,
             indices: None,
-            colors: None,
+            triangles: None,
         };
         assert_eq!(super::windows(&s.slices, &none).0.len(), 1);
     }

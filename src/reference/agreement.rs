@@ -5,7 +5,7 @@ use glam::DVec3;
 use super::Reference;
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::shading::ShadingMode;
+use crate::shading::{Evaluation, ShadingMode};
 
 /// Outcome of comparing a frame with the reference on sampled pixels.
 #[derive(Debug, Clone)]
@@ -41,7 +41,8 @@ pub fn agree(eye: &EyeScene, frame: &Frame, mode: ShadingMode, step: u32) -> Agr
             let interior = around.iter().all(|h| {
                 h.is_some_and(|h| {
                     h.draw == center.draw
-                        && (mode != ShadingMode::Flat || h.triangle == center.triangle)
+                        && (mode.spec().evaluation != Evaluation::PerTriangle
+                            || h.triangle == center.triangle)
                 })
             });
             if !interior {

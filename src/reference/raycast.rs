@@ -8,7 +8,7 @@ use super::lighting::{unit_or, Lighting};
 use super::{criterion, quadratic};
 use crate::eye::{EyeDraw, EyeScene};
 use crate::frame::Frame;
-use crate::shading::{Cull, FlatMethod, Interpolation, ShadingMode};
+use crate::shading::{Cull, Evaluation, FlatMethod, Interpolation, ShadingMode};
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
@@ -159,15 +159,15 @@ impl<'a> Reference<'a> {
 
     /// The color that `mode` gives at `hit`, unquantised, interpolated as the scene says.
     pub fn shade(&self, hit: &Hit, mode: ShadingMode) -> DVec3 {
-        self.shade_with(hit, mode, self.scene.model.interpolation)
+        self.shade_with(hit, mode.spec().evaluation, self.scene.model.interpolation)
     }
 
-    /// As `shade`, with the varyings interpolated as `interpolation` says (the truth is always
-    /// perspective-correct).
+    /// As `shade`, for a mode's `evaluation`, with the varyings interpolated as `interpolation`
+    /// says (the truth is per fragment and always perspective-correct).
     pub(super) fn shade_with(
         &self,
         hit: &Hit,
-        mode: ShadingMode,
+        evaluation: Evaluation,
         interpolation: Interpolation,
     ) -> DVec3 {
         let draw = &self.scene.draws[hit.draw];
@@ -191,8 +191,8 @@ impl<'a> Reference<'a> {
                 screen_linear(hit.barycentric, [p0, p1, p2], &self.scene.projection)
             }
         };
-        match mode {
-            ShadingMode::Phong => {
+        match evaluation {
+            Evaluation::PerFragment => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
                 let v = lighting.view(p);
                 let sum = corners
@@ -202,28 +202,30 @@ impl<'a> Reference<'a> {
                     .sum::<DVec3>();
                 lighting.illuminate(p, side * unit_or(sum, v), v, &draw.material)
             }
-            ShadingMode::Quadratic => {
+            Evaluation::QuadraticField => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
                 let field = quadratic::Field::new([p0, p1, p2], corners.map(|i| mesh.normals[i]));
                 let v = lighting.view(p);
                 lighting.illuminate(p, side * unit_or(field.value(b), v), v, &draw.material)
             }
-            ShadingMode::Gouraud => corners
+            Evaluation::PerVertex => corners
                 .iter()
                 .zip(b)
                 .map(|(&i, w)| vertex_color(i) * w)
                 .sum(),
-            ShadingMode::Adaptive => {
+            Evaluation::Sorted => {
+                // Per vertex where the criterion's bound is within the tolerance, as the GPU's
+                // compute pass sorts it; else per fragment.
                 let per_vertex = self.gouraud_error_bounds()[hit.draw][hit.triangle]
                     <= self.scene.adaptive_tolerance / 255.0;
-                let mode = if per_vertex {
-                    ShadingMode::Gouraud
+                let evaluation = if per_vertex {
+                    Evaluation::PerVertex
                 } else {
-                    ShadingMode::Phong
+                    Evaluation::PerFragment
                 };
-                self.shade_with(hit, mode, interpolation)
+                self.shade_with(hit, evaluation, interpolation)
             }
-            ShadingMode::Flat => match self.scene.model.flat_method {
+            Evaluation::PerTriangle => match self.scene.model.flat_method {
                 FlatMethod::VertexAverage => {
                     corners.iter().map(|&i| vertex_color(i)).sum::<DVec3>() / 3.0
                 }

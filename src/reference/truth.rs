@@ -14,7 +14,7 @@ use super::bvh::Hit;
 use super::raycast::Reference;
 use crate::eye::EyeScene;
 use crate::frame::Frame;
-use crate::shading::{Cull, Interpolation, ShadingMode};
+use crate::shading::{Cull, Evaluation, Interpolation};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TruthOptions {
@@ -185,7 +185,7 @@ impl<'a> Tracer<'a> {
         match best? {
             Nearest::Mesh(hit) => Some(self.meshes.shade_with(
                 &hit,
-                ShadingMode::Phong,
+                Evaluation::PerFragment,
                 Interpolation::Perspective,
             )),
             Nearest::Surface(hit) => {

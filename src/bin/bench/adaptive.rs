@@ -5,10 +5,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use vkshade::adaptive::TriangleSort;
 use vkshade::adaptive::{promoted_pixels, promotion_map, SortSummary};
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::TriangleSort;
 use vkshade::reference::{Reference, Truth};
 use vkshade::shading::ShadingMode;
 
@@ -297,9 +297,8 @@ fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
             label,
         })
     };
-    let series = crate::figures::MODE_COLORS
-        .iter()
-        .map(|&(m, color)| Series {
+    let series = crate::figures::mode_colors()
+        .map(|(m, color)| Series {
             name: m.name().into(),
             color,
             points: if m == ShadingMode::Adaptive {
@@ -326,9 +325,8 @@ fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
 /// Interior RMSE against median frame time on the meshes, one curve per mode (labels: mesh).
 fn mesh_plot(results: &[CaseResult], lights: usize) -> crate::plot::Plot {
     use crate::plot::{Plot, Point, Series};
-    let series = crate::figures::MODE_COLORS
-        .iter()
-        .map(|&(m, color)| Series {
+    let series = crate::figures::mode_colors()
+        .map(|(m, color)| Series {
             name: m.name().into(),
             color,
             points: results

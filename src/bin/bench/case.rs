@@ -290,7 +290,7 @@ pub struct RunOptions {
 /// its last frame.
 pub struct Images {
     pub frames: Vec<(ShadingMode, Frame)>,
-    pub sort: Option<Vec<Vec<vkshade::gpu::TriangleSort>>>,
+    pub sort: Option<Vec<Vec<vkshade::adaptive::TriangleSort>>>,
 }
 
 /// The f64 truth of a case. For the sphere and torus it is the exact surface, the same at every
@@ -312,7 +312,7 @@ pub fn run_case(
     scene.adaptive_tolerance = options.adaptive_tolerance;
     let eye = EyeScene::new(&scene);
     let programs: Vec<Program> = std::iter::once(Program::Floor)
-        .chain(ShadingMode::ALL.iter().map(|&m| m.into()))
+        .chain(ShadingMode::LIT.iter().map(|&m| m.into()))
         .collect();
     let render_options = RenderOptions {
         depth_prepass: options.depth_prepass,
@@ -347,7 +347,7 @@ pub fn run_case(
     let adaptive = Program::Shade(ShadingMode::Adaptive);
     let sort = if programs.contains(&adaptive) {
         renderer.render_program(adaptive)?;
-        Some(renderer.adaptive_sort()?)
+        Some(vkshade::adaptive::sort(&renderer.triangle_values()?))
     } else {
         None
     };
@@ -564,7 +564,7 @@ pub fn compare_specialization(
         .ok_or_else(|| Error::Usage(format!("the variants need a {BASELINE:?} one")))?;
     let eye = EyeScene::new(scene);
     let mut out = Vec::new();
-    for mode in ShadingMode::ALL {
+    for mode in ShadingMode::LIT {
         // The variants' renderers, then the floor's.
         let mut renderers = Vec::new();
         for (_, render_options) in variants {

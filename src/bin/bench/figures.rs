@@ -8,9 +8,8 @@ use crate::plot::{Plot, Point, Series};
 /// Silhouette RMSE against frame time (with the downsampling), one curve per mode over the
 /// anti-aliasing settings of one geometry.
 pub fn antialias_plot(aa_results: &[CaseResult], geometry: &str) -> Plot {
-    let series = MODE_COLORS
-        .iter()
-        .map(|&(mode, color)| Series {
+    let series = mode_colors()
+        .map(|(mode, color)| Series {
             name: mode.name().into(),
             color,
             points: aa_results
@@ -40,19 +39,15 @@ pub fn antialias_plot(aa_results: &[CaseResult], geometry: &str) -> Plot {
     }
 }
 
-pub const MODE_COLORS: [(ShadingMode, [u8; 3]); 5] = [
-    (ShadingMode::Flat, [214, 96, 77]),
-    (ShadingMode::Gouraud, [67, 147, 195]),
-    (ShadingMode::Phong, [77, 172, 38]),
-    (ShadingMode::Quadratic, [152, 78, 163]),
-    (ShadingMode::Adaptive, [230, 159, 0]),
-];
+/// Each lit mode (the ones the sweep measures) with its plot color, from the mode table.
+pub fn mode_colors() -> impl Iterator<Item = (ShadingMode, [u8; 3])> {
+    ShadingMode::LIT.into_iter().map(|m| (m, m.spec().color))
+}
 
 /// Interior RMSE against median frame time over the sphere tessellations, one curve per mode.
 pub fn error_plot(results: &[CaseResult], lights: usize, w: u32, h: u32) -> Plot {
-    let series = MODE_COLORS
-        .iter()
-        .map(|&(mode, color)| Series {
+    let series = mode_colors()
+        .map(|(mode, color)| Series {
             name: mode.name().into(),
             color,
             points: results

@@ -111,7 +111,7 @@ pub fn write_report(
         }
     }
     if let Some(g) = &heat {
-        for m in ShadingMode::ALL.map(ShadingMode::name) {
+        for m in ShadingMode::LIT.map(ShadingMode::name) {
             std::fs::copy(
                 out.join(format!("heat-{g}-{m}.png")),
                 assets.join(format!("heat-{g}-{m}.png")),
@@ -198,7 +198,7 @@ pub fn report_text(
             s,
             "## Error heat maps ({g}, against the truth; black = 0, red ≥ 8/255)\n"
         );
-        let names = ShadingMode::ALL.map(ShadingMode::name);
+        let names = ShadingMode::LIT.map(ShadingMode::name);
         let _ = writeln!(
             s,
             "| {} |\n|{}",
@@ -246,7 +246,7 @@ pub fn budgets(results: &[CaseResult]) -> String {
     groups.dedup();
     groups.sort();
     groups.dedup();
-    let mut wins = [0usize; ShadingMode::ALL.len()];
+    let mut wins = [0usize; ShadingMode::LIT.len()];
     for (lights, w, h) in groups {
         let mut points: Vec<(f64, f64, ShadingMode, u32)> = Vec::new();
         for r in results
@@ -277,14 +277,14 @@ pub fn budgets(results: &[CaseResult]) -> String {
                     p.3,
                     p.1
                 ));
-                wins[ShadingMode::ALL.iter().position(|&m| m == p.2).unwrap_or(0)] += 1;
+                wins[ShadingMode::LIT.iter().position(|&m| m == p.2).unwrap_or(0)] += 1;
             }
         }
         if !front.is_empty() {
             let _ = writeln!(s, "- {lights} light(s), {w}×{h}: {}", front.join(" → "));
         }
     }
-    let counts: Vec<String> = ShadingMode::ALL
+    let counts: Vec<String> = ShadingMode::LIT
         .iter()
         .zip(wins)
         .map(|(m, n)| format!("{} {n}", m.name()))
@@ -300,7 +300,7 @@ pub fn quantisation(results: &[CaseResult]) -> String {
         v.sort_by(f64::total_cmp);
         vkshade::metrics::percentile(v, 0.5)
     };
-    let per_mode: Vec<String> = ShadingMode::ALL
+    let per_mode: Vec<String> = ShadingMode::LIT
         .iter()
         .map(|&m| {
             let mut shares: Vec<f64> = results

@@ -63,7 +63,7 @@ impl ModeOutcome {
 
 /// Renders `case` in every mode and compares each image with the reference.
 pub fn run(ctx: &Context, case: &Case) -> Result<Vec<ModeOutcome>> {
-    let modes = ShadingMode::ALL;
+    let modes = ShadingMode::LIT;
     let frames = render(ctx, &case.scene, &modes)?;
     let twins = match &case.twin {
         Some(t) => Some(render(ctx, t, &modes)?),
@@ -629,7 +629,7 @@ pub fn report(results: &[(Case, Vec<ModeOutcome>)], device: &str) -> String {
          Largest error against the f64 reference over all of them: {worst:.1e} (bound \
          {BOUND:.1e}){unbounded}; NaN or Inf values in the float targets: {non_finite}.\n",
         results.len(),
-        ShadingMode::ALL.len()
+        ShadingMode::LIT.len()
     );
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),

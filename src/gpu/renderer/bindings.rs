@@ -1,29 +1,21 @@
-//! The scene's buffers (frame uniforms, lights, draws, vertices, indices and flat's triangle
-//! colors, at their binding numbers) and the descriptor sets and pipeline layout that bind
-//! them: one set per storage-buffer window (src/gpu/slices.rs), most scenes have one.
+//! The scene's buffers (frame uniforms, lights, draws, the mesh, and the storage buffers the
+//! plan's passes use) and the descriptor sets and pipeline layout that bind them, read off the
+//! binding table (src/gpu/interface.rs) and the plan: one set per storage-buffer window
+//! (src/gpu/slices.rs), most scenes have one.
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::context::Context;
-use crate::gpu::interface::binding;
+use crate::gpu::interface::{Binding, Holds, Kind, BINDINGS};
 use crate::gpu::memory::Buffer;
 use crate::gpu::owned::Owned;
-use crate::gpu::slices::{self, Slice, Window, WindowSize, WindowSizes};
-use crate::gpu::upload::{GpuDraw, GpuLight, GpuPush, GpuVertex, Packed};
+use crate::gpu::slices::{self, Slice, Window, WindowSizes};
+use crate::gpu::upload::{GpuDraw, GpuLight, GpuPush, Packed};
+use crate::pass::{self, Per};
 use crate::plan::RenderPlan;
 
-// Slots in `SceneBuffers::buffers`, which are also the descriptor binding numbers
-// (src/gpu/interface.rs).
-pub(super) const FRAME_BUFFER: usize = binding::FRAME as usize;
-pub(super) const LIGHTS_BUFFER: usize = binding::LIGHTS as usize;
-pub(super) const DRAWS_BUFFER: usize = binding::DRAWS as usize;
-pub(super) const COLORS_BUFFER: usize = binding::TRIANGLE_COLORS as usize;
-pub(super) const VERTEX_BUFFER: usize = binding::VERTICES as usize;
-pub(super) const INDEX_BUFFER: usize = binding::INDICES as usize;
-pub(super) const GOURAUD_LIST: usize = binding::GOURAUD_INDICES as usize;
-pub(super) const PHONG_LIST: usize = binding::PHONG_INDICES as usize;
 /// Bytes of one `Draw` block (glsl/scene.glsl).
 const DRAW_SIZE: u64 = size_of::<GpuDraw>() as u64;
 
@@ -59,9 +51,9 @@ impl UniformLayout {
 }
 
 pub(super) struct SceneBuffers<'c> {
-    /// At their binding numbers: frame, lights, draws, vertices, indices, and for flat mode
-    /// the triangle colors.
-    pub buffers: Vec<Buffer<'c>>,
+    /// Every buffer the plan binds or draws from, by what it holds: the frame, lights and draw
+    /// uniforms, the scene's vertices and indices, and the storage buffers of the passes.
+    buffers: Vec<(Holds, Buffer<'c>)>,
     /// The objects' slices of the vertex and index buffers, in draw order.
     pub slices: Vec<Slice>,
     /// The storage-buffer windows, and each slice's window (its descriptor set).
@@ -79,66 +71,58 @@ impl<'c> SceneBuffers<'c> {
         window_sizes: &WindowSizes,
         packed: &Packed,
     ) -> Result<Self> {
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        // Each mesh buffer gets only the usages some pipeline reads it through.
-        let mut vertex_usage = vk::BufferUsageFlags::empty();
-        let mut index_usage = vk::BufferUsageFlags::empty();
-        if plan.pulls_vertices() {
-            vertex_usage |= storage;
-            index_usage |= storage;
-        }
-        if plan.reads_attributes() {
-            vertex_usage |= vk::BufferUsageFlags::VERTEX_BUFFER;
-            index_usage |= vk::BufferUsageFlags::INDEX_BUFFER;
-        }
         let uniform = vk::BufferUsageFlags::UNIFORM_BUFFER;
         let (lights, draws) = uniforms.bytes(&packed.lights, &packed.draws);
-        let items: [(&str, &[u8], vk::BufferUsageFlags); 5] = [
-            ("frame", bytemuck::bytes_of(&packed.frame), uniform),
-            ("lights", &lights, uniform),
-            ("draws", &draws, uniform),
-            (
-                "vertices",
-                bytemuck::cast_slice(&packed.vertices),
-                vertex_usage,
-            ),
-            (
-                "indices",
-                bytemuck::cast_slice(&packed.indices),
-                index_usage,
-            ),
-        ];
-        let mut buffers = Vec::with_capacity(6);
-        for (name, bytes, usage) in items {
-            buffers.push(Buffer::with_bytes(ctx, name, bytes, usage)?);
+        let mut buffers = Vec::with_capacity(BINDINGS.len());
+        for (holds, name, bytes) in [
+            (Holds::Frame, "frame", bytemuck::bytes_of(&packed.frame)),
+            (Holds::Lights, "lights", &lights[..]),
+            (Holds::Draws, "draws", &draws[..]),
+        ] {
+            buffers.push((holds, Buffer::with_bytes(ctx, name, bytes, uniform)?));
         }
-        if plan.has_compute_pass() {
-            // One color per triangle, written by flat.comp, read by flat.vert; or the adaptive
-            // mode's bound per triangle, which the host may read back.
-            let location = if plan.splits() {
-                MemoryLocation::GpuToCpu
-            } else {
-                MemoryLocation::GpuOnly
-            };
-            buffers.push(Buffer::new(
-                ctx,
-                "triangle colors",
-                (packed.indices.len() / 3 * 16) as u64,
-                storage,
-                location,
-            )?);
-        }
-        if plan.splits() {
-            // The adaptive mode's index lists, laid out as the index buffer.
-            for name in ["Gouraud's triangles", "Phong's triangles"] {
-                buffers.push(Buffer::new(
-                    ctx,
-                    name,
-                    packed.indices.len() as u64 * 4,
-                    storage | vk::BufferUsageFlags::INDEX_BUFFER,
-                    MemoryLocation::GpuOnly,
-                )?);
+        let triangles = packed.indices.len() as u64 / 3;
+        for buffer in pass::Buffer::ALL {
+            let used = plan.buffer_use(buffer);
+            let mut usage = vk::BufferUsageFlags::empty();
+            if used.storage() {
+                usage |= vk::BufferUsageFlags::STORAGE_BUFFER;
             }
+            if used.index {
+                usage |= vk::BufferUsageFlags::INDEX_BUFFER;
+            }
+            // The scene's own mesh is also what every attribute draw and the pre-pass read.
+            let made = match buffer {
+                pass::Buffer::Vertices | pass::Buffer::Indices => {
+                    let (bytes, attribute_use): (&[u8], _) = if buffer == pass::Buffer::Vertices {
+                        (
+                            bytemuck::cast_slice(&packed.vertices),
+                            vk::BufferUsageFlags::VERTEX_BUFFER,
+                        )
+                    } else {
+                        (
+                            bytemuck::cast_slice(&packed.indices),
+                            vk::BufferUsageFlags::INDEX_BUFFER,
+                        )
+                    };
+                    if plan.reads_attributes() {
+                        usage |= attribute_use;
+                    }
+                    Buffer::with_bytes(ctx, buffer.name(), bytes, usage)?
+                }
+                _ if !used.any() => continue,
+                _ => {
+                    // Written by the GPU; where the host reads it back, in memory it can map.
+                    let location = if used.host {
+                        MemoryLocation::GpuToCpu
+                    } else {
+                        MemoryLocation::GpuOnly
+                    };
+                    let bytes = element_count(buffer, packed, triangles) * buffer.element().0;
+                    Buffer::new(ctx, buffer.name(), bytes, usage, location)?
+                }
+            };
+            buffers.push((Holds::Storage(buffer), made));
         }
         let (windows, slice_windows) = slices::windows(&packed.slices, window_sizes);
         let mut index_counts = vec![0; packed.draws.len()];
@@ -153,9 +137,78 @@ impl<'c> SceneBuffers<'c> {
             index_counts,
         })
     }
+
+    /// The buffer that holds `holds` (the uniforms, the scene's mesh and the passes' storage
+    /// buffers always exist; another storage buffer only where the plan uses it).
+    pub fn get(&self, holds: Holds) -> Option<&Buffer<'c>> {
+        self.buffers
+            .iter()
+            .find(|(h, _)| *h == holds)
+            .map(|(_, b)| b)
+    }
+
+    /// As `get`, for a buffer the plan is known to have.
+    pub fn buffer(&self, holds: Holds) -> Result<&Buffer<'c>> {
+        self.get(holds)
+            .ok_or_else(|| Error::Internal(format!("this renderer has no {holds:?} buffer")))
+    }
+
+    pub fn buffer_mut(&mut self, holds: Holds) -> Result<&mut Buffer<'c>> {
+        self.buffers
+            .iter_mut()
+            .find(|(h, _)| *h == holds)
+            .map(|(_, b)| b)
+            .ok_or_else(|| Error::Internal(format!("this renderer has no {holds:?} buffer")))
+    }
 }
 
-/// The stages that read the push constants.
+/// How many elements `buffer` holds for this scene.
+pub(super) fn element_count(buffer: pass::Buffer, packed: &Packed, triangles: u64) -> u64 {
+    match buffer.element().1 {
+        Per::Vertex => packed.vertices.len() as u64,
+        Per::Index => packed.indices.len() as u64,
+        Per::Triangle => triangles,
+    }
+}
+
+/// The stages that see `binding` in this plan: the uniforms every stage of every pipeline; a
+/// storage buffer those of the passes that use it (none: it is not bound).
+pub(super) fn binding_stages(plan: &RenderPlan, binding: &Binding) -> vk::ShaderStageFlags {
+    match binding.holds {
+        Holds::Storage(buffer) => {
+            let used = plan.buffer_use(buffer);
+            let mut stages = vk::ShaderStageFlags::empty();
+            if used.vertex {
+                stages |= vk::ShaderStageFlags::VERTEX;
+            }
+            if used.compute {
+                stages |= vk::ShaderStageFlags::COMPUTE;
+            }
+            stages
+        }
+        Holds::Frame | Holds::Lights | Holds::Draws => push_stages(plan),
+    }
+}
+
+/// The bindings this plan's descriptor set has, with their stages.
+pub(super) fn present(plan: &RenderPlan) -> Vec<(&'static Binding, vk::ShaderStageFlags)> {
+    BINDINGS
+        .iter()
+        .map(|b| (b, binding_stages(plan, b)))
+        .filter(|(_, stages)| !stages.is_empty())
+        .collect()
+}
+
+/// The descriptor type of a binding.
+fn descriptor_type(kind: Kind) -> vk::DescriptorType {
+    match kind {
+        Kind::Uniform => vk::DescriptorType::UNIFORM_BUFFER,
+        Kind::DynamicUniform => vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+        Kind::Storage => vk::DescriptorType::STORAGE_BUFFER,
+    }
+}
+
+/// The stages that read the push constants: every stage of the plan's pipelines.
 pub(super) fn push_stages(plan: &RenderPlan) -> vk::ShaderStageFlags {
     let mut stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
     if plan.has_compute_pass() {
@@ -180,69 +233,33 @@ impl<'c> Descriptors<'c> {
         window_sizes: &WindowSizes,
         scene: &SceneBuffers,
     ) -> Result<Self> {
-        let compute = if plan.has_compute_pass() {
-            vk::ShaderStageFlags::COMPUTE
-        } else {
-            vk::ShaderStageFlags::empty()
-        };
-        let shaded = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | compute;
-        let pulled = vk::ShaderStageFlags::VERTEX | compute;
-        let layout_binding = |b: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags| {
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(b)
-                .descriptor_type(ty)
-                .descriptor_count(1)
-                .stage_flags(stages)
-        };
-        let ssbo = vk::DescriptorType::STORAGE_BUFFER;
-        let ubo = vk::DescriptorType::UNIFORM_BUFFER;
-        let dynamic = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
-        let types = [ubo, ubo, dynamic, ssbo, ssbo, ssbo, ssbo, ssbo];
-        let all_bindings = [
-            layout_binding(binding::FRAME, ubo, shaded),
-            layout_binding(binding::LIGHTS, ubo, shaded),
-            layout_binding(binding::DRAWS, dynamic, shaded),
-            layout_binding(binding::VERTICES, ssbo, pulled),
-            layout_binding(binding::INDICES, ssbo, pulled),
-            layout_binding(binding::TRIANGLE_COLORS, ssbo, pulled),
-            layout_binding(binding::GOURAUD_INDICES, ssbo, compute),
-            layout_binding(binding::PHONG_INDICES, ssbo, compute),
-        ];
-        // Bindings 3 and 4 (vertices, indices) exist only for the modes that pull vertices,
-        // binding 5 (triangle colors or bounds) only for a compute pass, 6 and 7 (the index
-        // lists) only for the adaptive mode.
-        let used = match (
-            plan.pulls_vertices(),
-            plan.has_compute_pass(),
-            plan.splits(),
-        ) {
-            (_, _, true) => 8,
-            (_, true, false) => 6,
-            (true, false, false) => 5,
-            (false, false, false) => 3,
-        };
-        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&all_bindings[..used]);
+        let present = present(plan);
+        let layout_bindings: Vec<_> = present
+            .iter()
+            .map(|(b, stages)| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(b.number)
+                    .descriptor_type(descriptor_type(b.kind))
+                    .descriptor_count(1)
+                    .stage_flags(*stages)
+            })
+            .collect();
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
         // SAFETY (this and the calls below): plain creation on a live device.
         let set_layout = ctx.create("vkCreateDescriptorSetLayout", |d| unsafe {
             d.create_descriptor_set_layout(&info, None)
         })?;
         let sets = scene.windows.len() as u32;
-        let mut sizes = vec![
-            vk::DescriptorPoolSize {
-                ty: ubo,
-                descriptor_count: 2 * sets,
-            },
-            vk::DescriptorPoolSize {
-                ty: dynamic,
-                descriptor_count: sets,
-            },
-        ];
-        if used > 3 {
-            sizes.push(vk::DescriptorPoolSize {
-                ty: ssbo,
-                descriptor_count: (used as u32 - 3) * sets,
-            });
-        }
+        let sizes: Vec<vk::DescriptorPoolSize> =
+            [Kind::Uniform, Kind::DynamicUniform, Kind::Storage]
+                .into_iter()
+                .map(|kind| vk::DescriptorPoolSize {
+                    ty: descriptor_type(kind),
+                    descriptor_count: present.iter().filter(|(b, _)| b.kind == kind).count() as u32
+                        * sets,
+                })
+                .filter(|size| size.descriptor_count > 0)
+                .collect();
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(sets)
             .pool_sizes(&sizes);
@@ -257,23 +274,22 @@ impl<'c> Descriptors<'c> {
             d.allocate_descriptor_sets(&info)
         })?;
         for (&set, window) in allocated.iter().zip(&scene.windows) {
-            let infos: Vec<[vk::DescriptorBufferInfo; 1]> = scene.buffers[..used]
+            let infos = present
                 .iter()
-                .enumerate()
-                .map(|(i, b)| [buffer_info(i, b, window, window_sizes)])
-                .collect();
-            let writes: Vec<_> = infos
+                .map(|(b, _)| Ok([buffer_info(b, scene.buffer(b.holds)?, window, window_sizes)]))
+                .collect::<Result<Vec<_>>>()?;
+            let writes: Vec<_> = present
                 .iter()
-                .enumerate()
-                .map(|(i, info)| {
+                .zip(&infos)
+                .map(|((b, _), info)| {
                     vk::WriteDescriptorSet::default()
                         .dst_set(set)
-                        .dst_binding(i as u32)
-                        .descriptor_type(types[i])
+                        .dst_binding(b.number)
+                        .descriptor_type(descriptor_type(b.kind))
                         .buffer_info(info)
                 })
                 .collect();
-            // SAFETY: the set and buffers are live; buffer order matches the binding numbers.
+            // SAFETY: the set and buffers are live; each write names its binding's own type.
             unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
         }
         let push = [vk::PushConstantRange {
@@ -296,42 +312,60 @@ impl<'c> Descriptors<'c> {
     }
 }
 
-/// What binding `slot` of `window`'s set shows of `buffer`: a storage buffer from the window's
+/// What `binding` of `window`'s set shows of `buffer`: a storage buffer from the window's
 /// start, at most the window's capacity (so within maxStorageBufferRange) and never past the
 /// buffer's end; a uniform buffer whole, the dynamic draw block one Draw at a time.
 fn buffer_info(
-    slot: usize,
+    binding: &Binding,
     buffer: &Buffer,
     window: &Window,
     sizes: &WindowSizes,
 ) -> vk::DescriptorBufferInfo {
-    let storage = |size: Option<WindowSize>, first: u64, element: u64| {
-        // A window exists for every storage binding the layout has (renderer/fit.rs).
-        let capacity = size.map_or(u64::MAX / element, |w| w.capacity);
-        let offset = first * element;
-        vk::DescriptorBufferInfo {
-            buffer: buffer.raw(),
-            offset,
-            range: (capacity * element).min(buffer.size().saturating_sub(offset)),
+    match binding.holds {
+        Holds::Storage(b) => {
+            let (element, per) = b.element();
+            let (size, first) = match per {
+                Per::Vertex => (sizes.vertices, window.first_vertex),
+                Per::Index => (sizes.indices, window.first_index),
+                Per::Triangle => (sizes.triangles, window.first_triangle),
+            };
+            // A window exists for every storage binding the layout has (renderer/fit.rs).
+            let capacity = size.map_or(u64::MAX / element, |w| w.capacity);
+            let offset = first * element;
+            vk::DescriptorBufferInfo {
+                buffer: buffer.raw(),
+                offset,
+                range: (capacity * element).min(buffer.size().saturating_sub(offset)),
+            }
         }
-    };
-    match slot {
-        VERTEX_BUFFER => storage(
-            sizes.vertices,
-            window.first_vertex,
-            size_of::<GpuVertex>() as u64,
-        ),
-        INDEX_BUFFER | GOURAUD_LIST | PHONG_LIST => storage(sizes.indices, window.first_index, 4),
-        COLORS_BUFFER => storage(sizes.colors, window.first_triangle, 16),
-        _ => vk::DescriptorBufferInfo {
+        Holds::Draws => vk::DescriptorBufferInfo {
             buffer: buffer.raw(),
             offset: 0,
             // The dynamic draw block shows one Draw at a time, at its per-draw offset.
-            range: if slot == DRAWS_BUFFER {
-                DRAW_SIZE
-            } else {
-                vk::WHOLE_SIZE
-            },
+            range: DRAW_SIZE,
         },
+        Holds::Frame | Holds::Lights => vk::DescriptorBufferInfo {
+            buffer: buffer.raw(),
+            offset: 0,
+            range: vk::WHOLE_SIZE,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpu::upload::GpuVertex;
+
+    /// The pass table's element sizes are what the upload packs and the shaders declare.
+    #[test]
+    fn element_sizes_match_the_packed_layouts() {
+        assert_eq!(
+            pass::Buffer::Vertices.element().0,
+            size_of::<GpuVertex>() as u64
+        );
+        assert_eq!(pass::Buffer::Indices.element().0, size_of::<u32>() as u64);
+        // vec4 per triangle (glsl: `vec4 triangle_colors[]`, `vec4 triangle_bounds[]`).
+        assert_eq!(pass::Buffer::TriangleValues.element().0, 16);
     }
 }

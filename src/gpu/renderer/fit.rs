@@ -5,15 +5,17 @@
 
 use ash::vk;
 
-use super::bindings::UniformLayout;
+use super::bindings::{self, element_count, UniformLayout};
 use super::DEPTH_FORMAT;
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::context::Context;
+use crate::gpu::interface::Kind;
 use crate::gpu::interface::FLAT_GROUP_SIZE;
 use crate::gpu::limits::DeviceLimits;
 use crate::gpu::slices::{SliceLimits, WindowSize, WindowSizes};
 use crate::gpu::upload::{GpuDraw, GpuFrame, GpuLight, GpuPush, GpuVertex, Packed};
+use crate::pass::{self, Per};
 use crate::plan::{ColorTarget, RenderPlan};
 
 /// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
@@ -185,30 +187,21 @@ impl Shape {
     pub fn fit_buffers(&self, ctx: &Context, plan: &RenderPlan, packed: &Packed) -> Result<()> {
         let most = ctx.limits().memory_allocation_size;
         let triangles = packed.indices.len() as u64 / 3;
-        let buffers = [
-            ("vertices", packed.vertices.len() as u64 * VERTEX_BYTES),
-            ("indices", packed.indices.len() as u64 * 4),
-            (
-                "adaptive index lists",
-                if plan.splits() {
-                    packed.indices.len() as u64 * 4
-                } else {
-                    0
-                },
-            ),
-            (
-                "triangle colors",
-                if plan.has_compute_pass() {
-                    triangles * COLOR_BYTES
-                } else {
-                    0
-                },
-            ),
-            (
-                "per-object uniforms",
-                packed.draws.len() as u64 * self.uniforms.draw_stride,
-            ),
-        ];
+        // Every storage buffer the plan has (the mesh always), and the per-object uniforms.
+        let mut buffers: Vec<(&str, u64)> = pass::Buffer::ALL
+            .into_iter()
+            .filter(|&b| plan.buffer_use(b).any() || is_mesh(b))
+            .map(|b| {
+                (
+                    b.name(),
+                    element_count(b, packed, triangles) * b.element().0,
+                )
+            })
+            .collect();
+        buffers.push((
+            "per-object uniforms",
+            packed.draws.len() as u64 * self.uniforms.draw_stride,
+        ));
         for (name, bytes) in buffers {
             if bytes > most {
                 return Err(Error::DeviceLimit {
@@ -247,10 +240,13 @@ fn size(bytes: u64) -> String {
     }
 }
 
-/// Bytes of one packed vertex, one index and one triangle color.
+/// Bytes of one packed vertex.
 const VERTEX_BYTES: u64 = size_of::<GpuVertex>() as u64;
-const INDEX_BYTES: u64 = 4;
-const COLOR_BYTES: u64 = 16;
+
+/// The scene's own mesh, which every renderer uploads.
+fn is_mesh(buffer: pass::Buffer) -> bool {
+    matches!(buffer, pass::Buffer::Vertices | pass::Buffer::Indices)
+}
 
 /// How large a slice and a storage window may be: each slice must fit one flat dispatch
 /// (maxComputeWorkGroupCount[0] groups of FLAT_GROUP_SIZE triangles), its indices and colors
@@ -267,12 +263,20 @@ fn slicing(
         .limits
         .min_storage_buffer_offset_alignment
         .max(1);
-    let window = |bytes| WindowSize::new(bytes, range, align);
-    let pulls = plan.pulls_vertices();
+    // One window size per kind of element, for the largest element of that kind the plan
+    // binds as storage.
+    let window = |per: Per| {
+        pass::Buffer::ALL
+            .into_iter()
+            .filter(|&b| b.element().1 == per && plan.buffer_use(b).storage())
+            .map(|b| b.element().0)
+            .max()
+            .map(|bytes| WindowSize::new(bytes, range, align))
+    };
     let windows = WindowSizes {
-        vertices: pulls.then(|| window(VERTEX_BYTES)),
-        indices: pulls.then(|| window(INDEX_BYTES)),
-        colors: plan.has_compute_pass().then(|| window(COLOR_BYTES)),
+        vertices: window(Per::Vertex),
+        indices: window(Per::Index),
+        triangles: window(Per::Triangle),
     };
     let mut triangles = u64::from(u32::MAX);
     let mut vertices = u64::from(u32::MAX);
@@ -283,7 +287,7 @@ fn slicing(
     if let Some(w) = windows.indices {
         triangles = triangles.min(w.per_slice() / 3);
     }
-    if let Some(w) = windows.colors {
+    if let Some(w) = windows.triangles {
         triangles = triangles.min(w.per_slice());
     }
     if let Some(w) = windows.vertices {
@@ -316,12 +320,17 @@ fn slicing(
 /// device meets them (they are within Vulkan's required minima), so a refusal here means a
 /// device that is not.
 fn check_interface(ctx: &Context, plan: &RenderPlan, limits: &DeviceLimits) -> Result<()> {
-    let pulls = plan.pulls_vertices();
     let compute = plan.has_compute_pass();
-    // frame, lights, draws; vertices and indices where pulled; triangle colors for flat (the
-    // bounds for adaptive), and adaptive's two index lists.
-    let uniform_buffers = 3;
-    let storage_buffers = 2 * u32::from(pulls) + u32::from(compute) + 2 * u32::from(plan.splits());
+    let bindings = bindings::present(plan);
+    let count = |kinds: &[Kind]| {
+        bindings
+            .iter()
+            .filter(|(b, _)| kinds.contains(&b.kind))
+            .count() as u32
+    };
+    let uniform_buffers = count(&[Kind::Uniform, Kind::DynamicUniform]);
+    let dynamic_uniform_buffers = count(&[Kind::DynamicUniform]);
+    let storage_buffers = count(&[Kind::Storage]);
     let uniform_block = size_of::<GpuFrame>().max(size_of::<GpuDraw>()) as u32;
     let needs = [
         (
@@ -353,7 +362,7 @@ fn check_interface(ctx: &Context, plan: &RenderPlan, limits: &DeviceLimits) -> R
         ),
         (
             "dynamic uniform buffers per set",
-            1,
+            dynamic_uniform_buffers,
             limits.set_uniform_buffers_dynamic,
         ),
         (

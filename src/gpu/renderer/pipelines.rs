@@ -1,8 +1,7 @@
-//! The pipelines a plan asks for: one per program, each specialised for the scene (two for the
-//! adaptive mode: Gouraud's and Phong's shaders), plus the compute passes (flat's, adaptive's)
-//! and the depth pre-pass where used.
+//! The pipelines a plan asks for, read off its passes: a compute pipeline per compute pass, a
+//! graphics pipeline per draw, each specialised for the scene, and the one depth-only pipeline
+//! that every depth pre-pass shares.
 
-use crate::shading::Cull;
 use ash::vk;
 
 use super::fit::Shape;
@@ -12,42 +11,25 @@ use crate::gpu::owned::Owned;
 use crate::gpu::pipeline::{
     create_compute_pipeline, create_pipeline, DepthUse, PipelineParams, VertexInput,
 };
+use crate::pass::{Depth, Fetch, Pass};
 use crate::plan::{Program, RenderPlan};
 use crate::shaders;
-use crate::shading::{Fetch, Interpolation, ShadingMode};
+use crate::shading::Cull;
 
-/// The Vulkan side of a program: its shaders and how its vertices arrive.
-impl Program {
-    fn stages(
-        self,
-        interpolation: Interpolation,
-        two_sided: bool,
-    ) -> (&'static [u8], &'static [u8]) {
-        match self {
-            Program::Shade(m) => shaders::stages(m, interpolation, two_sided),
-            Program::Floor => shaders::floor_stages(),
-        }
-    }
-
-    pub(super) fn vertex_input(self) -> VertexInput {
-        match self {
-            Program::Shade(m) => match m.spec().fetch {
-                Fetch::Pulled => VertexInput::None,
-                Fetch::Attributes => VertexInput::PositionNormal,
-            },
-            Program::Floor => VertexInput::Position,
-        }
+/// The vertex attributes a draw reads from the vertex buffer.
+pub(super) fn vertex_input(fetch: Fetch) -> VertexInput {
+    match fetch {
+        Fetch::Pulled => VertexInput::None,
+        Fetch::Positions => VertexInput::Position,
+        Fetch::Attributes => VertexInput::PositionNormal,
     }
 }
 
 pub(super) struct Pipelines<'c> {
-    /// One per program, in the plan's order (for adaptive: its Gouraud list's).
-    pub shading: Vec<(Program, Owned<'c, vk::Pipeline>)>,
-    /// The adaptive mode's pipeline for its Phong list (None unless adaptive is asked for).
-    pub per_fragment_part: Option<Owned<'c, vk::Pipeline>>,
-    /// The modes' compute passes: flat's lighting per triangle, adaptive's sorting.
-    pub compute: Vec<(ShadingMode, Owned<'c, vk::Pipeline>)>,
-    /// Depth-only pass before per-fragment shading (None unless used).
+    /// For each program, in the plan's order: a pipeline for each of its passes that has one
+    /// (compute and draw), None for the others, in the order of `RenderPlan::passes`.
+    pub programs: Vec<(Program, Vec<Option<Owned<'c, vk::Pipeline>>>)>,
+    /// Depth-only, positions only: every depth pre-pass (None unless the plan has one).
     pub depth_prepass: Option<Owned<'c, vk::Pipeline>>,
 }
 
@@ -78,81 +60,60 @@ impl<'c> Pipelines<'c> {
                 },
             )
         };
-        let prepass = plan.depth_prepass;
-        let depth_prepass = prepass
+        let depth_prepass = plan
+            .depth_prepass
             .then(|| {
                 graphics(
-                    shaders::floor_stages().0,
+                    shaders::depth_only(),
                     None,
                     DepthUse::TestAndWrite,
                     VertexInput::Position,
                 )
             })
             .transpose()?;
-        let mut shading = Vec::with_capacity(plan.programs.len());
-        let mut per_fragment_part = None;
-        let mut compute = Vec::new();
         // The generic path decides two-sided lighting at run time: it needs the varyings.
         let two_sided = plan.generic || plan.features.two_sided;
-        for &program in &plan.programs {
-            if let Program::Shade(mode) = program {
-                if mode.spec().compute_pass {
-                    let spirv = shaders::compute(mode, plan.generic);
-                    compute.push((
-                        mode,
-                        create_compute_pipeline(ctx, spirv, layout, &constants)?,
-                    ));
-                }
-                if mode.spec().split {
-                    // Gouraud's list first, laying down depth; then the pre-pass over Phong's
-                    // list alone, so each of its pixels is shaded once (all three compute
-                    // bit-identical depths: clip_position).
-                    let part = |m: ShadingMode, depth| {
+        let mut programs = Vec::with_capacity(plan.programs.len());
+        for (&program, passes) in plan.programs.iter().zip(&plan.passes) {
+            let mut pipelines = Vec::with_capacity(passes.len());
+            for pass in passes {
+                pipelines.push(match pass {
+                    Pass::Compute(c) => Some(create_compute_pipeline(
+                        ctx,
+                        shaders::compute(c, plan.generic),
+                        layout,
+                        &constants,
+                    )?),
+                    Pass::Draw(d) => {
                         let (vertex, fragment) =
-                            shaders::stages(m, plan.features.interpolation, two_sided);
-                        let input = Program::Shade(m).vertex_input();
-                        graphics(vertex, Some(fragment), depth, input)
-                    };
-                    let after = if prepass {
-                        DepthUse::AfterPrepass
-                    } else {
-                        DepthUse::TestAndWrite
-                    };
-                    shading.push((program, part(ShadingMode::Gouraud, DepthUse::TestAndWrite)?));
-                    per_fragment_part = Some(part(ShadingMode::Phong, after)?);
-                    continue;
-                }
+                            shaders::stages(d, plan.features.interpolation, two_sided);
+                        let depth = match d.depth {
+                            Depth::Write => DepthUse::TestAndWrite,
+                            Depth::AfterPrepass => DepthUse::AfterPrepass,
+                        };
+                        Some(graphics(
+                            vertex,
+                            Some(fragment),
+                            depth,
+                            vertex_input(d.fetch),
+                        )?)
+                    }
+                    Pass::DepthPrepass(_) | Pass::Readback(_) => None,
+                });
             }
-            let (vertex, fragment) = program.stages(plan.features.interpolation, two_sided);
-            let depth = if prepass && program.shades_per_fragment() {
-                DepthUse::AfterPrepass
-            } else {
-                DepthUse::TestAndWrite
-            };
-            let pipeline = graphics(vertex, Some(fragment), depth, program.vertex_input())?;
-            shading.push((program, pipeline));
+            programs.push((program, pipelines));
         }
         Ok(Pipelines {
-            shading,
-            per_fragment_part,
-            compute,
+            programs,
             depth_prepass,
         })
     }
 
-    /// The compute pass built for `program`, if it has one.
-    pub fn compute_for(&self, program: Program) -> Option<vk::Pipeline> {
-        self.compute
-            .iter()
-            .find(|(m, _)| Program::Shade(*m) == program)
-            .map(|(_, pipeline)| pipeline.raw())
-    }
-
-    /// The pipeline built for `program`, if it was asked for.
-    pub fn for_program(&self, program: Program) -> Option<vk::Pipeline> {
-        self.shading
+    /// The pipelines built for `program`'s passes, if it was asked for.
+    pub fn of(&self, program: Program) -> Option<&[Option<Owned<'c, vk::Pipeline>>]> {
+        self.programs
             .iter()
             .find(|(p, _)| *p == program)
-            .map(|(_, pipeline)| pipeline.raw())
+            .map(|(_, pipelines)| &pipelines[..])
     }
 }

@@ -1,18 +1,18 @@
-//! Recording a frame into the renderer's command buffer: a mode's compute pass, the optional
-//! depth pre-pass, the draw of every object with its push constants, and the copy into the
-//! readback buffer.
+//! Recording a frame into the renderer's command buffer, pass by pass as the plan declares
+//! them: the compute passes, then inside the render pass each depth pre-pass and draw of every
+//! object with its push constants, and the copy into the readback buffer.
 
 use ash::vk;
 
-use super::bindings::{push_stages, GOURAUD_LIST, INDEX_BUFFER, PHONG_LIST, VERTEX_BUFFER};
+use super::bindings::push_stages;
 use super::Renderer;
-use crate::error::{Result, VkContext};
+use crate::error::{Error, Result, VkContext};
 use crate::gpu::context::Context;
-use crate::gpu::interface::FLAT_GROUP_SIZE;
+use crate::gpu::interface::{Holds, FLAT_GROUP_SIZE};
 use crate::gpu::owned::Owned;
-use crate::gpu::pipeline::VertexInput;
 use crate::gpu::slices::Slice;
 use crate::gpu::upload::GpuPush;
+use crate::pass::{self, Fetch, Pass, Triangles};
 use crate::plan::Program;
 
 /// What a frame is recorded into, waited on and timed with. Fields drop in declaration order;
@@ -125,9 +125,8 @@ impl Renderer<'_> {
         slice
     }
 
-    /// A mode's compute pass over every slice: flat lights each triangle into the
-    /// triangle-color buffer; adaptive writes each triangle's bound and sorts it into one of its
-    /// two index lists.
+    /// A compute pass over every slice, one invocation per triangle, between barriers that
+    /// order it after the last frame's reads of what it writes and before this frame's.
     pub(super) fn record_compute(&self, cb: vk::CommandBuffer, compute: vk::Pipeline) {
         let device = self.device();
         let barrier = |src_stage, src_access, dst_stage, dst_access| {
@@ -148,7 +147,7 @@ impl Renderer<'_> {
             };
         };
         let readers = vk::PipelineStageFlags::VERTEX_INPUT | vk::PipelineStageFlags::VERTEX_SHADER;
-        // The previous frame's reads (flat's colors, adaptive's index lists) finish before this
+        // The previous frame's reads (per-triangle values, index lists) finish before this
         // frame overwrites them.
         barrier(
             readers,
@@ -176,37 +175,71 @@ impl Renderer<'_> {
         );
     }
 
-    /// The adaptive mode's draw: Gouraud's list, writing depth; the depth pre-pass over Phong's
-    /// list alone (where there is one), so its pixels are shaded once; then Phong's list.
-    fn draw_split(&self, cb: vk::CommandBuffer, per_vertex: vk::Pipeline) {
-        let device = self.device();
-        let prepass = self.pipelines.depth_prepass.as_ref().map(Owned::raw);
-        let lists = [
-            (GOURAUD_LIST, Some(per_vertex)),
-            (PHONG_LIST, prepass),
-            (
-                PHONG_LIST,
-                self.pipelines.per_fragment_part.as_ref().map(Owned::raw),
-            ),
-        ];
-        for (list, pipeline) in lists {
-            let Some(pipeline) = pipeline else { continue };
-            // SAFETY: recording inside the render pass; the list has INDEX_BUFFER usage and
-            // the index buffer's layout.
-            unsafe {
-                device.cmd_bind_index_buffer(
-                    cb,
-                    self.scene.buffers[list].raw(),
-                    0,
-                    vk::IndexType::UINT32,
-                );
-                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            }
-            self.draw_all(cb, true);
-        }
+    /// Bind the index buffer that `triangles` are drawn from: the scene's, or a list that a
+    /// compute pass wrote.
+    fn bind_triangles(&self, cb: vk::CommandBuffer, triangles: Triangles) -> Result<()> {
+        let holds = match triangles {
+            Triangles::Scene => Holds::Storage(pass::Buffer::Indices),
+            Triangles::List(list) => Holds::Storage(list),
+        };
+        let buffer = self.scene.buffer(holds)?.raw();
+        // SAFETY: recording inside the render pass; the buffer was made with INDEX_BUFFER
+        // usage where the plan draws from it (bindings.rs) and has the index buffer's layout.
+        unsafe {
+            self.device()
+                .cmd_bind_index_buffer(cb, buffer, 0, vk::IndexType::UINT32)
+        };
+        Ok(())
     }
 
-    pub(super) fn record(&self, pipeline: vk::Pipeline, program: Program) -> Result<()> {
+    /// The passes inside the render pass, in the mode's order: each depth pre-pass and draw
+    /// over every slice of every object.
+    fn record_draws(
+        &self,
+        cb: vk::CommandBuffer,
+        passes: &[Pass],
+        pipelines: &[Option<Owned<'_, vk::Pipeline>>],
+    ) -> Result<()> {
+        let device = self.device();
+        if passes.iter().any(Pass::reads_attributes) {
+            let vertices = self.scene.buffer(Holds::Storage(pass::Buffer::Vertices))?;
+            // SAFETY: recording inside the render pass; the vertex buffer has VERTEX_BUFFER
+            // usage whenever some pass reads attributes (bindings.rs).
+            unsafe { device.cmd_bind_vertex_buffers(cb, 0, &[vertices.raw()], &[0]) };
+        }
+        for (pass, pipeline) in passes.iter().zip(pipelines) {
+            let (pipeline, indexed) = match pass {
+                Pass::DepthPrepass(triangles) => {
+                    self.bind_triangles(cb, *triangles)?;
+                    (self.pipelines.depth_prepass.as_ref(), true)
+                }
+                Pass::Draw(d) => {
+                    let indexed = d.fetch != Fetch::Pulled;
+                    if indexed {
+                        self.bind_triangles(cb, d.triangles)?;
+                    }
+                    (pipeline.as_ref(), indexed)
+                }
+                Pass::Compute(_) | Pass::Readback(_) => continue,
+            };
+            let pipeline = pipeline
+                .ok_or_else(|| Error::Internal(format!("no pipeline for {pass:?}")))?
+                .raw();
+            // SAFETY: recording inside the render pass; the pipeline is live, owned by this
+            // renderer and made for this render pass and layout.
+            unsafe { device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline) };
+            self.draw_all(cb, indexed);
+        }
+        Ok(())
+    }
+
+    pub(super) fn record(&self, program: Program) -> Result<()> {
+        let passes = self.plan.passes_of(program);
+        let pipelines = self
+            .pipelines
+            .of(program)
+            .ok_or_else(|| Error::Usage(format!("no pipeline was built for {}", program.name())))?;
+        let reads_back = passes.iter().any(|p| matches!(p, Pass::Readback(_)));
         let device = self.device();
         let cb = self.commands.buffer;
         let targets = &self.targets;
@@ -228,7 +261,7 @@ impl Renderer<'_> {
             offset: vk::Offset2D { x: 0, y: 0 },
             extent: self.shape.extent,
         };
-        let pass = vk::RenderPassBeginInfo::default()
+        let begin = vk::RenderPassBeginInfo::default()
             .render_pass(targets.render_pass.raw())
             .framebuffer(targets.framebuffer.raw())
             .render_area(area)
@@ -258,38 +291,17 @@ impl Renderer<'_> {
                 device.cmd_reset_query_pool(cb, queries, 0, 2);
                 device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, queries, 0);
             }
-            if let Some(compute) = self.pipelines.compute_for(program) {
-                self.record_compute(cb, compute);
+            // Compute passes run before the render pass (the table's test holds every row to
+            // that order).
+            for (step, pipeline) in passes.iter().zip(pipelines) {
+                if let (Pass::Compute(_), Some(pipeline)) = (step, pipeline) {
+                    self.record_compute(cb, pipeline.raw());
+                }
             }
-            device.cmd_begin_render_pass(cb, &pass, vk::SubpassContents::INLINE);
+            device.cmd_begin_render_pass(cb, &begin, vk::SubpassContents::INLINE);
             device.cmd_set_viewport(cb, 0, &[viewport]);
             device.cmd_set_scissor(cb, 0, &[area]);
-            let indexed = program.vertex_input() != VertexInput::None;
-            // The adaptive mode runs its own, over Phong's list alone (draw_split).
-            let prepass = match &self.pipelines.depth_prepass {
-                Some(p) if program.shades_per_fragment() && !program.splits() => Some(p.raw()),
-                _ => None,
-            };
-            if indexed || prepass.is_some() {
-                let buffers = &self.scene.buffers;
-                device.cmd_bind_vertex_buffers(cb, 0, &[buffers[VERTEX_BUFFER].raw()], &[0]);
-                device.cmd_bind_index_buffer(
-                    cb,
-                    buffers[INDEX_BUFFER].raw(),
-                    0,
-                    vk::IndexType::UINT32,
-                );
-            }
-            if let Some(prepass) = prepass {
-                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, prepass);
-                self.draw_all(cb, true);
-            }
-            if program.splits() {
-                self.draw_split(cb, pipeline);
-            } else {
-                device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
-                self.draw_all(cb, indexed);
-            }
+            self.record_draws(cb, passes, pipelines)?;
             device.cmd_end_render_pass(cb);
             if let Some(queries) = queries {
                 device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, queries, 1);
@@ -326,14 +338,14 @@ impl Renderer<'_> {
                 .buffer(targets.readback.raw())
                 .offset(0)
                 .size(vk::WHOLE_SIZE);
-            // The adaptive mode's bounds are read back too (Renderer::adaptive_bounds).
-            let bounds_to_host = vk::MemoryBarrier::default()
+            // A buffer a compute pass wrote is read back too (`Renderer::triangle_values`).
+            let compute_to_host = vk::MemoryBarrier::default()
                 .src_access_mask(vk::AccessFlags::SHADER_WRITE)
                 .dst_access_mask(vk::AccessFlags::HOST_READ);
-            let (stages, memory) = if program.splits() {
+            let (stages, memory) = if reads_back {
                 (
                     vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
-                    &[bounds_to_host][..],
+                    &[compute_to_host][..],
                 )
             } else {
                 (vk::PipelineStageFlags::TRANSFER, &[][..])
