@@ -110,13 +110,19 @@ unsafe extern "system" fn on_validation_message(
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user: *mut c_void,
 ) -> vk::Bool32 {
-    // SAFETY: `user` is the ValidationLog that the Context keeps alive (in an Arc) for as long as
-    // the instance and messenger exist; `data` is valid for the duration of the call.
+    // SAFETY: `user` is `Arc::as_ptr` of the ValidationLog that `messenger_info` was given: the
+    // `log` local of `Context::new` while the instance is created (and destroyed on its error
+    // paths), then `Context::log`, which is dropped only after `Context::drop` has destroyed the
+    // messenger and the instance, so the layer cannot call this with a dangling pointer.
     let log = unsafe { &*(user as *const ValidationLog) };
+    // SAFETY: the layer passes callback data that is valid for the duration of this call, or
+    // null (then `as_ref` gives None); the reference does not leave this function.
     let data = unsafe { data.as_ref() };
     let id = data
         .filter(|d| !d.p_message_id_name.is_null())
         .map(|d| {
+            // SAFETY: checked non-null above; the spec makes a non-null pMessageIdName a
+            // null-terminated string that lives as long as `data`, and it is copied out here.
             unsafe { CStr::from_ptr(d.p_message_id_name) }
                 .to_string_lossy()
                 .into_owned()
@@ -140,6 +146,8 @@ unsafe extern "system" fn on_validation_message(
     let text = data
         .filter(|d| !d.p_message.is_null())
         .map(|d| {
+            // SAFETY: checked non-null above; pMessage is a null-terminated string that lives
+            // as long as `data`, and it is copied out here.
             unsafe { CStr::from_ptr(d.p_message) }
                 .to_string_lossy()
                 .into_owned()
@@ -189,7 +197,10 @@ impl Context {
     }
 
     pub fn new(options: &ContextOptions) -> Result<Self> {
-        // SAFETY: loading the system Vulkan loader; its functions are only called through `entry`.
+        // SAFETY: loads the system's libvulkan and its entry points; `entry` keeps the library
+        // loaded and ends in `Context::_entry`, which drops after `Context::drop` has destroyed
+        // the instance and device made through it (on an error return it is the first local,
+        // so the last dropped).
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {
             Error::Setup(format!(
                 "cannot load the Vulkan loader ({e}): install it (Debian/Ubuntu: apt-get install \
@@ -230,7 +241,9 @@ impl Context {
                 .push_next(&mut features)
                 .push_next(&mut chained_messenger);
         }
-        // SAFETY: every pointer in `info` refers to locals that outlive this call.
+        // SAFETY: `info` points at `app`, `layers`, `extensions`, `features` and
+        // `chained_messenger`, locals that outlive the call; the chained messenger writes into
+        // `log`, which outlives the instance (see `on_validation_message`).
         let instance =
             unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
                 vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::Setup(
@@ -246,12 +259,16 @@ impl Context {
 
         let debug = if validate {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
-            // SAFETY: the instance is live; the messenger is destroyed before it in Drop.
+            // SAFETY: `instance` was created just above and is live; the create info is a
+            // temporary that outlives the call, and its user data `log` outlives the messenger,
+            // which `Context::drop` (or `Partial` on an error path) destroys before the instance.
             let messenger =
                 unsafe { loader.create_debug_utils_messenger(&messenger_info(&log), None) };
             match messenger {
                 Ok(m) => Some((loader, m)),
                 Err(e) => {
+                    // SAFETY: `instance` was created above, nothing has been created from it
+                    // (the messenger failed), and it is not used after this return.
                     unsafe { instance.destroy_instance(None) };
                     return Err(Error::Vulkan {
                         call: "vkCreateDebugUtilsMessengerEXT",
@@ -268,9 +285,12 @@ impl Context {
             debug: debug.clone(),
         };
         let (physical, queue_family) = pick_device(&instance, options.device_name.as_deref())?;
-        // SAFETY: `physical` was enumerated from this instance.
+        // SAFETY: `pick_device` enumerated `physical` from `instance`, which is live until this
+        // function returns (`partial` destroys it only on an error return).
         let properties = unsafe { instance.get_physical_device_properties(physical) };
         let limits = DeviceLimits::query(&instance, physical, &properties);
+        // SAFETY: as above, `physical` was enumerated from the live `instance`; the query returns
+        // an owned Vec.
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let timestamp_valid_bits = families[queue_family as usize].timestamp_valid_bits;
 
@@ -279,10 +299,13 @@ impl Context {
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
         let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info);
-        // SAFETY: `physical` belongs to `instance`; `device_info` points at live locals.
+        // SAFETY: `physical` was enumerated from the live `instance`; `device_info` points at
+        // `queue_info` and `priorities`, locals that outlive the call, and `queue_family` is one
+        // of `physical`'s graphics families (`pick_device`).
         let device =
             unsafe { instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
-        // SAFETY: queue 0 of `queue_family` was requested above.
+        // SAFETY: `device` was just created with one queue of `queue_family` (`queue_info`), so
+        // queue 0 of that family exists; the handle is used only while `device` lives.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         // One allocator for the device, shared by every renderer on it.
         let allocator = Allocator::new(&AllocatorCreateDesc {
@@ -296,7 +319,9 @@ impl Context {
         let allocator = match allocator {
             Ok(a) => a,
             Err(e) => {
-                // SAFETY: nothing was created from the device yet.
+                // SAFETY: `device` was created above and nothing has been created from it
+                // (`Allocator::new` failed, so it holds no memory); it is not used after this
+                // return, and `partial` then destroys the instance after it.
                 unsafe { device.destroy_device(None) };
                 return Err(e.into()); // `partial` destroys the instance
             }
@@ -330,7 +355,9 @@ impl Context {
     pub fn driver_info(&self) -> (String, String) {
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
         let mut props = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
-        // SAFETY: a plain query on a live physical device of this Vulkan 1.2 instance.
+        // SAFETY: `self.physical` was enumerated from `self.instance`, live as long as `self`;
+        // vkGetPhysicalDeviceProperties2 is core in the instance's Vulkan 1.2, and `props` chains
+        // only `driver`, a local that outlives the call.
         unsafe {
             self.instance
                 .get_physical_device_properties2(self.physical, &mut props)
@@ -351,7 +378,8 @@ impl Context {
 
     /// Size of the device's largest memory heap, in bytes.
     pub fn largest_heap_bytes(&self) -> u64 {
-        // SAFETY: a plain query on a live physical device.
+        // SAFETY: `self.physical` was enumerated from `self.instance`, live as long as `self`;
+        // the query returns the properties by value.
         let memory = unsafe {
             self.instance
                 .get_physical_device_memory_properties(self.physical)
@@ -376,11 +404,12 @@ impl Context {
             .size(0)
             .usage(vk::BufferUsageFlags::UNIFORM_BUFFER);
         // SAFETY: invalid on purpose (VUID-VkBufferCreateInfo-size-00912) but harmless: drivers
-        // accept it, and the handle is destroyed at once.
-        unsafe {
-            if let Ok(buffer) = self.device.create_buffer(&info, None) {
-                self.device.destroy_buffer(buffer, None);
-            }
+        // accept it; `self.device` is live as long as `self`, and `info` outlives the call.
+        let created = unsafe { self.device.create_buffer(&info, None) };
+        if let Ok(buffer) = created {
+            // SAFETY: `buffer` was just created from `self.device`, is bound to no memory, was
+            // never used by the GPU, and is not used after this call.
+            unsafe { self.device.destroy_buffer(buffer, None) };
         }
     }
 
@@ -399,19 +428,29 @@ impl Context {
 
 impl Drop for Context {
     fn drop(&mut self) {
-        // SAFETY: every object created from the device is owned by a Renderer, which borrows this
-        // Context and so is already gone; wait for the queue, then destroy in reverse order.
-        unsafe {
-            let _ = self.device.device_wait_idle();
-            // Every allocation was freed by its renderer; the allocator's memory blocks go
-            // before the device that owns them.
-            ManuallyDrop::drop(&mut self.allocator);
-            self.device.destroy_device(None);
-            if let Some((loader, messenger)) = self.debug.take() {
-                loader.destroy_debug_utils_messenger(messenger, None);
-            }
-            self.instance.destroy_instance(None);
+        // Every object made from the device (an `Owned`, `Buffer`, `Image` or `Renderer`)
+        // borrows this Context, so all of them are already dropped: wait for the queue, then
+        // destroy in reverse order of creation.
+        // SAFETY: the device is live (destroyed only below), and `&mut self` means no renderer
+        // is left to use its queue while we wait.
+        let _ = unsafe { self.device.device_wait_idle() };
+        // Every allocation was freed by its `Memory`; the allocator's memory blocks go before the
+        // device that owns them.
+        // SAFETY: dropped exactly once, here; nothing can call `allocator()` afterwards, since
+        // `self` is being dropped and no borrower of it is left.
+        unsafe { ManuallyDrop::drop(&mut self.allocator) };
+        // SAFETY: every child object was destroyed by its owner (see above), the allocator has
+        // just freed its device memory, and the wait above left the queue idle; the device is
+        // not used after this.
+        unsafe { self.device.destroy_device(None) };
+        if let Some((loader, messenger)) = self.debug.take() {
+            // SAFETY: `messenger` was made by `loader` from `self.instance`, which is still live;
+            // taken out of `self.debug`, so it is destroyed once.
+            unsafe { loader.destroy_debug_utils_messenger(messenger, None) };
         }
+        // SAFETY: its children (the device and the messenger) are destroyed above; the chained
+        // messenger still reports into `self.log`, a field that drops only after this body.
+        unsafe { self.instance.destroy_instance(None) };
     }
 }
 
@@ -423,14 +462,19 @@ struct Partial {
 
 impl Drop for Partial {
     fn drop(&mut self) {
-        // SAFETY: only reached on an error path, before any device exists.
-        unsafe {
-            if let Some((loader, messenger)) = self.debug.take() {
-                loader.destroy_debug_utils_messenger(messenger, None);
-            }
-            if let Some(instance) = self.instance.take() {
-                instance.destroy_instance(None);
-            }
+        // Both are None once `Context::new` succeeds: it then hands the handles to the Context.
+        if let Some((loader, messenger)) = self.debug.take() {
+            // SAFETY: an error return of `Context::new`: `messenger` was made by `loader` from
+            // the instance below, which is still live; taken out of `self.debug`, so destroyed
+            // once.
+            unsafe { loader.destroy_debug_utils_messenger(messenger, None) };
+        }
+        if let Some(instance) = self.instance.take() {
+            // SAFETY: an error return of `Context::new`: its device, if one was created, was
+            // destroyed before this (allocator failure) or never made, and the messenger, if
+            // any, is destroyed above; the log the chained messenger writes into is a local
+            // declared before `partial`, so it is still alive.
+            unsafe { instance.destroy_instance(None) };
         }
     }
 }
@@ -452,7 +496,8 @@ fn messenger_info(log: &Arc<ValidationLog>) -> vk::DebugUtilsMessengerCreateInfo
 }
 
 fn require_validation_layer(entry: &ash::Entry) -> Result<()> {
-    // SAFETY: plain query of the loader.
+    // SAFETY: `entry` holds the loaded Vulkan library for the whole call; the query takes no
+    // handle and returns an owned Vec.
     let layers = unsafe { entry.enumerate_instance_layer_properties() }
         .vk("vkEnumerateInstanceLayerProperties")?;
     let found = layers
@@ -481,12 +526,15 @@ fn pick_device(
     instance: &ash::Instance,
     wanted: Option<&str>,
 ) -> Result<(vk::PhysicalDevice, u32)> {
-    // SAFETY: plain queries on a live instance.
+    // SAFETY: `instance` is the live instance `Context::new` just created (destroyed by its
+    // `Partial` only after this returns); the query returns an owned Vec.
     let devices =
         unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
     let mut candidates = Vec::new();
     for &device in &devices {
+        // SAFETY: `device` was enumerated from the live `instance` just above.
         let props = unsafe { instance.get_physical_device_properties(device) };
+        // SAFETY: as above; the query returns an owned Vec.
         let families = unsafe { instance.get_physical_device_queue_family_properties(device) };
         if let Some(family) = families
             .iter()
