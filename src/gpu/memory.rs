@@ -65,16 +65,24 @@ impl<'c> Buffer<'c> {
             .size(size)
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
-        // SAFETY: plain creation on a live device.
+        // SAFETY: `d` is the context's device, live for 'c; `info` (a nonzero size, no pNext
+        // chain) outlives the call, and the new handle goes straight into an `Owned`.
         let buffer = ctx.create("vkCreateBuffer", |d| unsafe {
             d.create_buffer(&info, None)
         })?;
+        // SAFETY: `buffer` was just created from `ctx.device` and is held live by its `Owned`.
         let requirements = unsafe { ctx.device.get_buffer_memory_requirements(buffer.raw()) };
         let memory = Memory::allocate(ctx, name, requirements, location, true)?;
         let a = &memory.allocation;
-        // SAFETY: the allocation satisfies this buffer's requirements and is bound nowhere else.
+        // SAFETY: used only to bind `buffer` below, with `a.offset()`; the allocation is not
+        // freed while the buffer is bound and in use: in a `Buffer`, `memory` drops after
+        // `buffer` (field order), and if the bind fails the buffer is dropped unbound.
+        let block = unsafe { a.memory() };
+        // SAFETY: `buffer` is live and bound to nothing yet; the allocator made `a` for exactly
+        // `requirements` (size, alignment, memory types) of this buffer, at `a.offset()` in
+        // `block`.
         ctx.call("vkBindBufferMemory", |d| unsafe {
-            d.bind_buffer_memory(buffer.raw(), a.memory(), a.offset())
+            d.bind_buffer_memory(buffer.raw(), block, a.offset())
         })?;
         Ok(Buffer {
             buffer,
@@ -161,14 +169,22 @@ impl<'c> Image<'c> {
             .usage(p.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
-        // SAFETY: plain creation on a live device.
+        // SAFETY: `d` is the context's device, live for 'c; `info` (no pNext chain) outlives
+        // the call, and the new handle goes straight into an `Owned`.
         let image = ctx.create("vkCreateImage", |d| unsafe { d.create_image(&info, None) })?;
+        // SAFETY: `image` was just created from `ctx.device` and is held live by its `Owned`.
         let requirements = unsafe { ctx.device.get_image_memory_requirements(image.raw()) };
         let memory = Memory::allocate(ctx, p.name, requirements, MemoryLocation::GpuOnly, false)?;
         let a = &memory.allocation;
-        // SAFETY: the allocation satisfies this image's requirements and is bound nowhere else.
+        // SAFETY: used only to bind `image` below, with `a.offset()`; the allocation is not
+        // freed while the image is in use: in an `Image`, `_memory` drops after the view and
+        // the image (field order), and on a `?` below the image is dropped never used.
+        let block = unsafe { a.memory() };
+        // SAFETY: `image` is live and bound to nothing yet; the allocator made `a` for exactly
+        // `requirements` (size, alignment, memory types) of this image, at `a.offset()` in
+        // `block`.
         ctx.call("vkBindImageMemory", |d| unsafe {
-            d.bind_image_memory(image.raw(), a.memory(), a.offset())
+            d.bind_image_memory(image.raw(), block, a.offset())
         })?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(image.raw())
@@ -181,7 +197,9 @@ impl<'c> Image<'c> {
                 base_array_layer: 0,
                 layer_count: 1,
             });
-        // SAFETY: a live image with its memory bound.
+        // SAFETY: `view_info` names `image`, live in its `Owned` and bound to its memory above,
+        // with the format it was created with and its one level and layer; the view goes into
+        // an `Owned` that `Image` drops before the image.
         let view = ctx.create("vkCreateImageView", |d| unsafe {
             d.create_image_view(&view_info, None)
         })?;

@@ -26,19 +26,22 @@ impl ColorTarget {
     pub(super) fn supported(self, ctx: &Context, samples: vk::SampleCountFlags) -> bool {
         let needed =
             vk::FormatFeatureFlags::COLOR_ATTACHMENT | vk::FormatFeatureFlags::TRANSFER_SRC;
-        // SAFETY: plain queries on a live physical device.
-        let (features, properties) = unsafe {
-            (
-                ctx.instance
-                    .get_physical_device_format_properties(ctx.physical, self.format()),
-                ctx.instance.get_physical_device_image_format_properties(
-                    ctx.physical,
-                    self.format(),
-                    vk::ImageType::TYPE_2D,
-                    vk::ImageTiling::OPTIMAL,
-                    vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                    vk::ImageCreateFlags::empty(),
-                ),
+        // SAFETY: `ctx.physical` was enumerated from `ctx.instance`, which lives as long as
+        // `ctx`; the query returns the properties by value.
+        let features = unsafe {
+            ctx.instance
+                .get_physical_device_format_properties(ctx.physical, self.format())
+        };
+        // SAFETY: as above; the arguments are plain values (a core format, type, tiling and
+        // usage, no flags).
+        let properties = unsafe {
+            ctx.instance.get_physical_device_image_format_properties(
+                ctx.physical,
+                self.format(),
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::OPTIMAL,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                vk::ImageCreateFlags::empty(),
             )
         };
         features.optimal_tiling_features.contains(needed)
