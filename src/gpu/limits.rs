@@ -91,7 +91,9 @@ impl DeviceLimits {
     ) -> Self {
         let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
         let mut properties2 = vk::PhysicalDeviceProperties2::default().push_next(&mut maintenance3);
-        // SAFETY: a plain query on a live physical device of this Vulkan 1.2 instance.
+        // SAFETY: `Context::new` passes its live `instance` and the `physical` it enumerated
+        // from it; vkGetPhysicalDeviceProperties2 is core in Vulkan 1.2, and `properties2`
+        // chains only `maintenance3`, a local that outlives the call.
         unsafe { instance.get_physical_device_properties2(physical, &mut properties2) };
         Self::read(&properties.limits, &maintenance3)
     }

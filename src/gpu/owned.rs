@@ -25,7 +25,9 @@ macro_rules! destroy_with {
     ($($handle:ty => $destroy:ident,)*) => {$(
         impl Destroy for $handle {
             unsafe fn destroy(self, device: &ash::Device) {
-                // SAFETY: as the trait's contract says.
+                // SAFETY: the caller promises (the trait's contract) that `self` was created
+                // from `device` and the GPU no longer uses it; `self` is a copy the caller
+                // does not use again (`Owned::drop` is the one caller).
                 unsafe { device.$destroy(self, None) }
             }
         }
@@ -63,8 +65,10 @@ impl<T: Destroy> Owned<'_, T> {
 
 impl<T: Destroy> Drop for Owned<'_, T> {
     fn drop(&mut self) {
-        // SAFETY: created from this context's device by `Context::create`; whoever holds the
-        // owner has waited for the GPU (Renderer's Drop waits for the device to be idle).
+        // SAFETY: `handle` was created from `self.ctx.device` (by `Context::create` or handed
+        // to `Context::own`), and this `Owned` is its only owner, dropped once; the GPU is done
+        // with it: `Renderer::drop` waits for the device to be idle before its parts drop, and
+        // parts dropped by a `?` in `Renderer::with_plan` were never submitted.
         unsafe { self.handle.destroy(&self.ctx.device) };
         self.ctx.steps.live.fetch_sub(1, Ordering::Relaxed);
     }
