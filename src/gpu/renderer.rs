@@ -309,6 +309,7 @@ impl<'c> Renderer<'c> {
         let start = Instant::now();
         // SAFETY: the command buffer is fully recorded and not in use (we waited on the fence last time).
         unsafe { device.queue_submit(self.ctx.queue, &submit, fence) }.vk("vkQueueSubmit")?;
+        // SAFETY: the fence is this renderer's, and the submit above signals it.
         let waited =
             unsafe { device.wait_for_fences(&[fence], true, FENCE_TIMEOUT.as_nanos() as u64) };
         match waited {
@@ -330,6 +331,7 @@ impl<'c> Renderer<'c> {
             Pass::Readback(b) => Some(*b),
             _ => None,
         });
+        // SAFETY: the fence was signalled and waited on: no submission uses it now.
         unsafe { device.reset_fences(&[fence]) }.vk("vkResetFences")?;
         Ok(FrameTimings {
             gpu_draw_ms: self.gpu_draw_ms()?,

@@ -245,7 +245,7 @@ impl<'c> Descriptors<'c> {
             })
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&layout_bindings);
-        // SAFETY (this and the calls below): plain creation on a live device.
+        // SAFETY: plain creation on the live device; `layout_bindings` outlives the call.
         let set_layout = ctx.create("vkCreateDescriptorSetLayout", |d| unsafe {
             d.create_descriptor_set_layout(&info, None)
         })?;
@@ -263,6 +263,7 @@ impl<'c> Descriptors<'c> {
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(sets)
             .pool_sizes(&sizes);
+        // SAFETY: plain creation on the live device; `sizes` outlives the call.
         let pool = ctx.create("vkCreateDescriptorPool", |d| unsafe {
             d.create_descriptor_pool(&info, None)
         })?;
@@ -270,6 +271,8 @@ impl<'c> Descriptors<'c> {
         let info = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(pool.raw())
             .set_layouts(&layouts);
+        // SAFETY: the pool and set layout are live, and the pool was sized for one set per
+        // window with every binding of the layout.
         let allocated = ctx.call("vkAllocateDescriptorSets", |d| unsafe {
             d.allocate_descriptor_sets(&info)
         })?;
@@ -300,6 +303,8 @@ impl<'c> Descriptors<'c> {
         let info = vk::PipelineLayoutCreateInfo::default()
             .set_layouts(&layouts[..1])
             .push_constant_ranges(&push);
+        // SAFETY: the set layout is live; the push range is within the device's limit
+        // (fit.rs checked it).
         let pipeline_layout = ctx.create("vkCreatePipelineLayout", |d| unsafe {
             d.create_pipeline_layout(&info, None)
         })?;

@@ -29,7 +29,7 @@ impl<'c> Commands<'c> {
     pub fn new(ctx: &'c Context) -> Result<Self> {
         // No RESET_COMMAND_BUFFER flag: the whole pool is reset before each frame is recorded.
         let info = vk::CommandPoolCreateInfo::default().queue_family_index(ctx.queue_family);
-        // SAFETY (this and the calls below): plain creation on a live device.
+        // SAFETY: plain creation on the live device, from a valid queue family.
         let pool = ctx.create("vkCreateCommandPool", |d| unsafe {
             d.create_command_pool(&info, None)
         })?;
@@ -37,9 +37,11 @@ impl<'c> Commands<'c> {
             .command_pool(pool.raw())
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
+        // SAFETY: `info` names the live pool made just above.
         let buffer = ctx.call("vkAllocateCommandBuffers", |d| unsafe {
             d.allocate_command_buffers(&info)
         })?[0];
+        // SAFETY: plain creation on the live device.
         let fence = ctx.create("vkCreateFence", |d| unsafe {
             d.create_fence(&vk::FenceCreateInfo::default(), None)
         })?;
@@ -48,6 +50,7 @@ impl<'c> Commands<'c> {
             .query_count(2);
         let query_pool = (ctx.timestamp_valid_bits > 0)
             .then(|| {
+                // SAFETY: plain creation on the live device, whose queue has timestamps.
                 ctx.create("vkCreateQueryPool", |d| unsafe {
                     d.create_query_pool(&info, None)
                 })
@@ -275,81 +278,109 @@ impl Renderer<'_> {
             max_depth: 1.0,
         };
         let queries = self.commands.query_pool.as_ref().map(Owned::raw);
-        // SAFETY: all handles are live and owned by this renderer; the command buffer is idle.
+        let begin_info = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the pool is this renderer's; its one command buffer is not pending (`draw`
+        // waited on the last frame's fence before returning).
         unsafe {
-            device
-                .reset_command_pool(self.commands.pool.raw(), vk::CommandPoolResetFlags::empty())
-                .vk("vkResetCommandPool")?;
-            device
-                .begin_command_buffer(
-                    cb,
-                    &vk::CommandBufferBeginInfo::default()
-                        .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-                )
-                .vk("vkBeginCommandBuffer")?;
-            if let Some(queries) = queries {
-                device.cmd_reset_query_pool(cb, queries, 0, 2);
-                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, queries, 0);
-            }
-            // Compute passes run before the render pass (the table's test holds every row to
-            // that order).
-            for (step, pipeline) in passes.iter().zip(pipelines) {
-                if let (Pass::Compute(_), Some(pipeline)) = (step, pipeline) {
-                    self.record_compute(cb, pipeline.raw());
-                }
-            }
-            device.cmd_begin_render_pass(cb, &begin, vk::SubpassContents::INLINE);
-            device.cmd_set_viewport(cb, 0, &[viewport]);
-            device.cmd_set_scissor(cb, 0, &[area]);
-            self.record_draws(cb, passes, pipelines)?;
-            device.cmd_end_render_pass(cb);
-            if let Some(queries) = queries {
-                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, queries, 1);
-            }
-            let region = vk::BufferImageCopy {
-                buffer_offset: 0,
-                buffer_row_length: 0, // tightly packed rows
-                buffer_image_height: 0,
-                image_subresource: vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                },
-                image_offset: vk::Offset3D::default(),
-                image_extent: vk::Extent3D {
-                    width: self.shape.extent.width,
-                    height: self.shape.extent.height,
-                    depth: 1,
-                },
+            device.reset_command_pool(self.commands.pool.raw(), vk::CommandPoolResetFlags::empty())
+        }
+        .vk("vkResetCommandPool")?;
+        // SAFETY: the buffer was just reset with its pool, so it is in the initial state.
+        unsafe { device.begin_command_buffer(cb, &begin_info) }.vk("vkBeginCommandBuffer")?;
+        if let Some(queries) = queries {
+            // SAFETY: recording, outside a render pass; the pool holds the two queries reset here.
+            unsafe { device.cmd_reset_query_pool(cb, queries, 0, 2) };
+            // SAFETY: recording; query 0 was reset just above.
+            unsafe {
+                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, queries, 0)
             };
+        }
+        // Compute passes run before the render pass (the table's test holds every row to that
+        // order).
+        for (step, pipeline) in passes.iter().zip(pipelines) {
+            if let (Pass::Compute(_), Some(pipeline)) = (step, pipeline) {
+                self.record_compute(cb, pipeline.raw());
+            }
+        }
+        // SAFETY: recording, outside a render pass; the render pass and framebuffer are this
+        // renderer's targets, and `clear` has a value for each of their attachments.
+        unsafe { device.cmd_begin_render_pass(cb, &begin, vk::SubpassContents::INLINE) };
+        // SAFETY: recording; viewport and scissor are the pipelines' dynamic state.
+        unsafe {
+            device.cmd_set_viewport(cb, 0, &[viewport]);
+        }
+        // SAFETY: recording; the scissor is dynamic state of every pipeline too.
+        unsafe { device.cmd_set_scissor(cb, 0, &[area]) };
+        self.record_draws(cb, passes, pipelines)?;
+        // SAFETY: recording inside the render pass begun above.
+        unsafe { device.cmd_end_render_pass(cb) };
+        if let Some(queries) = queries {
+            // SAFETY: recording; query 1 was reset with query 0.
+            unsafe {
+                device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, queries, 1)
+            };
+        }
+        self.record_readback(cb, reads_back)?;
+        // SAFETY: the buffer is recording, outside a render pass.
+        unsafe { device.end_command_buffer(cb) }.vk("vkEndCommandBuffer")?;
+        Ok(())
+    }
+
+    /// The color target into the readback buffer, made visible to the host with whatever a
+    /// compute pass wrote for reading back (`reads_back`).
+    fn record_readback(&self, cb: vk::CommandBuffer, reads_back: bool) -> Result<()> {
+        let (device, targets) = (self.device(), &self.targets);
+        let region = vk::BufferImageCopy {
+            buffer_offset: 0,
+            buffer_row_length: 0, // tightly packed rows
+            buffer_image_height: 0,
+            image_subresource: vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            },
+            image_offset: vk::Offset3D::default(),
+            image_extent: vk::Extent3D {
+                width: self.shape.extent.width,
+                height: self.shape.extent.height,
+                depth: 1,
+            },
+        };
+        // SAFETY: recording, outside a render pass; the render pass left the color target in
+        // TRANSFER_SRC_OPTIMAL (targets.rs), and the readback buffer holds the whole image.
+        unsafe {
             device.cmd_copy_image_to_buffer(
                 cb,
                 targets.color.raw(),
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 targets.readback.raw(),
                 &[region],
-            );
-            let to_host = vk::BufferMemoryBarrier::default()
-                .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
-                .dst_access_mask(vk::AccessFlags::HOST_READ)
-                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(targets.readback.raw())
-                .offset(0)
-                .size(vk::WHOLE_SIZE);
-            // A buffer a compute pass wrote is read back too (`Renderer::triangle_values`).
-            let compute_to_host = vk::MemoryBarrier::default()
-                .src_access_mask(vk::AccessFlags::SHADER_WRITE)
-                .dst_access_mask(vk::AccessFlags::HOST_READ);
-            let (stages, memory) = if reads_back {
-                (
-                    vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
-                    &[compute_to_host][..],
-                )
-            } else {
-                (vk::PipelineStageFlags::TRANSFER, &[][..])
-            };
+            )
+        };
+        let to_host = vk::BufferMemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(targets.readback.raw())
+            .offset(0)
+            .size(vk::WHOLE_SIZE);
+        // A buffer a compute pass wrote is read back too (`Renderer::triangle_values`).
+        let compute_to_host = vk::MemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ);
+        let (stages, memory) = if reads_back {
+            (
+                vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
+                &[compute_to_host][..],
+            )
+        } else {
+            (vk::PipelineStageFlags::TRANSFER, &[][..])
+        };
+        // SAFETY: recording, outside a render pass; the barrier names the live readback buffer.
+        unsafe {
             device.cmd_pipeline_barrier(
                 cb,
                 stages,
@@ -358,9 +389,8 @@ impl Renderer<'_> {
                 memory,
                 &[to_host],
                 &[],
-            );
-            device.end_command_buffer(cb).vk("vkEndCommandBuffer")?;
-        }
+            )
+        };
         Ok(())
     }
 }
