@@ -19,6 +19,8 @@ pub enum ShadingMode {
     /// Per triangle and frame, Gouraud where a bound on its error against Phong is within the
     /// tolerance, Phong elsewhere (reference/criterion.rs, ADAPTIVE.md).
     Adaptive,
+    /// The interpolated eye-space normal as a color, n·0.5 + 0.5: the debug view, unlit.
+    Normals,
 }
 
 /// The adaptive mode's tolerance where the scene gives none, in 8-bit steps (1/255).
@@ -59,6 +61,8 @@ pub enum Evaluation {
     /// Per vertex where the adaptive criterion's bound is within the tolerance, else per
     /// fragment.
     Sorted,
+    /// No lighting: the interpolated unit eye-space normal n as the color n·0.5 + 0.5.
+    EyeNormal,
 }
 
 /// One shading mode, everything the renderer, the command line, `--explain` and the reports
@@ -130,7 +134,7 @@ const fn gouraud(triangles: Triangles) -> Draw {
 }
 
 /// Every shading mode, in `ShadingMode::ALL` order.
-pub const MODES: [ModeSpec; 5] = [
+pub const MODES: [ModeSpec; 6] = [
     ModeSpec {
         mode: ShadingMode::Flat,
         name: "flat",
@@ -225,6 +229,18 @@ pub const MODES: [ModeSpec; 5] = [
         evaluation: Evaluation::Sorted,
         lit: true,
         color: [230, 159, 0],
+    },
+    ModeSpec {
+        mode: ShadingMode::Normals,
+        name: "normals",
+        passes: &[Pass::Draw(attributes(
+            "normals",
+            Triangles::Scene,
+            Depth::Write,
+        ))],
+        evaluation: Evaluation::EyeNormal,
+        lit: false,
+        color: [128, 128, 255],
     },
 ];
 

@@ -52,8 +52,8 @@ fn render_all(ctx: &Context, scene: &Scene, depth_prepass: bool) -> Vec<(Shading
         depth_prepass,
         ..Default::default()
     };
-    let frames = common::render_with_options(ctx, scene, &ShadingMode::ALL, &options);
-    ShadingMode::ALL.into_iter().zip(frames).collect()
+    let frames = common::render_with_options(ctx, scene, &ShadingMode::LIT, &options);
+    ShadingMode::LIT.into_iter().zip(frames).collect()
 }
 
 /// Pixels whose four corners lie on one triangle (so all of the pixel does: it is convex).

@@ -41,8 +41,8 @@ material = {{ ka = [0.2, 0.2, 0.2], kd = [0.6, 0.7, 0.6], ks = [0.2, 0.2, 0.2], 
 fn check(text: &str, name: &str) -> Vec<Frame> {
     let scene = common::scene_from(text, None);
     let eye = EyeScene::new(&scene);
-    let frames = common::render(&scene, &ShadingMode::ALL);
-    for (&mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+    let frames = common::render(&scene, &ShadingMode::LIT);
+    for (&mode, frame) in ShadingMode::LIT.iter().zip(&frames) {
         let label = format!("{name}-{}", mode.name());
         common::save(frame, &label);
         let (coverage, mean) = common::coverage_and_mean(frame);
@@ -78,7 +78,7 @@ fn max_difference(a: &Frame, b: &Frame) -> f64 {
 fn check_feature(with: &str, without: &str, name: &str, at_least: f64) {
     let a = check(with, name);
     let b = check(without, &format!("{name}-off"));
-    let phong = ShadingMode::ALL
+    let phong = ShadingMode::LIT
         .iter()
         .position(|&m| m == ShadingMode::Phong)
         .unwrap();
@@ -249,8 +249,8 @@ fn cornell_box_parts_and_overrides() {
     assert_eq!(part("red_wall").kd, glam::DVec3::new(0.63, 0.07, 0.05));
     assert_eq!(part("tall_block").shininess, 30.0);
     let eye = EyeScene::new(&scene);
-    let frames = common::render(&scene, &ShadingMode::ALL);
-    for (&mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+    let frames = common::render(&scene, &ShadingMode::LIT);
+    for (&mode, frame) in ShadingMode::LIT.iter().zip(&frames) {
         let label = format!("cornell-{}", mode.name());
         common::save(frame, &label);
         let a = common::assert_agrees(&eye, frame, mode, 3, TOLERANCE, &label);

@@ -54,7 +54,7 @@ fn render_all(ctx: &Context, scene: &Scene, target: ColorTarget) -> Vec<Frame> {
         target,
         ..Default::default()
     };
-    common::render_with_options(ctx, scene, &ShadingMode::ALL, &options)
+    common::render_with_options(ctx, scene, &ShadingMode::LIT, &options)
 }
 
 /// The largest difference, in file steps, between the two frames written through `quantise`,
@@ -79,7 +79,7 @@ fn narrow_targets_write_the_float_targets_files_within_one_step() {
     let float = render_all(&ctx, &scene, ColorTarget::Float);
     let unorm8 = render_all(&ctx, &scene, ColorTarget::Unorm8);
     let unorm16 = render_all(&ctx, &scene, ColorTarget::Unorm16);
-    for (i, mode) in ShadingMode::ALL.iter().enumerate() {
+    for (i, mode) in ShadingMode::LIT.iter().enumerate() {
         let what = mode.name();
         let (covered, mean) = common::coverage_and_mean(&float[i]);
         assert!(
@@ -127,7 +127,7 @@ fn eight_bit_readback_is_the_float_readback_of_the_same_target() {
     let ctx = common::context();
     let scene = common::scene_from(SCENE, None);
     let eye = EyeScene::new(&scene);
-    let programs: Vec<Program> = ShadingMode::ALL.iter().map(|&m| m.into()).collect();
+    let programs: Vec<Program> = ShadingMode::LIT.iter().map(|&m| m.into()).collect();
     let options = |target| RenderOptions {
         target,
         ..Default::default()
@@ -137,7 +137,7 @@ fn eight_bit_readback_is_the_float_readback_of_the_same_target() {
     assert!(renderer.reads_rgba8());
     let path = std::path::Path::new("out.png");
     let mut frame8 = Frame8::default();
-    for &mode in &ShadingMode::ALL {
+    for &mode in &ShadingMode::LIT {
         let float = renderer.render(mode).unwrap();
         renderer
             .render_rgba8_into(mode.into(), &mut frame8)

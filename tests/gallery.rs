@@ -21,7 +21,7 @@ fn render_modes(text: &str) -> Option<Vec<ShadingMode>> {
     words.find(|&w| w == "--mode")?;
     let list = words.next()?;
     if list == "all" {
-        return Some(ShadingMode::ALL.to_vec());
+        return Some(ShadingMode::LIT.to_vec());
     }
     Some(
         list.split(',')

@@ -93,7 +93,7 @@ fn two_sided_lighting_lights_a_back_face_with_its_normal_reversed() {
     // One-sided: N·L = −1, no diffuse, no specular: I = ka·Ia = 0.2·0.1 = 0.02.
     check_centre(
         &from_below(""),
-        &ShadingMode::ALL,
+        &ShadingMode::LIT,
         [0.02, 0.02, 0.02],
         "one-sided, back face",
     );
@@ -102,7 +102,7 @@ fn two_sided_lighting_lights_a_back_face_with_its_normal_reversed() {
     // I = 0.02 + kd·0.6·1 + 0.25·1·1 = 0.02 + (0.30, 0.24, 0.18) + 0.25.
     check_centre(
         &from_below("two_sided = true"),
-        &ShadingMode::ALL,
+        &ShadingMode::LIT,
         [0.57, 0.51, 0.45],
         "two-sided, back face",
     );
@@ -113,7 +113,7 @@ fn two_sided_lighting_lights_a_back_face_with_its_normal_reversed() {
     );
     check_centre(
         &ortho,
-        &ShadingMode::ALL,
+        &ShadingMode::LIT,
         [0.57, 0.51, 0.45],
         "two-sided, back face, orthographic",
     );
@@ -122,10 +122,10 @@ fn two_sided_lighting_lights_a_back_face_with_its_normal_reversed() {
 #[test]
 fn back_face_culling_drops_back_faces_and_keeps_front_faces() {
     let scene = common::scene_from(&from_below("cull = \"back\""), None);
-    let frames = common::render(&scene, &ShadingMode::ALL);
+    let frames = common::render(&scene, &ShadingMode::LIT);
     let eye = EyeScene::new(&scene);
     let reference = Reference::new(&eye);
-    for (mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+    for (mode, frame) in ShadingMode::LIT.iter().zip(&frames) {
         let covered = frame.pixels.iter().filter(|p| p[3] > 0.5).count();
         assert_eq!(covered, 0, "{}: a back face was drawn", mode.name());
         assert!(reference.pixel(16, 16, *mode).is_none());
@@ -140,7 +140,7 @@ fn back_face_culling_drops_back_faces_and_keeps_front_faces() {
         );
     check_centre(
         &above,
-        &ShadingMode::ALL,
+        &ShadingMode::LIT,
         [0.57, 0.51, 0.45],
         "culling, front face",
     );
@@ -425,17 +425,17 @@ diffuse = [0.3, 0.3, 0.3]
         let text = format!("{base}[shading]\nglobal_ambient = [0.05, 0.05, 0.05]\n{shading}\n");
         let scene = common::scene_from(&text, None);
         let eye = EyeScene::new(&scene);
-        let specialised = common::render_with(&ctx, &scene, &ShadingMode::ALL);
+        let specialised = common::render_with(&ctx, &scene, &ShadingMode::LIT);
         let generic = common::render_with_options(
             &ctx,
             &scene,
-            &ShadingMode::ALL,
+            &ShadingMode::LIT,
             &RenderOptions {
                 generic: true,
                 ..RenderOptions::default()
             },
         );
-        for (i, &mode) in ShadingMode::ALL.iter().enumerate() {
+        for (i, &mode) in ShadingMode::LIT.iter().enumerate() {
             for (path, frame) in [("specialised", &specialised[i]), ("generic", &generic[i])] {
                 // Culling leaves the sphere alone, and flat mode samples away from edges.
                 let what = format!("options-{name}-{}-{path}", mode.name());
@@ -470,9 +470,9 @@ fn an_orthographic_camera_sees_parallel_rays() {
             vkshade::shading::Viewer::Infinite,
             "the orthographic default"
         );
-        for (mode, frame) in ShadingMode::ALL
+        for (mode, frame) in ShadingMode::LIT
             .iter()
-            .zip(&common::render(&scene, &ShadingMode::ALL))
+            .zip(&common::render(&scene, &ShadingMode::LIT))
         {
             let row: Vec<u32> = (0..33).filter(|&x| pixel(frame, x, 16)[3] > 0.5).collect();
             assert_eq!(
@@ -547,9 +547,9 @@ diffuse = [0.3, 0.4, 0.9]
         );
         let scene = common::scene_from(&text, None);
         let eye = EyeScene::new(&scene);
-        for (&mode, frame) in ShadingMode::ALL
+        for (&mode, frame) in ShadingMode::LIT
             .iter()
-            .zip(&common::render(&scene, &ShadingMode::ALL))
+            .zip(&common::render(&scene, &ShadingMode::LIT))
         {
             let what = format!("options-{name}-{}", mode.name());
             assert_lit_and_agrees(&eye, frame, mode, &what, 200);
@@ -578,12 +578,12 @@ fn an_orthographic_view_decides_the_side_along_the_view_axis() {
     let scene = common::scene_from(&text, None);
     let eye = EyeScene::new(&scene);
     let reference = Reference::new(&eye);
-    let frames = common::render(&scene, &ShadingMode::ALL);
+    let frames = common::render(&scene, &ShadingMode::LIT);
     // The square's in-plane axes are (0, −1, 0) and (−0.1045, 0, 0.9945), 10 units each way,
     // so it spans x = 2 ± 1.045 (nearly edge-on) and depths 12 ± 9.9: columns 22 to 32 of a 6-unit-wide, 33-pixel
     // view (x = (2(c + 0.5)/33 − 1) · 3). The side seen is the same at every point of it:
     // N·(P − eye) is N·(centre − eye) for every P in its plane.
-    for (mode, frame) in ShadingMode::ALL.iter().zip(&frames) {
+    for (mode, frame) in ShadingMode::LIT.iter().zip(&frames) {
         for x in 23..=25 {
             let p = pixel(frame, x, 16);
             assert_eq!(p[3], 1.0, "{}: pixel {x} not covered", mode.name());
@@ -670,7 +670,7 @@ fn the_specular_term_switches_exactly_at_n_dot_l_zero() {
         )
     };
     // N·L = 5e-5: I = kd·N·L + ks·1 = 0.00005 + 0.5 = 0.50005 (a 1e-4 threshold gave 0.00005).
-    check_centre(&text(5e-5), &ShadingMode::ALL, [0.50005; 3], "N·L = 5e-5");
+    check_centre(&text(5e-5), &ShadingMode::LIT, [0.50005; 3], "N·L = 5e-5");
     // N·L = 0 exactly (the light in the square's plane): no diffuse, no specular, I = 0.
-    check_centre(&text(0.0), &ShadingMode::ALL, [0.0; 3], "N·L = 0");
+    check_centre(&text(0.0), &ShadingMode::LIT, [0.0; 3], "N·L = 0");
 }

@@ -43,7 +43,7 @@ def test_render_a_scene_file_as_linear_float_with_coverage():
 
 def test_a_dict_scene_renders_every_mode_and_the_modes_differ():
     images = {m: vkshade.render(sphere(), mode=m) for m in vkshade.modes()}
-    assert list(images) == ["flat", "gouraud", "phong", "quadratic", "adaptive"]
+    assert list(images) == ["flat", "gouraud", "phong", "quadratic", "adaptive", "normals"]
     for m, img in images.items():
         assert img.shape == (72, 96, 4), m
         assert img[..., :3].max() > 0.3, m

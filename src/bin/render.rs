@@ -34,7 +34,7 @@ const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
     after_help = "Examples:\n  \
         render                                  the built-in default scene -> out/default.png\n  \
         render scene.toml -o lit.png            one image in the scene's shading mode\n  \
-        render scene.toml --mode all            every mode, plus a side-by-side sheet\n  \
+        render scene.toml --mode all            every lit mode, plus a side-by-side sheet\n  \
         render scene.toml --mode phong,quadratic  two modes and their sheet\n  \
         render scene.toml --validate            under the Vulkan validation layer\n  \
         render scene.toml --msaa 4              4 samples per pixel (smoother silhouettes)\n  \

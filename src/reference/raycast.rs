@@ -202,6 +202,16 @@ impl<'a> Reference<'a> {
                     .sum::<DVec3>();
                 lighting.illuminate(p, side * unit_or(sum, v), v, &draw.material)
             }
+            Evaluation::EyeNormal => {
+                // The normal Phong lights, before two-sided lighting turns it, as a color.
+                let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
+                let sum = corners
+                    .iter()
+                    .zip(b)
+                    .map(|(&i, w)| mesh.normals[i] * w)
+                    .sum::<DVec3>();
+                unit_or(sum, lighting.view(p)) * 0.5 + DVec3::splat(0.5)
+            }
             Evaluation::QuadraticField => {
                 let p = p0 * b[0] + p1 * b[1] + p2 * b[2];
                 let field = quadratic::Field::new([p0, p1, p2], corners.map(|i| mesh.normals[i]));
