@@ -55,8 +55,9 @@ impl Default for Antialias {
     }
 }
 
+use crate::values::MAX_MSAA;
 /// Largest supersampling factor: 8× already means 64 shaded samples per pixel.
-pub const MAX_SUPERSAMPLE: u32 = 8;
+pub use crate::values::MAX_SUPERSAMPLE;
 
 impl Antialias {
     /// A short name for tables: "none", "msaa4", "ss2-box", "msaa4+ss2-tent".
@@ -79,11 +80,11 @@ impl Antialias {
 /// A sample count Vulkan can name (a power of two up to 64); whether the device offers it is
 /// checked when the renderer is made. The error says what to use.
 pub fn check_msaa(n: i64) -> Result<u32, String> {
-    if (1..=64).contains(&n) && (n as u32).is_power_of_two() {
+    if (1..=i64::from(MAX_MSAA)).contains(&n) && (n as u32).is_power_of_two() {
         Ok(n as u32)
     } else {
         Err(format!(
-            "{n} is not a sample count: use 1 (off), 2, 4, 8, 16, 32 or 64 (the device offers a subset; lavapipe 1 and 4)"
+            "{n} is not a sample count: use 1 (off), 2, 4, 8, 16, 32 or {MAX_MSAA} (the device offers a subset; lavapipe 1 and 4)"
         ))
     }
 }

@@ -26,3 +26,4 @@ pub mod plan;
 pub mod reference;
 pub mod shaders;
 pub mod text;
+pub mod values;

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::pass::{Buffer, Compute, Depth, Draw, Fetch, Pass, Triangles};
+use crate::values::MAX_TOLERANCE_STEPS;
 
 /// Where the lighting model is evaluated. Each mode is its own graphics pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
@@ -39,7 +40,7 @@ pub fn parse_tolerance(text: &str) -> Result<f64, String> {
 
 /// What is wrong with an adaptive tolerance of `steps` 8-bit steps, if anything.
 pub fn tolerance_problem(steps: f64) -> Option<String> {
-    (!(steps.is_finite() && (0.0..=255.0).contains(&steps))).then(|| {
+    (!(steps.is_finite() && (0.0..=MAX_TOLERANCE_STEPS).contains(&steps))).then(|| {
         format!(
             "{steps} is not a tolerance: give 8-bit steps from 0 (every triangle per fragment) \
              to 255 (every triangle per vertex), e.g. {DEFAULT_ADAPTIVE_TOLERANCE}"

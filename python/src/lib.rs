@@ -65,7 +65,6 @@ pub(crate) fn with_device<T>(work: impl FnOnce(&'static Context) -> PyResult<T>)
 }
 
 /// The largest image side, as the CLI's `--width` and `--height` and the scene file allow.
-const MAX_SIDE: i64 = 16384;
 
 /// A scene from a path (str or os.PathLike), loaded as `render` loads it, or from a dict of
 /// the scene file's fields; then the overrides, applied and checked as the CLI's flags are.
@@ -88,12 +87,12 @@ pub(crate) fn load_scene(
         ("height", height, &mut loaded.height),
     ] {
         if let Some(v) = value {
-            if !(1..=MAX_SIDE).contains(&v) {
-                return Err(error(format!(
-                    "{name}={v}: use 1 to {MAX_SIDE} pixels (the scene's image.{name} otherwise)"
-                )));
-            }
-            *side = v as u32;
+            *side = renderer::values::image_side(v).map_err(|_| {
+                error(format!(
+                    "{name}={v}: use 1 to {} pixels (the scene's image.{name} otherwise)",
+                    renderer::values::MAX_IMAGE_SIDE
+                ))
+            })?;
         }
     }
     if let Some(m) = mode {

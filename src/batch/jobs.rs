@@ -26,7 +26,6 @@ const MAX_FRAMES: i64 = 100_000;
 /// job must not ask for more images than a process can list.
 pub const MAX_IMAGES: usize = 1_000_000;
 /// Largest image side, as in a scene file.
-const MAX_IMAGE_SIDE: i64 = 16384;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -203,11 +202,7 @@ pub fn parse(text: &str, file: &Path) -> Result<Batch> {
         let s = &batch.scenes[scene];
         let side = |field: &str, v: Option<i64>, default: u32| match v {
             None => Ok(default),
-            Some(v) if (1..=MAX_IMAGE_SIDE).contains(&v) => Ok(v as u32),
-            Some(v) => Err(err(
-                at(field),
-                format!("{v} is out of range: use 1 to {MAX_IMAGE_SIDE}"),
-            )),
+            Some(v) => crate::values::image_side(v).map_err(|m| err(at(field), m)),
         };
         let width = side("width", job.width, s.width)?;
         let height = side("height", job.height, s.height)?;

@@ -20,6 +20,7 @@ use vkshade::output;
 use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
+use vkshade::values::MAX_IMAGE_SIDE;
 
 macro_rules! say {
     ($($arg:tt)*) => { say(format_args!($($arg)*))? };
@@ -58,11 +59,11 @@ struct Args {
     /// Shading mode (its help lists the mode table's names: `parse_args`).
     #[arg(long, value_parser = parse_modes)]
     mode: Option<Modes>,
-    /// Override the image width in pixels (1 to 16384; the device may allow less).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    /// Override the image width in pixels (its help names the range: `parse_args`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIDE)))]
     width: Option<u32>,
-    /// Override the image height in pixels (1 to 16384; the device may allow less).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    /// Override the image height in pixels (its help names the range: `parse_args`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIDE)))]
     height: Option<u32>,
     /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
     #[arg(long)]
@@ -168,7 +169,12 @@ fn parse_args() -> std::result::Result<Args, clap::Error> {
         .filter(|m| m.has_prepass())
         .map(|m| m.name)
         .collect();
+    let side = |which: &str| {
+        format!("Override the image {which} in pixels (1 to {MAX_IMAGE_SIDE}; the device may allow less)")
+    };
     let command = Args::command()
+        .mut_arg("width", |a| a.help(side("width")))
+        .mut_arg("height", |a| a.help(side("height")))
         .mut_arg("mode", |a| {
             a.help(format!(
                 "Shading mode: {} (default: the scene's); a comma-separated list (e.g. \

@@ -3,7 +3,7 @@
 use glam::{DMat4, DVec3};
 
 use super::file::unit_vector;
-use super::values::{num, point_problem, MAX_COORDINATE, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR};
+use crate::values::{num, point_problem, MAX_COORDINATE, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {

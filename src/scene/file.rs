@@ -8,9 +8,6 @@ use std::path::Path;
 
 use glam::{DMat4, DQuat, DVec3, EulerRot};
 
-use super::values::{
-    exact, exponent_problem, num, point_problem, MAX_ANGLE_DEG, MAX_COORDINATE, MAX_DEPTH, MIN_SIZE,
-};
 use super::{Camera, DepthCue, Material, Object, Part, Projection, Scene};
 use crate::antialias::{self, Antialias, Filter};
 use crate::budget::{self, Budget};
@@ -19,6 +16,10 @@ use crate::input::{self, shown};
 use crate::material::MAX_COEFFICIENT;
 use crate::mesh::{self, MeshCache, NormalSource, Shape};
 use crate::shading::{ModelChoices, Viewer};
+use crate::values::{
+    self, exact, exponent_problem, num, point_problem, MAX_ANGLE_DEG, MAX_COORDINATE, MAX_DEPTH,
+    MIN_SIZE,
+};
 
 mod gltf;
 mod lights;
@@ -38,9 +39,6 @@ pub(crate) fn unit_vector(d: DVec3) -> Option<DVec3> {
     let largest = d.abs().max_element();
     (largest > 0.0).then(|| (d / largest).normalize())
 }
-
-/// Largest image side accepted at load; the device may allow less (checked when rendering).
-const MAX_IMAGE_SIDE: i64 = 16384;
 
 /// Read, parse and validate a scene file, loading its meshes, within the machine's memory
 /// budget (`Budget::from_machine`, asked only if the scene has geometry to count).
@@ -302,8 +300,9 @@ impl Validator<'_> {
     }
 
     fn scene(&self, raw: SceneFile, base: &Path) -> Result<Scene> {
-        let width = self.count("image.width", raw.image.width, 1, MAX_IMAGE_SIDE)?;
-        let height = self.count("image.height", raw.image.height, 1, MAX_IMAGE_SIDE)?;
+        let width = values::image_side(raw.image.width).map_err(|m| self.err("image.width", m))?;
+        let height =
+            values::image_side(raw.image.height).map_err(|m| self.err("image.height", m))?;
         let background = self.color("image.background", &raw.image.background)?;
         let antialias = self.antialias(&raw.image)?;
         let global_ambient = self.color("shading.global_ambient", &raw.shading.global_ambient)?;

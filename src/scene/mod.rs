@@ -4,21 +4,20 @@ mod camera;
 mod depth_cue;
 mod file;
 mod light;
-mod values;
 
 use glam::{DMat4, DVec3};
 
 pub use crate::material::Material;
+pub(crate) use crate::values::{exact, point_problem};
+pub use crate::values::{
+    MAX_ANGLE_DEG, MAX_ATTENUATION, MAX_COORDINATE, MAX_DEPTH, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR,
+    MIN_SIZE,
+};
 pub use camera::{Camera, Projection};
 pub use depth_cue::DepthCue;
 pub use file::{load, load_cached, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};
 pub use light::{cone_cos, spot_edge, Attenuation, Flaps, Light, LightKind};
-pub(crate) use values::{exact, point_problem};
-pub use values::{
-    MAX_ANGLE_DEG, MAX_ATTENUATION, MAX_COORDINATE, MAX_DEPTH, MAX_FOV_DEG, MIN_FOV_DEG, MIN_NEAR,
-    MIN_SIZE,
-};
 
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;

@@ -13,8 +13,8 @@ use super::schema::{CameraFile, GltfFile, ObjectFile, Scale};
 use super::{unit_vector, Validator};
 use crate::error::Result;
 use crate::gltf::{CameraProjection, GltfCamera, GltfLight, GltfLightKind};
-use crate::scene::values::{num, point_problem, MIN_NEAR};
 use crate::scene::{Attenuation, Camera, Light, LightKind, Object, Projection};
+use crate::values::{num, point_problem, MIN_NEAR};
 
 /// A framed camera's vertical field of view, where the file has no camera.
 const FRAMED_FOV_DEG: f64 = 45.0;

@@ -6,8 +6,8 @@ use glam::DVec3;
 use super::schema::{FlapsFile, LightFile, LightKindFile};
 use super::Validator;
 use crate::error::Result;
-use crate::scene::values::{exact, exponent_problem, point_problem, MAX_ATTENUATION};
 use crate::scene::{Attenuation, Flaps, Light, LightKind};
+use crate::values::{exact, exponent_problem, point_problem, MAX_ATTENUATION};
 
 impl Validator<'_> {
     fn flaps(&self, field: &str, flaps: &FlapsFile) -> Result<Flaps> {

@@ -5,6 +5,30 @@
 
 use glam::DVec3;
 
+/// Largest image side in pixels: the scene file's image.width/height, the jobs file's, the
+/// CLI's --width/--height and Python's width/height (a device may allow less: gpu's fit.rs
+/// refuses what it cannot render).
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// An image side of `v` pixels, or why not ("… is out of range: use 1 to 16384").
+pub fn image_side(v: i64) -> Result<u32, String> {
+    if (1..=i64::from(MAX_IMAGE_SIDE)).contains(&v) {
+        Ok(v as u32)
+    } else {
+        Err(format!("{v} is out of range: use 1 to {MAX_IMAGE_SIDE}"))
+    }
+}
+
+/// Largest supersampling factor: the target is k× wider and higher.
+pub const MAX_SUPERSAMPLE: u32 = 8;
+
+/// Largest multisample count asked for (a power of two; the device offers a subset).
+pub const MAX_MSAA: u32 = 64;
+
+/// The adaptive tolerance's range, in 8-bit steps: 0 shades every triangle per fragment, 255
+/// every triangle per vertex.
+pub const MAX_TOLERANCE_STEPS: f64 = 255.0;
+
 /// Largest |coordinate| of a placed point: camera eye and target, light positions, object
 /// translations and every vertex once scaled and moved. Eye-space distances (at most 2·√3
 /// times this) are squared in f32 by length() and normalize(), which overflow past ~1.8e19,
