@@ -2,13 +2,13 @@
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
 //! file:line message. A stage that tests one of `VARIANTS`' defines (itself or through an
 //! include) gets a variant compiled with it: screen-linear, two-sided, generic.
-//! `#include "interface.glsl"` is generated from src/gpu/interface.rs, the one place where the
+//! `#include "interface.glsl"` is generated from src/interface.rs, the one place where the
 //! binding numbers, light-kind codes and specialization constants are written.
 
 use std::path::{Path, PathBuf};
 
 #[allow(dead_code)] // the renderer uses the rest of it
-#[path = "src/gpu/interface.rs"]
+#[path = "src/interface.rs"]
 mod interface;
 #[allow(dead_code)]
 #[path = "src/pass.rs"]
@@ -44,7 +44,7 @@ fn with_includes(glsl: &Path, source: &str) -> String {
 fn main() {
     let glsl = Path::new("glsl");
     println!("cargo:rerun-if-changed=glsl");
-    println!("cargo:rerun-if-changed=src/gpu/interface.rs");
+    println!("cargo:rerun-if-changed=src/interface.rs");
     println!("cargo:rerun-if-changed=src/pass.rs");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let header = interface::glsl_header();
@@ -105,8 +105,7 @@ fn main() {
             options.set_include_callback(|name, _kind, _from, _depth| {
                 if name == "interface.glsl" {
                     return Ok(shaderc::ResolvedInclude {
-                        resolved_name: "interface.glsl (generated from src/gpu/interface.rs)"
-                            .into(),
+                        resolved_name: "interface.glsl (generated from src/interface.rs)".into(),
                         content: header.clone(),
                     });
                 }

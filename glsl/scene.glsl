@@ -27,7 +27,7 @@ struct Draw {
 };
 
 // Binding numbers, light-kind and parameter codes, and the specialization constants, from the
-// Rust definitions in src/gpu/interface.rs (build.rs generates this header).
+// Rust definitions in src/interface.rs (build.rs generates this header).
 #include "interface.glsl"
 
 layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {

@@ -10,8 +10,6 @@
 //! encoded outputs.
 
 use crate::error::{Error, Result};
-use crate::output::ImageFormat;
-use crate::scene::Scene;
 
 /// The process, the Vulkan driver and shader compilation (about 90 MiB measured).
 pub const FIXED_BYTES: u64 = 128 << 20;
@@ -149,6 +147,7 @@ pub fn geometry_bytes(vertices: u64, triangles: u64) -> u64 {
 /// What rendering and writing `images` images of `width`×`height` needs, besides geometry:
 /// targets at `supersample`² times the size with `msaa` samples of `texel` bytes (plus 4 for
 /// depth), every frame kept until written, and `output_texel` bytes per pixel to encode one.
+#[derive(Debug, Clone, Copy)]
 pub struct Pixels {
     pub width: u32,
     pub height: u32,
@@ -183,47 +182,20 @@ impl Pixels {
     }
 }
 
-/// What rendering `scene` in `modes` modes into a color target of `texel` bytes and writing
-/// them as `format` needs.
-pub fn render_need(scene: &Scene, modes: usize, texel: u64, format: ImageFormat) -> Need {
-    let need = Pixels {
-        width: scene.width,
-        height: scene.height,
-        supersample: scene.antialias.supersample,
-        msaa: scene.antialias.msaa,
-        texel,
-        images: modes as u64,
-        output_texel: output_texel(format, modes as u64),
-    }
-    .need(scene_geometry(scene));
+/// What rendering `modes` modes of `pixels` over `geometry` bytes of geometry needs: the
+/// pipelines beyond the first mode's, and `pixels`' needs.
+pub fn render_need(pixels: &Pixels, geometry: u64, modes: usize) -> Need {
     Need {
         pipelines: (modes.max(1) as u64 - 1).saturating_mul(MODE_BYTES),
-        ..need
+        ..pixels.need(geometry)
     }
 }
 
-/// The geometry of a loaded scene: its meshes as built, or what loading them held, if more.
-pub fn scene_geometry(scene: &Scene) -> u64 {
-    let parts = scene.objects.iter().flat_map(|o| &o.parts);
-    let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
-        (
-            v + p.mesh.positions.len() as u64,
-            t + p.mesh.triangle_count() as u64,
-        )
-    });
-    geometry_bytes(vertices, triangles).max(scene.loading_bytes)
-}
-
-/// Bytes per pixel of writing `images` outputs as `format`: every file's encoded bytes are
-/// kept until the set is renamed into place (at most the converted image's size), plus one
+/// Bytes per pixel of writing `images` outputs that each convert the image to `converted`
+/// bytes per pixel (`ImageFormat::converted_bytes`): every file's encoded bytes are kept
+/// until the set is renamed into place (at most the converted image's size), plus one
 /// converted image at a time; with several images, their side-by-side sheet (8-bit) too.
-pub fn output_texel(format: ImageFormat, images: u64) -> u64 {
-    let converted = match format {
-        ImageFormat::Png8 => 3,
-        ImageFormat::Png16 => 6,
-        ImageFormat::Pfm => 12,
-        ImageFormat::Exr => 16,
-    };
+pub fn output_texel(converted: u64, images: u64) -> u64 {
     let sheet = if images > 1 { 6 * images } else { 0 };
     converted * (images + 1) + sheet
 }

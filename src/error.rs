@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::input::shown;
+use crate::escape::shown;
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 

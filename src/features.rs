@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use glam::DVec3;
 
 use crate::eye::EyeScene;
-use crate::gpu::interface::{constant, CONSTANTS, CONSTANT_COUNT};
+use crate::interface::{constant, CONSTANTS, CONSTANT_COUNT};
 use crate::scene::{Attenuation, LightKind};
 use crate::shading::{
     Cull, Evaluation, Interpolation, LightAmbient, Overflow, ShadingMode, SpecularModel, Viewer,
@@ -158,7 +158,7 @@ impl Features {
             (self.viewer == Viewer::Infinite) as u32,
         );
         set(constant::SOFT_SPOT, self.soft_spot as u32);
-        // A constant added to src/gpu/interface.rs but not set above is a programming error,
+        // A constant added to src/interface.rs but not set above is a programming error,
         // caught by the first render of any test.
         std::array::from_fn(|i| {
             c[i].unwrap_or_else(|| panic!("Features::constants sets no {}", CONSTANTS[i].name))

@@ -1,7 +1,6 @@
 //! Reading the user's input files: regular files only, bounded in size, and their names
 //! escaped wherever a message shows them.
 
-use std::fmt::Write as _;
 use std::io::Read;
 use std::path::Path;
 
@@ -16,24 +15,7 @@ pub const MAX_MTL_BYTES: u64 = 16 << 20;
 /// Largest OBJ file: about 50 million triangles as text; it is held in memory while parsed.
 pub const MAX_OBJ_BYTES: u64 = 4 << 30;
 
-/// A path as messages print it: lossy UTF-8 with control characters escaped (`\n`,
-/// `\u{1b}`), so a file name cannot move the cursor or recolour the terminal.
-pub fn shown(path: &Path) -> String {
-    escaped(&path.to_string_lossy())
-}
-
-/// `text` from a file (a material name) with control characters escaped, as [`shown`].
-pub fn escaped(text: &str) -> String {
-    let mut out = String::new();
-    for c in text.chars() {
-        if c.is_control() {
-            let _ = write!(out, "{}", c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
+pub use crate::escape::{escaped, shown};
 
 /// `bytes` as a short size: `512 B`, `3.0 KiB`, `16.0 MiB`, `4.0 GiB`.
 pub fn size(bytes: u64) -> String {

@@ -124,7 +124,7 @@ pub fn run(
     // Every image against the budget before the device is opened: its scene's geometry, its
     // targets (as float, the widest), its frame and its output.
     let budget = options.budget.unwrap_or_else(Budget::from_machine);
-    let geometry: Vec<u64> = batch.scenes.iter().map(budget::scene_geometry).collect();
+    let geometry: Vec<u64> = batch.scenes.iter().map(|s| s.geometry_bytes()).collect();
     for &k in &todo {
         let image = &batch.images[k];
         let job = &batch.jobs[image.job];
@@ -136,7 +136,7 @@ pub fn run(
             msaa: scene.antialias.msaa,
             texel: 16,
             images: 1,
-            output_texel: budget::output_texel(image.format, 1),
+            output_texel: budget::output_texel(image.format.converted_bytes(), 1),
         }
         .need(geometry[job.scene]);
         let what = crate::input::shown(&image.output);

@@ -416,7 +416,17 @@ fn run(args: &Args) -> Result<()> {
         },
     );
     // The whole job against the budget, before the device is opened.
-    let need = budget::render_need(&scene, modes.len(), plan.target.bytes_per_pixel(), format);
+    let images = modes.len() as u64;
+    let pixels = budget::Pixels {
+        width: scene.width,
+        height: scene.height,
+        supersample: scene.antialias.supersample,
+        msaa: scene.antialias.msaa,
+        texel: plan.target.bytes_per_pixel(),
+        images,
+        output_texel: budget::output_texel(format.converted_bytes(), images),
+    };
+    let need = budget::render_need(&pixels, scene.geometry_bytes(), modes.len());
     let what = match &args.scene {
         Some(path) => format!("{} in {} mode(s)", input::shown(path), modes.len()),
         None => format!("the default scene in {} mode(s)", modes.len()),

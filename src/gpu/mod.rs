@@ -1,7 +1,6 @@
 //! Everything that touches Vulkan. Nothing outside this module names a `vk::` type.
 
 mod context;
-pub mod interface;
 mod limits;
 mod memory;
 mod owned;

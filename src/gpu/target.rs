@@ -8,7 +8,7 @@
 use ash::vk;
 
 use super::context::Context;
-pub use crate::plan::ColorTarget;
+pub use crate::color_target::ColorTarget;
 
 /// What the frame is rendered into, in Vulkan's terms. Each is read back as linear float RGBA
 /// all the same.

@@ -3,11 +3,13 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
-use super::interface::{light_kind, params};
 use super::slices::{self, Slice, SliceLimits};
+use crate::depth_cue::DepthCue;
 use crate::error::Result;
 use crate::eye::EyeScene;
-use crate::scene::{cone_cos, DepthCue, Flaps, LightKind, Material};
+use crate::interface::{light_kind, params};
+use crate::light::{cone_cos, Flaps, LightKind};
+use crate::material::Material;
 use crate::shading::{AttenuationForm, FlatMethod, LightAmbient, Overflow, SpecularModel, Viewer};
 
 /// `uniform Frame` (std140).
@@ -82,7 +84,7 @@ pub struct GpuPush {
     pub first_triangle: u32,
 }
 
-// `Light.position.w` holds the kind as a float (src/gpu/interface.rs has the codes).
+// `Light.position.w` holds the kind as a float (src/interface.rs has the codes).
 const LIGHT_POINT: f32 = light_kind::POINT as f32;
 const LIGHT_DIRECTIONAL: f32 = light_kind::DIRECTIONAL as f32;
 const LIGHT_SPOT: f32 = light_kind::SPOT as f32;

@@ -21,10 +21,10 @@ use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ImageBuffer, ImageEncoder, Rgb, RgbImage};
 
 use crate::antialias::Antialias;
+use crate::color_target::ColorTarget;
 use crate::encoding::Encoding;
 use crate::error::{Error, Result};
 use crate::frame::{AnyFrame, Frame, Frame8};
-use crate::plan::ColorTarget;
 use crate::text;
 
 /// Quantise a [0, 1] value to 8 bits (round to nearest; out-of-range clamps).
@@ -75,6 +75,17 @@ pub enum ImageFormat {
 }
 
 impl ImageFormat {
+    /// Bytes per pixel of the image converted for this format, before it is encoded (the
+    /// memory budget counts them: `budget::output_texel`).
+    pub fn converted_bytes(self) -> u64 {
+        match self {
+            ImageFormat::Png8 => 3,
+            ImageFormat::Png16 => 6,
+            ImageFormat::Pfm => 12,
+            ImageFormat::Exr => 16,
+        }
+    }
+
     /// By the file's extension: `.exr` and `.pfm` are float, anything else PNG (16-bit with
     /// `png16`).
     pub fn for_path(path: &Path, png16: bool) -> Result<Self> {

@@ -1,12 +1,12 @@
 //! The scene: camera, lights, materials and objects, as plain validated data.
 
 mod camera;
-mod depth_cue;
 mod file;
-mod light;
 
 use glam::{DMat4, DVec3};
 
+pub use crate::depth_cue::DepthCue;
+pub use crate::light::{cone_cos, spot_edge, Attenuation, Flaps, Light, LightKind};
 pub use crate::material::Material;
 pub(crate) use crate::values::{exact, point_problem};
 pub use crate::values::{
@@ -14,10 +14,8 @@ pub use crate::values::{
     MIN_SIZE,
 };
 pub use camera::{Camera, Projection};
-pub use depth_cue::DepthCue;
 pub use file::{load, load_cached, load_within, parse, parse_within};
 pub(crate) use file::{toml_error, unit_vector};
-pub use light::{cone_cos, spot_edge, Attenuation, Flaps, Light, LightKind};
 
 use crate::antialias::Antialias;
 use crate::encoding::Encoding;
@@ -81,4 +79,19 @@ pub struct Part {
     pub material: Material,
     /// The exact surface `mesh` tessellates, for procedural shapes (the reference ray-casts it).
     pub shape: Option<Shape>,
+}
+
+impl Scene {
+    /// The memory its geometry takes in all its copies (`budget::geometry_bytes`), or what
+    /// loading it held, if more.
+    pub fn geometry_bytes(&self) -> u64 {
+        let parts = self.objects.iter().flat_map(|o| &o.parts);
+        let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
+            (
+                v + p.mesh.positions.len() as u64,
+                t + p.mesh.triangle_count() as u64,
+            )
+        });
+        crate::budget::geometry_bytes(vertices, triangles).max(self.loading_bytes)
+    }
 }

@@ -1,6 +1,6 @@
 //! The scene's buffers (frame uniforms, lights, draws, the mesh, and the storage buffers the
 //! plan's passes use) and the descriptor sets and pipeline layout that bind them, read off the
-//! binding table (src/gpu/interface.rs) and the plan: one set per storage-buffer window
+//! binding table (src/interface.rs) and the plan: one set per storage-buffer window
 //! (src/gpu/slices.rs), most scenes have one.
 
 use ash::vk;
@@ -8,11 +8,11 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::{Error, Result};
 use crate::gpu::context::Context;
-use crate::gpu::interface::{Binding, Holds, Kind, BINDINGS};
 use crate::gpu::memory::Buffer;
 use crate::gpu::owned::Owned;
 use crate::gpu::slices::{self, Slice, Window, WindowSizes};
 use crate::gpu::upload::{GpuDraw, GpuLight, GpuPush, Packed};
+use crate::interface::{Binding, Holds, Kind, BINDINGS};
 use crate::pass::{self, Per};
 use crate::plan::RenderPlan;
 

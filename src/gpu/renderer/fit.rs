@@ -10,11 +10,11 @@ use super::DEPTH_FORMAT;
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::context::Context;
-use crate::gpu::interface::Kind;
-use crate::gpu::interface::FLAT_GROUP_SIZE;
 use crate::gpu::limits::DeviceLimits;
 use crate::gpu::slices::{SliceLimits, WindowSize, WindowSizes};
 use crate::gpu::upload::{GpuDraw, GpuFrame, GpuLight, GpuPush, GpuVertex, Packed};
+use crate::interface::Kind;
+use crate::interface::FLAT_GROUP_SIZE;
 use crate::pass::{self, Per};
 use crate::plan::{ColorTarget, RenderPlan};
 

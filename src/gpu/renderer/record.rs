@@ -8,10 +8,10 @@ use super::bindings::push_stages;
 use super::Renderer;
 use crate::error::{Error, Result, VkContext};
 use crate::gpu::context::Context;
-use crate::gpu::interface::{Holds, FLAT_GROUP_SIZE};
 use crate::gpu::owned::Owned;
 use crate::gpu::slices::Slice;
 use crate::gpu::upload::GpuPush;
+use crate::interface::{Holds, FLAT_GROUP_SIZE};
 use crate::pass::{self, Fetch, Pass, Triangles};
 use crate::plan::Program;
 
