@@ -44,11 +44,13 @@ layout(std140, set = 0, binding = BINDING_FRAME) uniform Frame {
 
 // One slice of an object (src/gpu/slices.rs), in elements from the start of the storage
 // windows its descriptor set binds: the windows keep each binding within maxStorageBufferRange.
+// Read by the passes that pull triangles from storage (compute passes, pulled draws); an
+// indexed draw takes its slice from vkCmdDrawIndexed instead.
 layout(push_constant) uniform PushConstants {
-    uint first_index;     // flat, quadratic: where this slice's triangles start in the index window
-    int vertex_offset;    // flat, quadratic: added to every index, within the vertex window
-    uint triangle_count;  // flat, quadratic: triangles in this slice
-    uint first_triangle;  // flat: this slice's first slot in the triangle-color window
+    uint first_index;     // where this slice's triangles start in the index window
+    int vertex_offset;    // added to every index, within the vertex window
+    uint triangle_count;  // triangles in this slice
+    uint first_triangle;  // this slice's first slot in the per-triangle window
 } pc;
 
 const bool USE_ATTENUATION = GENERIC || ATTENUATION;

@@ -57,14 +57,14 @@ pub enum Error {
         job: usize,
         source: Box<Error>,
     },
-    /// The validation layer reported messages while rendering `path`; it was not written.
+    /// The validation layer reported messages while rendering `what`, which was not written
+    /// (`ValidationReport::ensure_clean`, the one refusal every caller gives).
     #[error(
-        "validation layer reported {errors} error(s) and {warnings} warning(s) rendering {}; it was not written:\n{}",
-        shown(path),
+        "validation layer reported {errors} error(s) and {warnings} warning(s) rendering {what}; nothing was written:\n{}",
         messages.join("\n")
     )]
     Validation {
-        path: PathBuf,
+        what: String,
         errors: u32,
         warnings: u32,
         messages: Vec<String>,

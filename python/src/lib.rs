@@ -54,17 +54,11 @@ pub(crate) fn with_device<T>(work: impl FnOnce(&'static Context) -> PyResult<T>)
     };
     let result = work(ctx);
     // Under VKSHADE_VALIDATE=1 (as in the test suite) a validation message fails the call.
-    let report = ctx.validation_report();
-    if !report.is_clean() {
-        return Err(error(format!(
-            "validation layer: {}",
-            report.messages.join("\n")
-        )));
-    }
+    ctx.validation_report()
+        .ensure_clean("this call's images")
+        .map_err(error)?;
     result
 }
-
-/// The largest image side, as the CLI's `--width` and `--height` and the scene file allow.
 
 /// A scene from a path (str or os.PathLike), loaded as `render` loads it, or from a dict of
 /// the scene file's fields; then the overrides, applied and checked as the CLI's flags are.

@@ -227,15 +227,8 @@ fn render_images(
             .render_for_file(job.mode.into(), png8)
             .map_err(in_job)?;
         // Check before writing, so an image rendered with a validation error is never kept.
-        let report = ctx.validation_report();
-        if !report.is_clean() {
-            return Err(Error::Validation {
-                path: image.output.clone(),
-                errors: report.errors,
-                warnings: report.warnings,
-                messages: report.messages.clone(),
-            });
-        }
+        ctx.validation_report()
+            .ensure_clean(&crate::input::shown(&image.output))?;
         let pending = Pending {
             frame,
             path: image.output.clone(),

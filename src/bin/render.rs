@@ -516,17 +516,7 @@ fn run(args: &Args) -> Result<()> {
     })?;
     drop(renderer);
     // Check validation before writing, so a run that fails leaves no images behind.
-    let report = ctx.validation_report();
-    if !report.is_clean() {
-        for m in &report.messages {
-            let _ = writeln!(std::io::stderr(), "{m}");
-        }
-        bail!(
-            "validation layer reported {} error(s) and {} warning(s); nothing was written",
-            report.errors,
-            report.warnings
-        );
-    }
+    ctx.validation_report().ensure_clean(&scene_name)?;
 
     // Every file of the run, or none: a failure leaves the old ones as they were.
     let mut files = Vec::new();

@@ -61,6 +61,20 @@ impl ValidationReport {
     pub fn is_clean(&self) -> bool {
         self.errors == 0 && self.warnings == 0
     }
+
+    /// Ok where clean; else the refusal that keeps what was rendered under the messages from
+    /// being written (`what`: the images, as a message names them).
+    pub fn ensure_clean(&self, what: &str) -> crate::error::Result<()> {
+        if self.is_clean() {
+            return Ok(());
+        }
+        Err(crate::error::Error::Validation {
+            what: what.to_string(),
+            errors: self.errors,
+            warnings: self.warnings,
+            messages: self.messages.clone(),
+        })
+    }
 }
 
 /// Validation messages that are expected and ignored, by message id, with the reason. Every

@@ -1,6 +1,8 @@
 //! The device limits the renderer depends on, read once when the context is made. The renderer
 //! reads them only through `Context::limits`, so a test can lower them
-//! (`Context::lower_limits`) and make small scenes take the paths that huge ones take.
+//! (`Context::lower_limits`) and make small scenes take the paths that huge ones take; and the
+//! properties that are requirements rather than limits (offset alignments, sample counts, the
+//! timestamp period) through the accessors below, the only other reads of the device's limits.
 
 use ash::vk;
 
@@ -100,6 +102,29 @@ impl DeviceLimits {
 }
 
 impl Context {
+    /// The offset alignments of uniform and storage descriptors (minUniformBufferOffsetAlignment,
+    /// minStorageBufferOffsetAlignment): requirements, not limits to fit to, so tests do not
+    /// lower them; at least 1.
+    pub(crate) fn offset_alignments(&self) -> (u64, u64) {
+        let l = &self.properties.limits;
+        (
+            l.min_uniform_buffer_offset_alignment.max(1),
+            l.min_storage_buffer_offset_alignment.max(1),
+        )
+    }
+
+    /// Nanoseconds per timestamp tick (timestampPeriod).
+    pub(crate) fn timestamp_period_ns(&self) -> f64 {
+        f64::from(self.properties.limits.timestamp_period)
+    }
+
+    /// The sample counts the framebuffer offers for both color and depth attachments
+    /// (framebufferColorSampleCounts and framebufferDepthSampleCounts together).
+    pub(crate) fn framebuffer_sample_counts(&self) -> vk::SampleCountFlags {
+        let l = &self.properties.limits;
+        l.framebuffer_color_sample_counts & l.framebuffer_depth_sample_counts
+    }
+
     /// The limits renderers on this context fit their work to: the device's, or lower ones a
     /// test set with `lower_limits`.
     #[doc(hidden)]

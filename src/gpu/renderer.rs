@@ -363,9 +363,7 @@ impl<'c> Renderer<'c> {
             (1u64 << bits) - 1
         };
         let elapsed = ticks[1].wrapping_sub(ticks[0]) & mask;
-        Ok(Some(
-            elapsed as f64 * self.ctx.properties.limits.timestamp_period as f64 * 1e-6,
-        ))
+        Ok(Some(elapsed as f64 * self.ctx.timestamp_period_ns() * 1e-6))
     }
 }
 

@@ -163,11 +163,7 @@ impl Shape {
                 ),
             });
         }
-        let align = ctx
-            .properties
-            .limits
-            .min_uniform_buffer_offset_alignment
-            .max(1);
+        let align = ctx.offset_alignments().0;
         let draw_size = size_of::<GpuDraw>() as u64;
         let (slices, windows) = slicing(ctx, plan, &limits)?;
         Ok(Shape {
@@ -258,11 +254,7 @@ fn slicing(
     limits: &DeviceLimits,
 ) -> Result<(SliceLimits, WindowSizes)> {
     let range = u64::from(limits.storage_buffer_range);
-    let align = ctx
-        .properties
-        .limits
-        .min_storage_buffer_offset_alignment
-        .max(1);
+    let align = ctx.offset_alignments().1;
     // One window size per kind of element, for the largest element of that kind the plan
     // binds as storage.
     let window = |per: Per| {
@@ -419,9 +411,7 @@ fn check_interface(ctx: &Context, plan: &RenderPlan, limits: &DeviceLimits) -> R
 /// The multisample counts this device offers for both render targets (float color, float
 /// depth), ascending; always includes 1.
 pub fn msaa_sample_counts(ctx: &Context) -> Vec<u32> {
-    let limits = &ctx.properties.limits;
-    let mut offered =
-        limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts;
+    let mut offered = ctx.framebuffer_sample_counts();
     for (format, usage) in [
         (
             ColorTarget::Float.format(),
