@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn bench(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bench"))
+    Command::new(common::bench_binary())
         .args(args)
         .current_dir(cwd)
         .env("VKSHADE_VALIDATE", "1")

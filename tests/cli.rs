@@ -444,7 +444,7 @@ fn missing_vulkan_pieces_name_the_package_to_install() {
 /// `bench --scene FILE`: one JSON line with the peer's fields, times that add up, the mode asked.
 #[test]
 fn bench_times_one_scene_in_steady_state() {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+    let o = std::process::Command::new(common::bench_binary())
         .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .args([
             "--scene",
@@ -487,7 +487,7 @@ fn bench_times_one_scene_in_steady_state() {
     );
     assert!(line["triangles"].as_u64().unwrap() > 1000, "{out}");
     // A bad mode is a usage error that names the modes.
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bench"))
+    let o = std::process::Command::new(common::bench_binary())
         .env("VKSHADE_CACHE_DIR", common::cache_dir())
         .args(["--scene", "assets/scenes/default.toml", "--mode", "toon"])
         .current_dir(common::manifest_dir())

@@ -323,7 +323,7 @@ const EXAMPLES: &[Example] = &[
         "tests/python.rs runs it as shown (its target/ the build folder) and expects (600, 800, 4)",
     ),
     elsewhere(
-        "cargo clippy --lib --no-default-features",
+        "cargo clippy -p vkshade --lib --no-default-features",
         ".ci/run runs it in every CI run (the library without the binaries' dependencies)",
     ),
     elsewhere(

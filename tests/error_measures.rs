@@ -5,12 +5,7 @@ mod common;
 
 // The benchmark's case runner (scenes, light rigs, one timed and compared case), as `bench`
 // runs it.
-#[allow(dead_code)]
-#[path = "../src/bin/bench/case.rs"]
-mod bench;
-#[allow(dead_code)]
-#[path = "../src/bin/bench/timing.rs"]
-mod timing;
+use vkshade_bench::case as bench;
 
 use bench::{Case, Geometry, RunOptions};
 use vkshade::eye::EyeScene;

@@ -342,7 +342,7 @@ fn readme_bench_array_merges_into_the_one_process_quick_sweep() {
     std::fs::write(work.join("bench.sbatch"), &script).expect("write script");
 
     let bench = |args: &[&str]| {
-        let o = Command::new(env!("CARGO_BIN_EXE_bench"))
+        let o = Command::new(common::bench_binary())
             .args(args)
             .current_dir(&work)
             .env("VKSHADE_VALIDATE", "1")

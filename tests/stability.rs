@@ -1,4 +1,4 @@
-//! Numerical stability on stiff and extreme cases (src/bin/bench/stability.rs lists them with their
+//! Numerical stability on stiff and extreme cases (bench/src/stability.rs lists them with their
 //! mitigations): every case in every mode has no NaN or Inf anywhere in the float target,
 //! covers what the reference covers, and agrees with the f64 reference within
 //! `stability::BOUND` (1/1024: the agreement bound of reference_agreement.rs, since a
@@ -9,9 +9,7 @@ mod common;
 
 // The stability cases are the benchmark's (`bench --stability` reports them); the test runs
 // the same module.
-#[allow(dead_code)]
-#[path = "../src/bin/bench/stability.rs"]
-mod stability;
+use vkshade_bench::stability;
 
 #[test]
 fn stiff_and_extreme_cases_are_finite_and_agree_with_the_reference() {

@@ -197,6 +197,38 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
         .expect("run the render binary")
 }
 
+/// The `bench` binary built from this tree, beside `render`. It is the workspace's
+/// `vkshade-bench` package's, so cargo names it (`CARGO_BIN_EXE_bench`) only to that package's
+/// own tests: it is built here, once per test process, into this build's target folder and
+/// profile (`cargo test` at the top has built it already, so this only checks it is fresh).
+pub fn bench_binary() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            // target/<profile>/render
+            let dir = Path::new(env!("CARGO_BIN_EXE_render"))
+                .parent()
+                .expect("the binaries' folder");
+            let target = dir.parent().expect("the target folder");
+            let profile = match dir.file_name().and_then(|n| n.to_str()) {
+                Some("debug") => "dev",
+                Some(name) => name,
+                None => panic!("{}: no profile folder", dir.display()),
+            };
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let o = std::process::Command::new(cargo)
+                .args(["build", "--quiet", "-p", "vkshade-bench", "--bin", "bench"])
+                .args(["--profile", profile, "--target-dir"])
+                .arg(target)
+                .current_dir(manifest_dir())
+                .output()
+                .expect("run cargo to build the bench binary");
+            assert_ok(&o);
+            dir.join(format!("bench{}", std::env::consts::EXE_SUFFIX))
+        })
+        .clone()
+}
+
 /// An empty temporary folder named after `what`, removed when the value is dropped.
 pub fn temp_folder(what: &str) -> tempfile::TempDir {
     tempfile::Builder::new()

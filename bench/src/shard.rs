@@ -75,7 +75,7 @@ impl Plan {
             )
             .collect();
         // The project's own copies (a clone is complete); a missing one is an error, not a skip.
-        let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
+        let models = crate::project::root().join("assets/models");
         for (name, file) in &sweep.meshes {
             geometries.push(Geometry::load(name, &models.join(file))?);
         }

@@ -3,7 +3,6 @@
 //! from Phong's and from the truth.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use vkshade::adaptive::{promoted_pixels, promotion_map, SortSummary};
 use vkshade::eye::EyeScene;
@@ -95,7 +94,7 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| vec![16, 32, 64, 128, 256, 512]);
     let lights = args.lights.clone().unwrap_or_else(|| vec![1, 8, 64]);
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models");
+    let models = crate::project::root().join("assets/models");
     let mut geometries: Vec<Geometry> = segments
         .iter()
         .map(|&segments| Geometry::Sphere { segments })
@@ -229,7 +228,7 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
     std::fs::write(args.out.join("adaptive.md"), &text)?;
     crate::out(&text)?;
     if args.report {
-        let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench");
+        let assets = crate::project::root().join("assets/bench");
         for stem in &figures {
             for ext in ["png", "svg"] {
                 std::fs::copy(

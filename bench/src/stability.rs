@@ -633,7 +633,7 @@ pub fn report(results: &[(Case, Vec<ModeOutcome>)], device: &str) -> String {
     );
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/stability-notes.md"
+        "/../assets/bench/stability-notes.md"
     )));
     s.push_str("\n## Every case\n\n");
     s.push_str(&table(results));

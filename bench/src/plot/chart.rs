@@ -15,7 +15,7 @@ use super::Plot;
 /// The font every text is drawn in, shipped with the project (assets/fonts/README.md).
 const FONT: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/assets/fonts/DejaVuSans.ttf"
+    "/../assets/fonts/DejaVuSans.ttf"
 ));
 const FAMILY: &str = "sans-serif";
 /// Narrowest span of an axis, in decades.

@@ -235,7 +235,7 @@ pub fn run_batch_cost(args: &crate::Args) -> anyhow::Result<()> {
     let (driver, info) = ctx.driver_info();
     let device = ctx_line(&driver, &info);
     drop(ctx);
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate::project::root();
     let options = CostOptions {
         render,
         scene: root.join("assets/scenes/default.toml"),

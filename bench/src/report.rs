@@ -17,7 +17,7 @@ use crate::{context, cpu_model, stability, Args};
 /// `--specialization --report` and `--batch-cost --report`: put this run's section in place of
 /// BENCHMARKS.md's section under `heading`, leaving the rest of the full sweep's report as it was.
 pub fn splice_report_section(heading: &str, section: &str) -> Result<()> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md");
+    let path = crate::project::root().join("BENCHMARKS.md");
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}: run `bench --report` first", path.display()))?;
     let Some(spliced) = replace_section(&text, heading, section) else {
@@ -82,7 +82,7 @@ pub fn run_stability(args: &Args) -> Result<()> {
         bail!("validation layer: {}", report.messages.join("\n"));
     }
     let text = stability::report(&results, &device);
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("STABILITY.md");
+    let path = crate::project::root().join("STABILITY.md");
     output::write_atomically(&path, text.as_bytes())?;
     eprintln!("wrote {}", path.display());
     if failed > 0 {
@@ -100,7 +100,7 @@ pub fn write_report(
     out: &Path,
     driver: &str,
 ) -> Result<()> {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench");
+    let assets = crate::project::root().join("assets/bench");
     std::fs::create_dir_all(&assets)?;
     for stem in figures.iter().chain(aa_figures) {
         for ext in ["png", "svg"] {
@@ -130,7 +130,7 @@ pub fn write_report(
         driver,
     );
     output::write_atomically(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("BENCHMARKS.md"),
+        &crate::project::root().join("BENCHMARKS.md"),
         text.as_bytes(),
     )?;
     eprintln!("wrote BENCHMARKS.md and assets/bench/");
@@ -160,32 +160,32 @@ pub fn report_text(
     );
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/reading.md"
+        "/../assets/bench/reading.md"
     )));
     s.push('\n');
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/analysis.md"
+        "/../assets/bench/analysis.md"
     )));
     s.push('\n');
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/batch.md"
+        "/../assets/bench/batch.md"
     )));
     s.push('\n');
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/peers.md"
+        "/../assets/bench/peers.md"
     )));
     s.push('\n');
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/adaptive.md"
+        "/../assets/bench/adaptive.md"
     )));
     s.push('\n');
     s.push_str(include_str!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/assets/bench/adaptive-verdicts.md"
+        "/../assets/bench/adaptive-verdicts.md"
     )));
     s.push_str("\n## Findings, measured in this run\n\n");
     s.push_str(&findings(results));
@@ -215,7 +215,7 @@ pub fn report_text(
         s.push_str("## Anti-aliasing: silhouette error against run time\n\n");
         s.push_str(include_str!(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/assets/bench/antialiasing.md"
+            "/../assets/bench/antialiasing.md"
         )));
         s.push('\n');
         for stem in aa_figures {

@@ -1,7 +1,6 @@
 //! Specialised against generic pipelines: the comparison `--specialization` runs, and its table.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use anyhow::{bail, Context as _, Result};
 
@@ -227,7 +226,7 @@ pub fn run_specialization(args: &Args) -> Result<()> {
 
 /// assets/bench/specialization.md, the section BENCHMARKS.md includes.
 pub fn write_specialization_report(table: &str) -> Result<()> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bench/specialization.md");
+    let path = crate::project::root().join("assets/bench/specialization.md");
     output::write_atomically(&path, table.as_bytes())?;
     eprintln!("wrote {}", path.display());
     Ok(())

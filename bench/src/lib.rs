@@ -7,18 +7,19 @@
 
 mod adaptive;
 mod batch_cost;
-mod case;
+pub mod case;
 mod figures;
 mod merge;
 mod plot;
+mod project;
 mod report;
 mod shard;
 mod specialization;
-mod stability;
+pub mod stability;
 mod steady;
 mod sweep;
 mod tables;
-mod timing;
+pub mod timing;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -182,7 +183,8 @@ fn run(args: &Args) -> Result<()> {
     }
 }
 
-fn main() -> ExitCode {
+/// `bench` as its command line asks; the binary is this.
+pub fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
     match run(&args) {
