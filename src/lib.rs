@@ -11,6 +11,8 @@ pub mod adaptive;
 pub mod antialias;
 pub mod batch;
 pub mod budget;
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod encoding;
 pub mod eye;
 pub mod features;

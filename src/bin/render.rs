@@ -10,10 +10,11 @@ use clap::{CommandFactory, Parser};
 
 use vkshade::antialias::{self, Filter};
 use vkshade::budget::{self, Budget};
+use vkshade::cli::RendererArgs;
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::frame::{AnyFrame, Frame};
-use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::gpu::{Context, Renderer};
 use vkshade::input;
 use vkshade::mesh::MeshCache;
 use vkshade::output;
@@ -65,9 +66,10 @@ struct Args {
     /// Override the image height in pixels (1 to 16384; the device may allow less).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     height: Option<u32>,
-    /// Run under VK_LAYER_KHRONOS_validation (also VKSHADE_VALIDATE=1); any message fails the run.
-    #[arg(long)]
-    validate: bool,
+    // --validate, --no-depth-prepass, --adaptive-tolerance, --no-cache and --device, as
+    // `bench` takes them too.
+    #[command(flatten)]
+    renderer: RendererArgs,
     /// Print what the scene needs (its Features) and what the pipelines leave out, then stop.
     #[arg(long)]
     explain: bool,
@@ -75,32 +77,10 @@ struct Args {
     /// specialised for the scene: for comparison.
     #[arg(long)]
     generic: bool,
-    /// Shade Phong, quadratic and adaptive modes without the depth pre-pass (hidden surfaces
-    /// are then shaded too).
-    #[arg(long)]
-    no_depth_prepass: bool,
-    /// The adaptive mode's tolerance in 8-bit steps (0 to 255): a triangle is shaded per vertex
-    /// only where the bound on its Gouraud error is within it. Overrides the scene's
-    /// shading.adaptive_tolerance (default 1).
-    #[arg(
-        long,
-        value_name = "STEPS",
-        allow_negative_numbers = true,
-        value_parser = vkshade::shading::parse_tolerance
-    )]
-    adaptive_tolerance: Option<f64>,
     /// With the adaptive mode: also write its promotion map, a PNG of the image's brightness
     /// with each triangle shaded per fragment in orange and each shaded per vertex in blue.
     #[arg(long, value_name = "MAP.png")]
     promotion_map: Option<PathBuf>,
-    /// Parse every OBJ file, neither reading nor writing the mesh cache (large OBJ files are
-    /// otherwise kept, parsed, in $XDG_CACHE_HOME/vkshade or ~/.cache/vkshade, or
-    /// $VKSHADE_CACHE_DIR; VKSHADE_NO_CACHE=1 also turns it off).
-    #[arg(long)]
-    no_cache: bool,
-    /// Use the first Vulkan device whose name contains this (e.g. llvmpipe).
-    #[arg(long)]
-    device: Option<String>,
     /// Render every image of a jobs file (TOML, see README) in this one process, skipping
     /// outputs that are already whole images (an empty or truncated one is rendered again).
     /// Each output's format follows its name, as with -o. Image options (anti-aliasing, encoding) come from each
@@ -289,7 +269,7 @@ fn run(args: &Args) -> Result<()> {
     let (mut scene, name) = match &args.scene {
         Some(path) => {
             let name = path.file_stem().unwrap_or("render".as_ref()).to_os_string();
-            let cache = MeshCache::from_env_unless(args.no_cache);
+            let cache = MeshCache::from_env_unless(args.renderer.no_cache);
             (scene::load_cached(path, budget, cache)?, name)
         }
         None => {
@@ -376,7 +356,7 @@ fn run(args: &Args) -> Result<()> {
         &programs,
         &RenderOptions {
             generic: args.generic,
-            depth_prepass: !args.no_depth_prepass,
+            depth_prepass: args.renderer.depth_prepass(),
             target: format.color_target(scene.encoding, &scene.antialias),
         },
     );
@@ -538,16 +518,6 @@ fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The context the command line asks for (and `VKSHADE_VALIDATE`).
-fn context_options(args: &Args) -> ContextOptions {
-    ContextOptions {
-        validate: args.validate,
-        device_name: args.device.clone(),
-        gpu_assisted: false,
-    }
-    .validate_from_env()
-}
-
 /// A Vulkan context being made on a thread of its own. Dropped unwaited (an error before the
 /// device was needed), it still waits for the thread, so the process never exits while a
 /// driver is part-way through its setup.
@@ -555,7 +525,7 @@ struct EarlyContext(Option<std::thread::JoinHandle<(vkshade::Result<Context>, f6
 
 impl EarlyContext {
     fn start(args: &Args) -> EarlyContext {
-        let options = context_options(args);
+        let options = args.renderer.context_options();
         EarlyContext(Some(std::thread::spawn(move || {
             let t = Instant::now();
             (Context::new(&options), ms(t))
@@ -584,10 +554,10 @@ fn run_batch(args: &Args, jobs: &Path) -> Result<()> {
     let t = Instant::now();
     let mut batch = vkshade::batch::load(jobs)?;
     let options = vkshade::batch::Options {
-        context: context_options(args),
+        context: args.renderer.context_options(),
         render: RenderOptions {
             generic: args.generic,
-            depth_prepass: !args.no_depth_prepass,
+            depth_prepass: args.renderer.depth_prepass(),
             ..RenderOptions::default()
         },
         shard: args.shard,
@@ -678,7 +648,7 @@ fn apply_overrides(scene: &mut Scene, args: &Args) {
     if let Some(h) = args.height {
         scene.height = h;
     }
-    if let Some(t) = args.adaptive_tolerance {
+    if let Some(t) = args.renderer.adaptive_tolerance {
         scene.adaptive_tolerance = t;
     }
 }
