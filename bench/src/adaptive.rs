@@ -3,17 +3,23 @@
 //! from Phong's and from the truth.
 
 use std::fmt::Write as _;
+use std::path::Path;
 
 use vkshade::adaptive::{promoted_pixels, promotion_map, SortSummary};
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::TriangleSort;
+use vkshade::gpu::{Context, ContextOptions, TriangleSort};
 use vkshade::reference::{Reference, Truth};
 use vkshade::shading::ShadingMode;
 
-use crate::case::{self, Case, CaseResult, Geometry, RunOptions};
-use crate::report::mode;
-use crate::Args;
+use crate::case::{self, mode, Case, CaseResult, Geometry, RunOptions};
+use crate::console;
+use crate::figures::{error_plot, MODE_COLORS};
+use crate::machine;
+use crate::plot::{Plot, Point, Series};
+use crate::project;
+use crate::splice::splice_report_section;
+use crate::sweep::SweepSpec;
 
 #[derive(Debug, Clone, Copy)]
 pub struct AdaptiveRecord {
@@ -82,39 +88,42 @@ const TOLERANCES: [f64; 7] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
 /// mode's targets, its predicted against measured error, its curve on the error-against-time
 /// plots, and a promotion map. Writes <out>/adaptive.md; with --report also
 /// assets/bench/adaptive.md and its figures, spliced into BENCHMARKS.md.
-pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
+pub fn run_adaptive(
+    spec: &SweepSpec,
+    context: &ContextOptions,
+    out: &Path,
+    report: bool,
+) -> anyhow::Result<()> {
     use anyhow::Context as _;
-    let (width, height) = args
+    let (width, height) = spec
         .size
         .as_ref()
         .and_then(|s| s.last().copied())
         .unwrap_or((1920, 1080));
-    let segments = args
+    let segments = spec
         .segments
         .clone()
         .unwrap_or_else(|| vec![16, 32, 64, 128, 256, 512]);
-    let lights = args.lights.clone().unwrap_or_else(|| vec![1, 8, 64]);
-    let models = crate::project::root().join("assets/models");
+    let lights = spec.lights.clone().unwrap_or_else(|| vec![1, 8, 64]);
+    let models = project::root().join("assets/models");
     let mut geometries: Vec<Geometry> = segments
         .iter()
         .map(|&segments| Geometry::Sphere { segments })
         .collect();
-    if !args.no_meshes {
+    if !spec.no_meshes {
         for (name, file) in [("teapot", "teapot.obj"), ("bunny", "stanford-bunny.obj")] {
             geometries.push(Geometry::load(name, &models.join(file))?);
         }
     }
     let run = RunOptions {
         warmup: 2,
-        frames: args.frames.unwrap_or(10),
-        depth_prepass: !args.no_depth_prepass,
-        adaptive_tolerance: args.adaptive_tolerance(),
+        frames: spec.frames.unwrap_or(10),
+        depth_prepass: !spec.no_depth_prepass,
+        adaptive_tolerance: spec.adaptive_tolerance,
     };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let ctx = crate::context(args)?;
-    let (driver, info) = ctx.driver_info();
-    let device = crate::ctx_line(&driver, &info);
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let ctx = Context::new(context)?;
+    let device = machine::driver_line(&ctx);
     let mut rows = Vec::new();
     let mut maps = Vec::new();
     for &n in &lights {
@@ -135,7 +144,7 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
                 &mesh_truth
             };
             let (row, map) = measure(&ctx, &case, truth, &run)?;
-            crate::note(&format!(
+            console::note(&format!(
                 "{} L{n}: promoted {:.0}% of pixels",
                 geometry.name(),
                 100.0 * row.record.promoted_pixels
@@ -167,7 +176,7 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
                 ..run
             };
             let (row, _) = measure(&ctx, &case, &truth, &options)?;
-            crate::note(&format!(
+            console::note(&format!(
                 "{} tolerance {tolerance}: promoted {:.0}% of pixels",
                 geometry.name(),
                 100.0 * row.record.promoted_pixels
@@ -179,9 +188,9 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
     let mut figures = Vec::new();
     for &n in &lights {
         let stem = format!("adaptive-error-vs-time-L{n}");
-        crate::figures::error_plot(&results, n, width, height).write(
-            &args.out.join(format!("{stem}.svg")),
-            &args.out.join(format!("{stem}.png")),
+        error_plot(&results, n, width, height).write(
+            &out.join(format!("{stem}.svg")),
+            &out.join(format!("{stem}.png")),
         )?;
         figures.push(stem);
     }
@@ -193,8 +202,8 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
     for name in &traded {
         let stem = format!("adaptive-tolerance-{name}");
         tolerance_plot(&sweep, name).write(
-            &args.out.join(format!("{stem}.svg")),
-            &args.out.join(format!("{stem}.png")),
+            &out.join(format!("{stem}.svg")),
+            &out.join(format!("{stem}.png")),
         )?;
         figures.push(stem);
     }
@@ -205,8 +214,8 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
         for &n in &lights {
             let stem = format!("adaptive-meshes-L{n}");
             mesh_plot(&results, n).write(
-                &args.out.join(format!("{stem}.svg")),
-                &args.out.join(format!("{stem}.png")),
+                &out.join(format!("{stem}.svg")),
+                &out.join(format!("{stem}.png")),
             )?;
             figures.push(stem);
         }
@@ -214,43 +223,43 @@ pub fn run_adaptive(args: &Args) -> anyhow::Result<()> {
     let mut map_names = Vec::new();
     for (name, map) in &maps {
         let file = format!("adaptive-promotion-{name}.png");
-        vkshade::output::write_png(&args.out.join(&file), map)?;
+        vkshade::output::write_png(&out.join(&file), map)?;
         map_names.push((name.clone(), file));
     }
     let setup = format!(
         "{width}×{height}, tolerance {} steps, {} timed frames per program after 2 warm-up rounds, every mode in one renderer, round-robin; {device}, {} with {} threads",
         run.adaptive_tolerance,
         run.frames,
-        crate::cpu_model(),
+        machine::cpu_model(),
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     let text = markdown(&rows, &sweep, &figures, &map_names, &setup);
-    std::fs::write(args.out.join("adaptive.md"), &text)?;
-    crate::out(&text)?;
-    if args.report {
-        let assets = crate::project::root().join("assets/bench");
+    std::fs::write(out.join("adaptive.md"), &text)?;
+    console::out(&text)?;
+    if report {
+        let assets = project::root().join("assets/bench");
         for stem in &figures {
             for ext in ["png", "svg"] {
                 std::fs::copy(
-                    args.out.join(format!("{stem}.{ext}")),
+                    out.join(format!("{stem}.{ext}")),
                     assets.join(format!("{stem}.{ext}")),
                 )?;
             }
         }
         for (_, file) in &map_names {
-            std::fs::copy(args.out.join(file), assets.join(file))?;
+            std::fs::copy(out.join(file), assets.join(file))?;
         }
         let path = assets.join("adaptive.md");
         vkshade::output::write_atomically(&path, text.as_bytes())?;
         eprintln!("wrote {}", path.display());
-        crate::report::splice_report_section(HEADING, &text)?;
+        splice_report_section(HEADING, &text)?;
     }
     Ok(())
 }
 
 /// One case run (every mode, side by side) and the adaptive mode's record and promotion map.
 fn measure(
-    ctx: &vkshade::gpu::Context,
+    ctx: &Context,
     case: &Case,
     truth: &Truth,
     run: &RunOptions,
@@ -283,8 +292,7 @@ fn steps(x: f64) -> String {
 
 /// The tolerance's trade on one geometry: the adaptive mode's curve over the tolerances, and the
 /// other modes' points from the run at the default tolerance (labels: tolerance, steps).
-fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
-    use crate::plot::{Plot, Point, Series};
+fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> Plot {
     let rows: Vec<&(f64, Row)> = sweep
         .iter()
         .filter(|(_, r)| r.result.case.geometry.name() == geometry)
@@ -296,7 +304,7 @@ fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
             label,
         })
     };
-    let series = crate::figures::MODE_COLORS
+    let series = MODE_COLORS
         .iter()
         .map(|&(m, color)| Series {
             name: m.name().into(),
@@ -323,9 +331,8 @@ fn tolerance_plot(sweep: &[(f64, Row)], geometry: &str) -> crate::plot::Plot {
 }
 
 /// Interior RMSE against median frame time on the meshes, one curve per mode (labels: mesh).
-fn mesh_plot(results: &[CaseResult], lights: usize) -> crate::plot::Plot {
-    use crate::plot::{Plot, Point, Series};
-    let series = crate::figures::MODE_COLORS
+fn mesh_plot(results: &[CaseResult], lights: usize) -> Plot {
+    let series = MODE_COLORS
         .iter()
         .map(|&(m, color)| Series {
             name: m.name().into(),

@@ -8,10 +8,17 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use crate::timing::Spread;
-use anyhow::{anyhow, Result};
+use anyhow::{anyhow, bail, Context as _, Result};
+
 use vkshade::error::Error;
+use vkshade::gpu::{Context, ContextOptions};
 use vkshade::shading::ShadingMode;
+
+use crate::console;
+use crate::machine;
+use crate::project;
+use crate::splice::splice_report_section;
+use crate::timing::Spread;
 
 pub struct CostOptions {
     /// The `render` binary.
@@ -213,13 +220,19 @@ impl Cost {
 /// Rounds of `--batch-cost`: each a batch run and as many single-image processes.
 pub const BATCH_COST_ROUNDS: usize = 5;
 
-/// `bench --batch-cost`: measures and prints the table; with `--report` writes it into
-/// assets/bench/batch.md and BENCHMARKS.md.
-pub fn run_batch_cost(args: &crate::Args) -> anyhow::Result<()> {
-    use anyhow::{bail, Context as _};
-    use vkshade::gpu::{Context, ContextOptions};
+/// What `bench --batch-cost` is asked for: the device (by name; no validation, whose cost would
+/// be measured too), the images per batch and processes per round, the scratch folder's parent,
+/// and whether to write assets/bench/batch.md and its section of BENCHMARKS.md.
+pub struct Options {
+    pub device: Option<String>,
+    pub images: usize,
+    pub out: PathBuf,
+    pub report: bool,
+}
 
-    use crate::{cpu_model, ctx_line};
+/// `bench --batch-cost`: measures and prints the table; with `report` writes it into
+/// assets/bench/batch.md and BENCHMARKS.md.
+pub fn run_batch_cost(o: &Options) -> Result<()> {
     let exe = std::env::current_exe().context("cannot find this executable's folder")?;
     let render = exe.with_file_name(format!("render{}", std::env::consts::EXE_SUFFIX));
     if !render.is_file() {
@@ -229,45 +242,37 @@ pub fn run_batch_cost(args: &crate::Args) -> anyhow::Result<()> {
         );
     }
     let ctx = Context::new(&ContextOptions {
-        device_name: args.device.clone(),
+        device_name: o.device.clone(),
         ..ContextOptions::default()
     })?;
-    let (driver, info) = ctx.driver_info();
-    let device = ctx_line(&driver, &info);
+    let device = machine::driver_line(&ctx);
     drop(ctx);
-    let root = crate::project::root();
+    let root = project::root();
     let options = CostOptions {
         render,
         scene: root.join("assets/scenes/default.toml"),
-        images: args.images.max(1),
+        images: o.images.max(1),
         rounds: BATCH_COST_ROUNDS,
-        work: args.out.join("batch-cost"),
+        work: o.out.join("batch-cost"),
     };
     eprintln!(
         "{} images × {BATCH_COST_ROUNDS} rounds: render --batch against a process per image, on {device}",
         options.images
     );
     let cost = measure(&options)?;
-    let build = if cfg!(debug_assertions) {
-        "debug build"
-    } else {
-        "release build"
-    };
     let setup = format!(
-        "the default scene, 800×600 Phong, {build}; {device}, {} with {} threads",
-        cpu_model(),
+        "the default scene, 800×600 Phong, {} build; {device}, {} with {} threads",
+        machine::build(),
+        machine::cpu_model(),
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     let text = cost.markdown(&setup);
-    crate::out(&text)?;
-    if args.report {
+    console::out(&text)?;
+    if o.report {
         let path = root.join("assets/bench/batch.md");
         vkshade::output::write_atomically(&path, text.as_bytes())?;
         eprintln!("wrote {}", path.display());
-        crate::report::splice_report_section(
-            "## Batch rendering: many images in one process",
-            &text,
-        )?;
+        splice_report_section("## Batch rendering: many images in one process", &text)?;
     }
     Ok(())
 }

@@ -276,6 +276,11 @@ impl CaseResult {
     }
 }
 
+/// The result of mode `m` in a case, where it ran.
+pub fn mode(r: &CaseResult, m: ShadingMode) -> Option<&ModeResult> {
+    r.modes.iter().find(|x| x.mode == m)
+}
+
 #[derive(Debug, Clone, Copy)]
 pub struct RunOptions {
     pub warmup: usize,

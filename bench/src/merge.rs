@@ -8,18 +8,45 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context as _, Result};
 
+use vkshade::batch::Shard;
+use vkshade::gpu::ContextOptions;
 use vkshade::output;
 
 use crate::case::CaseResult;
+use crate::console;
 use crate::figures::{antialias_plot, error_plot};
 use crate::report::write_report;
-use crate::shard::{read_record, Plan, ShardRecord, Unit, UnitResult};
-use crate::sweep::{check_antialiasing, check_consistency};
+use crate::shard::{self, read_record, Plan, ShardRecord, Unit, UnitResult};
+use crate::sweep::{check_antialiasing, check_consistency, SweepSpec};
 use crate::tables::{antialias_markdown, to_csv, to_markdown};
-use crate::Args;
 
-/// Reads the records in `dirs` and writes the merged outputs to `--out`.
-pub fn merge(args: &Args, dirs: &[PathBuf]) -> Result<()> {
+/// The sweep in this process, as `bench` without a mode flag runs it: a share of it
+/// (`--shard I/N`), whose record in `out` waits for a merge, or the whole of it, a single
+/// shard merged at once into `out` (and with `report`, BENCHMARKS.md).
+pub fn run_sweep(
+    context: &ContextOptions,
+    spec: &SweepSpec,
+    share: Option<Shard>,
+    out: &Path,
+    report: bool,
+) -> Result<()> {
+    let plan = Plan::new(spec)?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let record = shard::run_share(context, spec, &plan, share.unwrap_or(Shard::ALL), out)?;
+    shard::write_record(out, &record)?;
+    let Some(share) = share else {
+        return write_outputs(&plan, &[(out.to_path_buf(), record)], out, report);
+    };
+    console::out(&format!(
+        "wrote shard {share} ({} units) to {}; when every shard has run, `bench --merge` their folders",
+        record.units.len(),
+        out.join(shard::RECORD).display()
+    ))
+}
+
+/// Reads the records in `dirs` and writes the merged outputs to `out` (with `report`,
+/// BENCHMARKS.md too).
+pub fn merge(dirs: &[PathBuf], out: &Path, report: bool) -> Result<()> {
     let records = dirs
         .iter()
         .map(|d| read_record(d))
@@ -75,9 +102,8 @@ pub fn merge(args: &Args, dirs: &[PathBuf]) -> Result<()> {
         );
     }
     let plan = Plan::new(&first.spec)?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    write_outputs(&plan, &records, &args.out, args.report)
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    write_outputs(&plan, &records, out, report)
 }
 
 /// The outputs of a sweep from its shards' records (one record for a one-process run).
@@ -204,8 +230,8 @@ pub fn write_outputs(
         .iter()
         .find(|r| plan.is_heat_case(&r.case))
         .map(|r| r.case.geometry.name());
-    crate::out(&format!("{table}\n{aa_table}\n{special_table}"))?;
-    crate::out(&format!(
+    console::out(&format!("{table}\n{aa_table}\n{special_table}"))?;
+    console::out(&format!(
         "wrote {} and plots, heat maps in {}",
         csv.display(),
         out.display()

@@ -1,95 +1,20 @@
-//! BENCHMARKS.md and STABILITY.md: the reports written from measured results, and the
-//! section splicing that lets one run replace its own section.
+//! BENCHMARKS.md: the full sweep's report, written from its measured results (the findings,
+//! which mode wins at which budget, the plots, heat maps and tables), with the sections other
+//! runs measure (assets/bench/*.md).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{bail, Context as _, Result};
+use anyhow::Result;
 
 use vkshade::output;
 use vkshade::shading::ShadingMode;
 
-use crate::case::{self, CaseResult, Geometry};
+use crate::case::{mode, CaseResult, Geometry};
+use crate::machine::cpu_model;
+use crate::project;
 use crate::specialization::write_specialization_report;
 use crate::tables::to_markdown;
-use crate::{context, cpu_model, stability, Args};
-
-/// `--specialization --report` and `--batch-cost --report`: put this run's section in place of
-/// BENCHMARKS.md's section under `heading`, leaving the rest of the full sweep's report as it was.
-pub fn splice_report_section(heading: &str, section: &str) -> Result<()> {
-    let path = crate::project::root().join("BENCHMARKS.md");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}: run `bench --report` first", path.display()))?;
-    let Some(spliced) = replace_section(&text, heading, section) else {
-        bail!(
-            "{}: no \"{heading}\" section to replace: run `bench --report` to write the whole file",
-            path.display()
-        );
-    };
-    output::write_atomically(&path, spliced.as_bytes())?;
-    eprintln!("replaced the \"{heading}\" section of {}", path.display());
-    Ok(())
-}
-
-/// `text` with the section whose heading line starts with `heading` (up to the next `## `
-/// heading, or the end) replaced by `section`; None where there is no such section.
-pub fn replace_section(text: &str, heading: &str, section: &str) -> Option<String> {
-    let start = if text.starts_with(heading) {
-        0
-    } else {
-        text.find(&format!("\n{heading}"))? + 1
-    };
-    let after = start + heading.len();
-    let end = text[after..]
-        .find("\n## ")
-        .map_or(text.len(), |i| after + i + 1);
-    let rest = &text[end..];
-    let gap = if rest.is_empty() { "\n" } else { "\n\n" };
-    Some(format!(
-        "{}{}{gap}{rest}",
-        &text[..start],
-        section.trim_end()
-    ))
-}
-
-/// The stability cases, each in every mode, against the f64 reference: STABILITY.md.
-pub fn run_stability(args: &Args) -> Result<()> {
-    let ctx = context(args)?;
-    let (driver, driver_info) = ctx.driver_info();
-    let device = format!("{} ({driver}, {driver_info})", ctx.device_name());
-    let cases = stability::cases();
-    eprintln!("device: {device}; {} stability cases", cases.len());
-    let mut results = Vec::new();
-    let mut failed = 0;
-    for case in cases {
-        let outcomes = stability::run(&ctx, &case)?;
-        for o in &outcomes {
-            let pass = o.passes(stability::BOUND);
-            failed += usize::from(!pass);
-            eprintln!(
-                "{} {:<60} {:>8} max error {:.1e}, NaN/Inf {}",
-                if pass { "ok  " } else { "FAIL" },
-                case.name,
-                o.mode.name(),
-                o.max_error,
-                o.non_finite
-            );
-        }
-        results.push((case, outcomes));
-    }
-    let report = ctx.validation_report();
-    if !report.is_clean() {
-        bail!("validation layer: {}", report.messages.join("\n"));
-    }
-    let text = stability::report(&results, &device);
-    let path = crate::project::root().join("STABILITY.md");
-    output::write_atomically(&path, text.as_bytes())?;
-    eprintln!("wrote {}", path.display());
-    if failed > 0 {
-        bail!("{failed} case/mode results exceed the bound or are not finite (see STABILITY.md)");
-    }
-    Ok(())
-}
 
 pub fn write_report(
     results: &[CaseResult],
@@ -100,7 +25,7 @@ pub fn write_report(
     out: &Path,
     driver: &str,
 ) -> Result<()> {
-    let assets = crate::project::root().join("assets/bench");
+    let assets = project::root().join("assets/bench");
     std::fs::create_dir_all(&assets)?;
     for stem in figures.iter().chain(aa_figures) {
         for ext in ["png", "svg"] {
@@ -129,10 +54,7 @@ pub fn write_report(
         heat.as_deref(),
         driver,
     );
-    output::write_atomically(
-        &crate::project::root().join("BENCHMARKS.md"),
-        text.as_bytes(),
-    )?;
+    output::write_atomically(&project::root().join("BENCHMARKS.md"), text.as_bytes())?;
     eprintln!("wrote BENCHMARKS.md and assets/bench/");
     Ok(())
 }
@@ -344,10 +266,6 @@ pub fn quantisation(results: &[CaseResult]) -> String {
     s
 }
 
-pub fn mode(r: &CaseResult, m: ShadingMode) -> Option<&case::ModeResult> {
-    r.modes.iter().find(|x| x.mode == m)
-}
-
 /// The seeds' claims, each checked on every case, and the targets as ratios to the floor.
 pub fn findings(results: &[CaseResult]) -> String {
     let mut s = String::new();
@@ -460,25 +378,4 @@ pub fn findings(results: &[CaseResult]) -> String {
         );
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::replace_section;
-
-    #[test]
-    fn a_section_is_replaced_up_to_the_next_heading() {
-        let text = "# T\n\n## A\n\nold a\n\n## B (x)\n\nold b\n| row |\n\n## C\n\nc\n";
-        let new = replace_section(text, "## B", "## B (y)\n\nnew b\n").unwrap();
-        assert_eq!(
-            new,
-            "# T\n\n## A\n\nold a\n\n## B (y)\n\nnew b\n\n## C\n\nc\n"
-        );
-        let last = replace_section(text, "## C", "## C\n\nd\n").unwrap();
-        assert_eq!(
-            last,
-            "# T\n\n## A\n\nold a\n\n## B (x)\n\nold b\n| row |\n\n## C\n\nd\n"
-        );
-        assert_eq!(replace_section(text, "## D", "x"), None);
-    }
 }

@@ -11,14 +11,16 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use vkshade::antialias::Antialias;
 use vkshade::batch::Shard;
-use vkshade::gpu::msaa_sample_counts;
+use vkshade::gpu::{msaa_sample_counts, Context, ContextOptions};
 use vkshade::output;
 use vkshade::reference::Truth;
 
 use crate::case::{self, Case, CaseResult, Geometry, ModeResult, Timing};
+use crate::console::note;
+use crate::machine::{self, Machine};
+use crate::project;
 use crate::specialization::specialization_table;
 use crate::sweep::{sweep, Sweep, SweepSpec};
-use crate::{context, ctx_line, note, Args};
 
 /// The record's name in a shard's folder.
 pub const RECORD: &str = "shard.toml";
@@ -75,7 +77,7 @@ impl Plan {
             )
             .collect();
         // The project's own copies (a clone is complete); a missing one is an error, not a skip.
-        let models = crate::project::root().join("assets/models");
+        let models = project::root().join("assets/models");
         for (name, file) in &sweep.meshes {
             geometries.push(Geometry::load(name, &models.join(file))?);
         }
@@ -187,29 +189,6 @@ pub struct UnitRecord {
     pub result: UnitResult,
 }
 
-/// Where a share ran: a merged report compares times across its cases, so they must all come
-/// from one kind of machine and build.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct Machine {
-    /// The Vulkan device.
-    pub device: String,
-    /// Its driver and the driver's version.
-    pub driver: String,
-    pub cpu: String,
-    /// `release` or `debug`: a debug bench's times are not a release bench's.
-    pub build: String,
-    pub vkshade: String,
-}
-
-impl Machine {
-    pub fn line(&self) -> String {
-        format!(
-            "{} ({}); {}; {} build of vkshade {}",
-            self.device, self.driver, self.cpu, self.build, self.vkshade
-        )
-    }
-}
-
 /// What `bench --shard I/N` leaves in its folder.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ShardRecord {
@@ -233,15 +212,22 @@ impl ShardRecord {
     }
 }
 
-/// Runs this process's share of the plan's units on one device; the heat maps go to `out`.
-pub fn run_share(args: &Args, spec: &SweepSpec, plan: &Plan, share: Shard) -> Result<ShardRecord> {
+/// Runs this process's share of the plan's units on the device `context` asks for; the heat
+/// maps go to `out`.
+pub fn run_share(
+    context: &ContextOptions,
+    spec: &SweepSpec,
+    plan: &Plan,
+    share: Shard,
+    out: &Path,
+) -> Result<ShardRecord> {
     let units = plan.units();
     let mine: Vec<(usize, &Unit)> = units
         .iter()
         .enumerate()
         .filter(|(k, _)| share.contains(*k))
         .collect();
-    let ctx = context(args)?;
+    let ctx = Context::new(context)?;
     let (driver, driver_info) = ctx.driver_info();
     eprintln!(
         "device: {} ({driver}, {driver_info}); shard {share}: {} of {} units",
@@ -282,13 +268,13 @@ pub fn run_share(args: &Args, spec: &SweepSpec, plan: &Plan, share: Shard) -> Re
                     };
                     let (result, images) = case::run_case(&ctx, case, truth, &plan.sweep.run)?;
                     if plan.is_heat_case(case) {
-                        figures = write_heat_maps(case, &truth.to_frame(), &images, &args.out)?;
+                        figures = write_heat_maps(case, &truth.to_frame(), &images, out)?;
                     }
                     UnitResult::Case(Box::new(CaseRecord::of(result)))
                 }
             }
             Unit::Specialization => UnitResult::Specialization {
-                table: specialization_table(&ctx, &plan.sweep, &ctx_line(&driver, &driver_info))?,
+                table: specialization_table(&ctx, &plan.sweep, &machine::driver_line(&ctx))?,
             },
         };
         note(&format!("unit {}/{}: {label}", done + 1, mine.len()));
@@ -309,18 +295,7 @@ pub fn run_share(args: &Args, spec: &SweepSpec, plan: &Plan, share: Shard) -> Re
         shard: share.index,
         of: share.count,
         spec: spec.clone(),
-        machine: Machine {
-            device: ctx.device_name().to_string(),
-            driver: ctx_line(&driver, &driver_info),
-            cpu: crate::cpu_model(),
-            build: if cfg!(debug_assertions) {
-                "debug"
-            } else {
-                "release"
-            }
-            .into(),
-            vkshade: env!("CARGO_PKG_VERSION").into(),
-        },
+        machine: Machine::of(&ctx),
         figures,
         units: records,
     })

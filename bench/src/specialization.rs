@@ -1,17 +1,20 @@
 //! Specialised against generic pipelines: the comparison `--specialization` runs, and its table.
 
 use std::fmt::Write as _;
+use std::path::Path;
 
 use anyhow::{bail, Context as _, Result};
 
-use crate::timing;
-use vkshade::gpu::Context;
+use vkshade::gpu::{Context, ContextOptions};
 use vkshade::output;
 
 use crate::case::{self, RunOptions};
-use crate::report::splice_report_section;
-use crate::sweep::{sweep, Sweep};
-use crate::{context, cpu_model, ctx_line, Args};
+use crate::console;
+use crate::machine::{self, cpu_model};
+use crate::project;
+use crate::splice::splice_report_section;
+use crate::sweep::{sweep, Sweep, SweepSpec};
+use crate::timing;
 
 /// The per-frame target of the specialisation issue, on the one-light scenes.
 pub const SPEEDUP_TARGET: f64 = 1.5;
@@ -64,11 +67,7 @@ pub fn specialization_markdown(
     device: &str,
 ) -> String {
     let base = case::BASELINE;
-    let build = if cfg!(debug_assertions) {
-        "debug build"
-    } else {
-        "release build"
-    };
+    let build = format!("{} build", machine::build());
     let n = run.frames;
     let ci = match timing::median_ci_rank(n) {
         Some(k) => format!(
@@ -193,12 +192,18 @@ pub fn specialization_markdown(
     s
 }
 
-/// `bench --specialization`: only the specialisation comparison.
-pub fn run_specialization(args: &Args) -> Result<()> {
-    let sweep = sweep(&crate::sweep::SweepSpec::of(args));
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let ctx = context(args)?;
+/// `bench --specialization`: only the specialisation comparison, at the last resolution of
+/// the sweep `spec` asks for. Writes `out`/specialization.md; with `report` also
+/// assets/bench/specialization.md and its section of BENCHMARKS.md.
+pub fn run_specialization(
+    spec: &SweepSpec,
+    context: &ContextOptions,
+    out: &Path,
+    report: bool,
+) -> Result<()> {
+    let sweep = sweep(spec);
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let ctx = Context::new(context)?;
     let (driver, driver_info) = ctx.driver_info();
     let &(w, h) = sweep.resolutions.last().unwrap_or(&(1920, 1080));
     eprintln!(
@@ -207,17 +212,17 @@ pub fn run_specialization(args: &Args) -> Result<()> {
         sweep.special.frames,
         sweep.special.warmup
     );
-    let table = specialization_table(&ctx, &sweep, &ctx_line(&driver, &driver_info))?;
-    let report = ctx.validation_report();
-    if !report.is_clean() {
-        bail!("validation layer: {}", report.messages.join("\n"));
+    let table = specialization_table(&ctx, &sweep, &machine::driver_line(&ctx))?;
+    let validation = ctx.validation_report();
+    if !validation.is_clean() {
+        bail!("validation layer: {}", validation.messages.join("\n"));
     }
     drop(ctx);
-    crate::out(&table)?;
-    let path = args.out.join("specialization.md");
+    console::out(&table)?;
+    let path = out.join("specialization.md");
     output::write_atomically(&path, table.as_bytes())?;
     eprintln!("wrote {}", path.display());
-    if args.report {
+    if report {
         write_specialization_report(&table)?;
         splice_report_section("## Specialised against generic pipelines", &table)?;
     }
@@ -226,7 +231,7 @@ pub fn run_specialization(args: &Args) -> Result<()> {
 
 /// assets/bench/specialization.md, the section BENCHMARKS.md includes.
 pub fn write_specialization_report(table: &str) -> Result<()> {
-    let path = crate::project::root().join("assets/bench/specialization.md");
+    let path = project::root().join("assets/bench/specialization.md");
     output::write_atomically(&path, table.as_bytes())?;
     eprintln!("wrote {}", path.display());
     Ok(())

@@ -1,7 +1,7 @@
 //! Stiff and extreme cases (numerical stability): each a scene rendered in every shading mode,
 //! checked for NaN and Inf anywhere in the float target and against the f64 reference.
-//! `tests/stability.rs` asserts the bounds; `bench --stability` writes STABILITY.md from the
-//! same cases.
+//! `tests/stability.rs` asserts the bounds; `bench --stability` (`run_report`) writes
+//! STABILITY.md from the same cases.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -11,7 +11,7 @@ use glam::{DMat4, DVec3};
 use vkshade::error::Result;
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{Context, Renderer};
+use vkshade::gpu::{Context, ContextOptions, Renderer};
 use vkshade::mesh::Mesh;
 use vkshade::reference::agree;
 use vkshade::scene::{self, Scene};
@@ -93,6 +93,47 @@ pub fn run(ctx: &Context, case: &Case) -> Result<Vec<ModeOutcome>> {
             }
         })
         .collect())
+}
+
+/// `bench --stability`: every case in every mode against the f64 reference, written to
+/// STABILITY.md; fails where a result exceeds the bound or is not finite.
+pub fn run_report(context: &ContextOptions) -> anyhow::Result<()> {
+    use anyhow::bail;
+    let ctx = Context::new(context)?;
+    let (driver, driver_info) = ctx.driver_info();
+    let device = format!("{} ({driver}, {driver_info})", ctx.device_name());
+    let cases = cases();
+    eprintln!("device: {device}; {} stability cases", cases.len());
+    let mut results = Vec::new();
+    let mut failed = 0;
+    for case in cases {
+        let outcomes = run(&ctx, &case)?;
+        for o in &outcomes {
+            let pass = o.passes(BOUND);
+            failed += usize::from(!pass);
+            eprintln!(
+                "{} {:<60} {:>8} max error {:.1e}, NaN/Inf {}",
+                if pass { "ok  " } else { "FAIL" },
+                case.name,
+                o.mode.name(),
+                o.max_error,
+                o.non_finite
+            );
+        }
+        results.push((case, outcomes));
+    }
+    let validation = ctx.validation_report();
+    if !validation.is_clean() {
+        bail!("validation layer: {}", validation.messages.join("\n"));
+    }
+    let text = report(&results, &device);
+    let path = crate::project::root().join("STABILITY.md");
+    vkshade::output::write_atomically(&path, text.as_bytes())?;
+    eprintln!("wrote {}", path.display());
+    if failed > 0 {
+        bail!("{failed} case/mode results exceed the bound or are not finite (see STABILITY.md)");
+    }
+    Ok(())
 }
 
 fn render(ctx: &Context, scene: &Scene, modes: &[ShadingMode]) -> Result<Vec<Frame>> {

@@ -8,6 +8,7 @@
 //! `frame_readback`). The colour target is the one `render -o OUT.png` picks for the scene's
 //! 8-bit PNG; with the 8-bit target the copy is `Renderer::render_rgba8_into`, into one buffer.
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
@@ -15,11 +16,25 @@ use serde::Serialize;
 
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame8;
-use vkshade::gpu::{Program, RenderOptions, Renderer};
+use vkshade::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
 use vkshade::output::ImageFormat;
+use vkshade::shading::ShadingMode;
 
+use crate::console::out;
 use crate::timing::Spread;
-use crate::{context, out, Args};
+
+/// What `bench --scene` is asked for.
+pub struct Options {
+    pub scene: PathBuf,
+    /// Timed frames after the first (default 50).
+    pub frames: Option<usize>,
+    /// The mode to time (default: the scene's).
+    pub mode: Option<ShadingMode>,
+    /// Parse the scene's OBJ files, neither reading nor writing the mesh cache.
+    pub no_cache: bool,
+    pub depth_prepass: bool,
+    pub context: ContextOptions,
+}
 
 /// One JSON line; milliseconds. Fields the peer prints under the same name mean the same.
 #[derive(Serialize)]
@@ -53,22 +68,23 @@ fn round3(x: f64) -> f64 {
     (x * 1e3).round() / 1e3
 }
 
-pub fn run_steady(args: &Args, path: &std::path::Path) -> Result<()> {
-    let frames = args.frames.unwrap_or(50).max(1);
+pub fn run_steady(o: &Options) -> Result<()> {
+    let path = &o.scene;
+    let frames = o.frames.unwrap_or(50).max(1);
     let t = Instant::now();
-    let cache = vkshade::mesh::MeshCache::from_env_unless(args.no_cache);
+    let cache = vkshade::mesh::MeshCache::from_env_unless(o.no_cache);
     let budget = vkshade::budget::Budget::from_machine();
     let scene = vkshade::scene::load_cached(path, budget, cache)?;
     let eye = EyeScene::new(&scene);
     let load_ms = ms(t);
 
     let t = Instant::now();
-    let ctx = context(args)?;
+    let ctx = Context::new(&o.context)?;
     let setup_ms = ms(t);
 
-    let mode = args.mode.unwrap_or(scene.mode);
+    let mode = o.mode.unwrap_or(scene.mode);
     let options = RenderOptions {
-        depth_prepass: !args.no_depth_prepass,
+        depth_prepass: o.depth_prepass,
         target: ImageFormat::Png8.color_target(scene.encoding, &scene.antialias),
         ..RenderOptions::default()
     };

@@ -1,17 +1,13 @@
-//! The sweep: which cases (geometry × lights × resolution, and the anti-aliasing axis), and
-//! the consistency checks its results must pass. `shard` runs it (all of it, or a share) and
-//! `merge` writes its CSV, tables and plots.
+//! The sweep: which cases (geometry × lights × resolution, and the anti-aliasing axis) the
+//! flags that define it ask for, and the consistency checks its results must pass. `shard`
+//! runs it (all of it, or a share) and `merge` writes its CSV, tables and plots.
 
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 
 use vkshade::antialias::{Antialias, Filter};
-use vkshade::batch::Shard;
 use vkshade::shading::ShadingMode;
 
-use crate::case::{CaseResult, Geometry, RunOptions};
-use crate::report::mode;
-use crate::shard::{self, Plan};
-use crate::{merge, Args};
+use crate::case::{mode, CaseResult, Geometry, RunOptions};
 
 pub struct Sweep {
     pub segments: Vec<u32>,
@@ -44,19 +40,6 @@ pub fn supersample(k: u32, filter: Filter) -> Antialias {
     }
 }
 
-pub fn parse_size(text: &str) -> std::result::Result<(u32, u32), String> {
-    let (w, h) = text
-        .split_once('x')
-        .ok_or_else(|| format!("{text:?}: write WIDTHxHEIGHT, e.g. 512x512"))?;
-    let parse = |v: &str| {
-        v.parse::<u32>()
-            .ok()
-            .filter(|&n| n > 0)
-            .ok_or_else(|| format!("{text:?}: sizes are positive integers"))
-    };
-    Ok((parse(w)?, parse(h)?))
-}
-
 /// The flags that define a sweep. Every shard records them, so a merge rebuilds the same sweep
 /// and refuses shards of different ones.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -72,24 +55,6 @@ pub struct SweepSpec {
     pub no_aa: bool,
     pub no_depth_prepass: bool,
     pub adaptive_tolerance: f64,
-}
-
-impl SweepSpec {
-    pub fn of(args: &Args) -> SweepSpec {
-        SweepSpec {
-            quick: args.quick,
-            frames: args.frames,
-            segments: args.segments.clone(),
-            torus: args.torus.clone(),
-            no_torus: args.no_torus,
-            lights: args.lights.clone(),
-            size: args.size.clone(),
-            no_meshes: args.no_meshes,
-            no_aa: args.no_aa,
-            no_depth_prepass: args.no_depth_prepass,
-            adaptive_tolerance: args.adaptive_tolerance(),
-        }
-    }
 }
 
 pub fn sweep(args: &SweepSpec) -> Sweep {
@@ -191,29 +156,6 @@ pub fn default_sweep(args: &SweepSpec) -> Sweep {
             aa_geometries: Vec::new(),
         }
     }
-}
-
-/// The sweep, as `bench` without a mode flag runs it: the whole sweep in one process (a single
-/// shard, merged at once), a share of it (`--shard I/N`), or the merge of shards' folders.
-pub fn run(args: &Args) -> Result<()> {
-    if let Some(dirs) = &args.merge {
-        return merge::merge(args, dirs);
-    }
-    let spec = SweepSpec::of(args);
-    let plan = Plan::new(&spec)?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let share = args.shard.unwrap_or(Shard::ALL);
-    let record = shard::run_share(args, &spec, &plan, share)?;
-    shard::write_record(&args.out, &record)?;
-    if args.shard.is_none() {
-        return merge::write_outputs(&plan, &[(args.out.clone(), record)], &args.out, args.report);
-    }
-    crate::out(&format!(
-        "wrote shard {share} ({} units) to {}; when every shard has run, `bench --merge` their folders",
-        record.units.len(),
-        args.out.join(shard::RECORD).display()
-    ))
 }
 
 /// The checks `--quick` exists for: every number finite and the numbers agreeing with each

@@ -6,9 +6,8 @@ use anyhow::Result;
 
 use vkshade::antialias::Antialias;
 
-use crate::case::{self, CaseResult};
-use crate::report::mode;
-use crate::shard::Machine;
+use crate::case::{self, mode, CaseResult};
+use crate::machine::Machine;
 
 /// The anti-aliasing axis: per setting and mode, time and silhouette error beside the same
 /// case without anti-aliasing.
