@@ -33,6 +33,28 @@ impl Frame {
         self.pixel(x, y)[3] > 0.5
     }
 
+    /// The largest difference from `other`, a frame of the same size, over every channel:
+    /// alpha included, so a change of coverage counts.
+    pub fn max_difference(&self, other: &Frame) -> f32 {
+        self.max_difference_in(other, 4)
+    }
+
+    /// The largest difference from `other`, a frame of the same size, over the color channels
+    /// (alpha left out).
+    pub fn max_color_difference(&self, other: &Frame) -> f32 {
+        self.max_difference_in(other, 3)
+    }
+
+    /// Over the first `channels` channels of each pixel (NaN differences are skipped, as
+    /// `f32::max` skips them).
+    fn max_difference_in(&self, other: &Frame, channels: usize) -> f32 {
+        self.pixels
+            .iter()
+            .zip(&other.pixels)
+            .flat_map(|(p, q)| (0..channels).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0, f32::max)
+    }
+
     /// Count of non-finite channel values (NaN or ±Inf) anywhere in the image.
     pub fn non_finite_count(&self) -> usize {
         self.pixels

@@ -172,7 +172,7 @@ fn multisampling_smooths_silhouettes_in_every_mode() {
     let with = render_all(&ctx, &scene_with(msaa), true);
     let without = render_all(&ctx, &scene_with(msaa), false);
     for ((mode, a), (_, b)) in with.iter().zip(&without) {
-        let diff = common::max_difference(a, b);
+        let diff = a.max_difference(b);
         assert!(
             diff < 1e-5,
             "{}: pre-pass changes the image by {diff}",

@@ -64,15 +64,6 @@ fn check(text: &str, name: &str) -> Vec<Frame> {
     frames
 }
 
-/// The largest channel difference between two frames of the same scene.
-fn max_difference(a: &Frame, b: &Frame) -> f64 {
-    a.pixels
-        .iter()
-        .zip(&b.pixels)
-        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs() as f64))
-        .fold(0.0, f64::max)
-}
-
 /// Both variants agree with the reference, and the feature changes the Phong image by more
 /// than `at_least` somewhere.
 fn check_feature(with: &str, without: &str, name: &str, at_least: f64) {
@@ -82,7 +73,7 @@ fn check_feature(with: &str, without: &str, name: &str, at_least: f64) {
         .iter()
         .position(|&m| m == ShadingMode::Phong)
         .unwrap();
-    let d = max_difference(&a[phong], &b[phong]);
+    let d = f64::from(a[phong].max_color_difference(&b[phong]));
     assert!(
         d > at_least,
         "{name}: the feature changes the image by only {d}"

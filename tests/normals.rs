@@ -600,7 +600,7 @@ fn two_material_sphere_renders_as_one() {
         common::save(b, &format!("normals-two-material-sphere-{}", mode.name()));
         let (coverage, mean) = common::coverage_and_mean(b);
         assert!(coverage > 0.2 && mean > 0.05, "{coverage} {mean}");
-        let d = common::max_difference(a, b);
+        let d = a.max_difference(b);
         assert!(d < 1e-5, "{}: one part and two differ by {d}", mode.name());
     }
 }

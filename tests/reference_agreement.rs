@@ -184,12 +184,7 @@ attenuation = [1.0, 0.0, 0.2]
     // So that the agreement above cannot hold vacuously: the modes really differ here, by far
     // more than the tolerance, except flat, which interpolates nothing.
     for (i, mode) in modes.iter().enumerate() {
-        let diff = frames[0][i]
-            .pixels
-            .iter()
-            .zip(&frames[1][i].pixels)
-            .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
-            .fold(0.0, f32::max);
+        let diff = frames[0][i].max_color_difference(&frames[1][i]);
         eprintln!(
             "{}: perspective vs screen-linear differ by {diff:.4}",
             mode.name()

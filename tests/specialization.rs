@@ -76,7 +76,7 @@ fn assert_specialised_matches_generic(ctx: &vkshade::gpu::Context, text: &str, n
     let (special, generic) = (render(false), render(true));
     for (i, (a, b)) in special.iter().zip(&generic).enumerate() {
         let name = format!("{name}/{}", programs[i].name());
-        let diff = common::max_difference(a, b);
+        let diff = a.max_difference(b);
         assert!(
             diff <= 1.0 / 255.0,
             "{name}: specialised and generic differ by {diff}"
@@ -266,7 +266,7 @@ fn depth_prepass_changes_nothing_but_cost() {
             "{}: the pre-pass changed coverage",
             mode.name()
         );
-        let diff = common::max_difference(&with, &without);
+        let diff = with.max_difference(&without);
         assert!(
             diff < 1e-6,
             "{}: the pre-pass changed the image by {diff}",

@@ -191,7 +191,7 @@ fn flat_past_the_dispatch_and_storage_limits() {
     let scene = torus_scene(64, 48, Some(mesh));
     let (frames, (smaller, _)) = render(&ctx, &scene, &[ShadingMode::Flat]);
     assert!(smaller > slices);
-    let d = common::max_difference(&flat, &frames[0]);
+    let d = flat.max_difference(&frames[0]);
     assert!(d <= 1e-6, "sliced smaller, flat differs by {d}");
 }
 
@@ -263,7 +263,7 @@ position = [2.0, 3.0, 4.0]
             assert!(windows > 1, "{name}: {windows} windows");
         }
         for ((mode, frame), expected) in modes.iter().zip(&frames).zip(&expected) {
-            let d = common::max_difference(frame, expected);
+            let d = frame.max_difference(expected);
             if d > 1e-6 {
                 common::save(frame, &format!("vulkan-limits-{name}-{}", mode.name()));
             }

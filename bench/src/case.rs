@@ -159,22 +159,28 @@ pub fn light_rig(n: usize) -> Vec<Light> {
 /// The scene of a case: the geometry scaled into the unit sphere at the origin, seen from +z.
 pub fn scene(case: &Case) -> Scene {
     let (mesh, shape) = case.geometry.part();
-    let (lo, hi) =
-        mesh.positions
-            .iter()
-            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
-                let p = DVec3::from_array(p.map(f64::from));
-                (lo.min(p), hi.max(p))
-            });
+    let mut object = Object {
+        name: case.geometry.name(),
+        parts: vec![Part {
+            name: case.geometry.name(),
+            mesh,
+            material: bench_material(),
+            shape,
+        }],
+        // Placed as it is first, so its bounds are the mesh's own.
+        transform: DMat4::IDENTITY,
+    };
+    let (lo, hi) = object.bounds();
     let center = (lo + hi) * 0.5;
-    let radius = mesh
+    let radius = object.parts[0]
+        .mesh
         .positions
         .iter()
         .map(|p| DVec3::from_array(p.map(f64::from)).distance(center))
         .fold(0.0, f64::max)
         .max(1e-12);
     // The analytic sphere is already the unit sphere: keep it exact (the truth ray-casts it).
-    let transform = match case.geometry {
+    object.transform = match case.geometry {
         Geometry::Sphere { .. } => DMat4::IDENTITY,
         // Scaled by its exact extent, not the tessellation's, so every tessellation has the
         // same exact surface.
@@ -211,16 +217,7 @@ pub fn scene(case: &Case) -> Scene {
         global_ambient: DVec3::splat(0.1),
         depth_cue: None,
         adaptive_tolerance: vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE,
-        objects: vec![Object {
-            name: case.geometry.name(),
-            parts: vec![Part {
-                name: case.geometry.name(),
-                mesh,
-                material: bench_material(),
-                shape,
-            }],
-            transform,
-        }],
+        objects: vec![object],
         lights: light_rig(case.lights),
         loading_bytes: 0,
     }
@@ -638,7 +635,7 @@ pub fn compare_specialization(
                 timing: timing(i),
                 speedup_frame: paired(&frame_ms, i),
                 speedup_gpu: paired(&gpu_ms, i),
-                max_difference: max_difference(&last[i], &last[base]),
+                max_difference: last[i].max_color_difference(&last[base]),
             })
             .collect();
         out.push(SpecializationResult {
@@ -650,13 +647,4 @@ pub fn compare_specialization(
         });
     }
     Ok(out)
-}
-
-/// Largest difference over the color channels (alpha left out) of two frames of one size.
-fn max_difference(a: &Frame, b: &Frame) -> f32 {
-    a.pixels
-        .iter()
-        .zip(&b.pixels)
-        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
-        .fold(0.0, f32::max)
 }

@@ -75,6 +75,23 @@ pub struct Object {
     pub transform: DMat4,
 }
 
+impl Object {
+    /// The world-space bounds of the object's vertices, lowest and highest corner (infinite
+    /// and inverted for an object without vertices).
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        let to_world = |v: &[f32; 3]| {
+            self.transform
+                .transform_point3(DVec3::from_array(v.map(f64::from)))
+        };
+        self.parts
+            .iter()
+            .flat_map(|p| p.mesh.positions.iter().map(to_world))
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p), hi.max(p))
+            })
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct Part {
     pub name: String,

@@ -250,16 +250,6 @@ pub fn path_with_binaries() -> String {
     )
 }
 
-/// The largest difference between two frames of the same size, over every channel (alpha
-/// included, so a coverage change counts).
-pub fn max_difference(a: &Frame, b: &Frame) -> f32 {
-    a.pixels
-        .iter()
-        .zip(&b.pixels)
-        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-        .fold(0.0, f32::max)
-}
-
 /// Asserts a command succeeded, printing both of its streams otherwise; returns its stdout.
 #[track_caller]
 pub fn assert_ok(o: &std::process::Output) -> String {

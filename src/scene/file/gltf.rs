@@ -66,7 +66,7 @@ impl Validator<'_> {
             cameras: Vec::new(),
             lights: Vec::new(),
         });
-        let (lo, hi) = bounds(&object);
+        let (lo, hi) = object.bounds();
         let camera = match (camera, g.camera) {
             (Some(_), Some(_)) => return Err(self.err(
                 "gltf.camera",
@@ -266,20 +266,6 @@ impl Validator<'_> {
             },
         })
     }
-}
-
-/// The world-space bounds of an object's vertices.
-fn bounds(o: &Object) -> (DVec3, DVec3) {
-    let to_world = |v: &[f32; 3]| {
-        o.transform
-            .transform_point3(DVec3::from_array(v.map(f64::from)))
-    };
-    o.parts
-        .iter()
-        .flat_map(|p| p.mesh.positions.iter().map(to_world))
-        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p), hi.max(p))
-        })
 }
 
 fn corners(lo: DVec3, hi: DVec3) -> [DVec3; 8] {
