@@ -1,6 +1,8 @@
 //! The harness's modules use one another without cycles: each file's `crate::` paths, read from
 //! its source, give the edges between the top-level modules of bench/src, and the graph they
 //! make has no cycle. Only `cli` knows the command line's flags; nothing uses `cli`.
+//! (The renderer's tests build the `bench` binary together with this test: `tests/common`'s
+//! `bench_binary`.)
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

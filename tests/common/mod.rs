@@ -200,7 +200,10 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
 /// The `bench` binary built from this tree, beside `render`. It is the workspace's
 /// `vkshade-bench` package's, so cargo names it (`CARGO_BIN_EXE_bench`) only to that package's
 /// own tests: it is built here, once per test process, into this build's target folder and
-/// profile (`cargo test` at the top has built it already, so this only checks it is fresh).
+/// profile. Built with one of the harness's own tests (`bench/tests/modules.rs`), so that cargo
+/// resolves the features as for this test run (dev-dependencies on) and reuses what the run
+/// compiled: after `cargo test` at the top, which has built it already, this only checks that
+/// it is fresh.
 pub fn bench_binary() -> PathBuf {
     static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     BUILT
@@ -217,7 +220,7 @@ pub fn bench_binary() -> PathBuf {
             };
             let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
             let o = std::process::Command::new(cargo)
-                .args(["build", "--quiet", "-p", "vkshade-bench", "--bin", "bench"])
+                .args(["build", "--quiet", "--bin", "bench", "--test", "modules"])
                 .args(["--profile", profile, "--target-dir"])
                 .arg(target)
                 .current_dir(manifest_dir())
