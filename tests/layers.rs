@@ -38,6 +38,8 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("gpu", &["gpu"]),
     ("truth and measures", &["reference", "metrics", "adaptive"]),
     ("jobs", &["batch"]),
+    // The flags `render` and `bench` share (feature `cli`).
+    ("binaries' flags", &["cli"]),
 ];
 
 /// The crate modules `text` names (`crate::x`), outside comments and test modules.

@@ -85,7 +85,7 @@ diffuse = [0.1, 0.9, 0.2]"#,
     );
     let a = common::render(&lit, &[ShadingMode::Normals]).remove(0);
     let b = common::render(&other, &[ShadingMode::Normals]).remove(0);
-    assert_eq!(common::max_difference(&a, &b), 0.0);
+    assert_eq!(a.max_difference(&b), 0.0);
 }
 
 #[test]

@@ -197,6 +197,41 @@ pub fn run_render(cwd: &Path, args: &[&str]) -> std::process::Output {
         .expect("run the render binary")
 }
 
+/// The `bench` binary built from this tree, beside `render`. It is the workspace's
+/// `vkshade-bench` package's, so cargo names it (`CARGO_BIN_EXE_bench`) only to that package's
+/// own tests: it is built here, once per test process, into this build's target folder and
+/// profile. Built with one of the harness's own tests (`bench/tests/modules.rs`), so that cargo
+/// resolves the features as for this test run (dev-dependencies on) and reuses what the run
+/// compiled: after `cargo test` at the top, which has built it already, this only checks that
+/// it is fresh.
+pub fn bench_binary() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            // target/<profile>/render
+            let dir = Path::new(env!("CARGO_BIN_EXE_render"))
+                .parent()
+                .expect("the binaries' folder");
+            let target = dir.parent().expect("the target folder");
+            let profile = match dir.file_name().and_then(|n| n.to_str()) {
+                Some("debug") => "dev",
+                Some(name) => name,
+                None => panic!("{}: no profile folder", dir.display()),
+            };
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let o = std::process::Command::new(cargo)
+                .args(["build", "--quiet", "--bin", "bench", "--test", "modules"])
+                .args(["--profile", profile, "--target-dir"])
+                .arg(target)
+                .current_dir(manifest_dir())
+                .output()
+                .expect("run cargo to build the bench binary");
+            assert_ok(&o);
+            dir.join(format!("bench{}", std::env::consts::EXE_SUFFIX))
+        })
+        .clone()
+}
+
 /// An empty temporary folder named after `what`, removed when the value is dropped.
 pub fn temp_folder(what: &str) -> tempfile::TempDir {
     tempfile::Builder::new()
@@ -216,16 +251,6 @@ pub fn path_with_binaries() -> String {
         bin.display(),
         std::env::var("PATH").unwrap_or_default()
     )
-}
-
-/// The largest difference between two frames of the same size, over every channel (alpha
-/// included, so a coverage change counts).
-pub fn max_difference(a: &Frame, b: &Frame) -> f32 {
-    a.pixels
-        .iter()
-        .zip(&b.pixels)
-        .flat_map(|(p, q)| (0..4).map(move |c| (p[c] - q[c]).abs()))
-        .fold(0.0, f32::max)
 }
 
 /// Asserts a command succeeded, printing both of its streams otherwise; returns its stdout.

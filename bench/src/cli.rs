@@ -1,35 +1,22 @@
-//! `bench`: error against run time for every shading mode, measured side by side on one device.
-//!
-//! Sweeps geometry (an analytic sphere and torus at many tessellations, and real meshes) × light
-//! count × resolution; for each case it times the floor (geometry only) and every mode in one
-//! renderer, and compares each mode's float image with the f64 truth. Writes a CSV, a Markdown
-//! table, error-against-time plots and error heat maps; `--report` also writes BENCHMARKS.md.
-
-mod adaptive;
-mod batch_cost;
-mod case;
-mod figures;
-mod merge;
-mod plot;
-mod report;
-mod shard;
-mod specialization;
-mod stability;
-mod steady;
-mod sweep;
-mod tables;
-mod timing;
+//! `bench`'s command line: its flags (clap, with those it shares with `render` flattened in
+//! from `vkshade::cli`), the plain options each run takes from them, and which run they ask
+//! for. The only module that knows the flags: every other takes a plain struct.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Parser;
 
-use vkshade::gpu::{Context, ContextOptions};
+use vkshade::cli::RendererArgs;
+use vkshade::shading::ShadingMode;
+
+use crate::sweep::SweepSpec;
+use crate::{adaptive, batch_cost, merge, specialization, stability, steady};
 
 #[derive(Parser)]
 #[command(
+    // `bench --version` names the project, as `render --version` does.
+    name = "vkshade",
     version,
     about = "Benchmark: error against run time for flat, Gouraud, Phong, quadratic and adaptive shading",
     after_help = "Examples:\n  \
@@ -41,9 +28,15 @@ use vkshade::gpu::{Context, ContextOptions};
         bench --stability             the stiff and extreme cases against the f64 reference -> STABILITY.md\n  \
         bench --batch-cost --report   render --batch against a process per image -> assets/bench/batch.md\n  \
         bench --specialization        specialised against generic pipelines, 1920x1080 -> bench-out/specialization.md\n  \
-        bench --scene S.toml --frames 50   steady-state timing of one scene (the peers' JSON fields)"
+        bench --scene S.toml --frames 50   steady-state timing of one scene (the peers' JSON fields)",
+    // The shared flags' help as the bench's runs read them.
+    mut_arg("validate", |a| a.help("Run under the validation layer (slower; timings then mean little)")),
+    mut_arg("device", |a| a.help("Use the first Vulkan device whose name contains this")),
+    mut_arg("no_depth_prepass", |a| a.help("Shade Phong and quadratic without their depth pre-pass")),
+    mut_arg("adaptive_tolerance", |a| a.help("The adaptive mode's tolerance in 8-bit steps (0 to 255) [default: 1]")),
+    mut_arg("no_cache", |a| a.help("With --scene: parse the scene's OBJ files, neither reading nor writing the mesh cache (as render's --no-cache)"))
 )]
-struct Args {
+pub struct Args {
     /// A small sweep that finishes in under a minute (used by CI).
     #[arg(long)]
     quick: bool,
@@ -95,7 +88,7 @@ struct Args {
     lights: Option<Vec<usize>>,
     /// Resolutions to sweep, replacing the default list, e.g. 512x512,1920x1080 (the
     /// specialisation comparison runs at the last).
-    #[arg(long, value_delimiter = ',', value_parser = sweep::parse_size)]
+    #[arg(long, value_delimiter = ',', value_parser = parse_size)]
     size: Option<Vec<(u32, u32)>>,
     /// Instead of the sweep: the adaptive mode against Gouraud and Phong, every mode timed side
     /// by side, on the sphere sweep and the meshes at 1920x1080 (--size), 1, 8 and 64 lights
@@ -104,29 +97,16 @@ struct Args {
     /// (BENCHMARKS.md includes it)
     #[arg(long)]
     adaptive: bool,
-    /// Shade Phong and quadratic without their depth pre-pass.
-    #[arg(long)]
-    no_depth_prepass: bool,
-    /// The adaptive mode's tolerance in 8-bit steps (0 to 255) [default: 1]
-    #[arg(
-        long,
-        value_name = "STEPS",
-        allow_negative_numbers = true,
-        value_parser = vkshade::shading::parse_tolerance
-    )]
-    adaptive_tolerance: Option<f64>,
+    // --no-depth-prepass, --adaptive-tolerance, --validate, --device and --no-cache, as
+    // `render` takes them (their help worded for the bench above).
+    #[command(flatten)]
+    renderer: RendererArgs,
     /// Leave out the meshes (teapot, bunny).
     #[arg(long)]
     no_meshes: bool,
     /// Leave out the anti-aliasing cases.
     #[arg(long)]
     no_aa: bool,
-    /// Run under the validation layer (slower; timings then mean little).
-    #[arg(long)]
-    validate: bool,
-    /// Use the first Vulkan device whose name contains this.
-    #[arg(long)]
-    device: Option<String>,
     /// Instead of the sweep: time `render --batch` against one `render` process per image,
     /// and the first frame with Mesa's shader cache cold and warm. With --report, also write
     /// assets/bench/batch.md (BENCHMARKS.md includes it).
@@ -148,107 +128,86 @@ struct Args {
     scene: Option<PathBuf>,
     /// With --scene: the shading mode to time (default: the scene's).
     #[arg(long, value_parser = parse_mode)]
-    mode: Option<vkshade::shading::ShadingMode>,
-    /// With --scene: parse the scene's OBJ files, neither reading nor writing the mesh cache
-    /// (as render's --no-cache).
-    #[arg(long)]
-    no_cache: bool,
+    mode: Option<ShadingMode>,
 }
 
-fn parse_mode(name: &str) -> Result<vkshade::shading::ShadingMode, String> {
-    vkshade::shading::ShadingMode::from_name(name).ok_or_else(|| {
-        format!(
-            "unknown mode {name:?}: use one of {}",
-            vkshade::shading::ShadingMode::names()
-        )
-    })
+fn parse_mode(name: &str) -> Result<ShadingMode, String> {
+    ShadingMode::from_name(name)
+        .ok_or_else(|| format!("unknown mode {name:?}: use one of {}", ShadingMode::names()))
 }
 
-/// One of the modes the flags ask for: the stability cases, the batch cost, the specialisation
-/// comparison, or the sweep.
-fn run(args: &Args) -> Result<()> {
-    if let Some(scene) = &args.scene {
-        steady::run_steady(args, scene)
-    } else if args.stability {
-        report::run_stability(args)
-    } else if args.batch_cost {
-        batch_cost::run_batch_cost(args)
-    } else if args.specialization {
-        specialization::run_specialization(args)
-    } else if args.adaptive {
-        adaptive::run_adaptive(args)
-    } else {
-        sweep::run(args)
-    }
-}
-
-fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let args = Args::parse();
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        // The reader of standard output went away (`bench | head`): stop quietly.
-        Err(e)
-            if e.chain().any(|c| {
-                c.downcast_ref::<std::io::Error>()
-                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
-            }) =>
-        {
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
-        }
-    }
-}
-
-/// Results on standard output; a failure to write them (a closed pipe, a full device) is an
-/// error, not a panic as `println!`'s.
-fn out(text: &str) -> Result<()> {
-    use anyhow::Context as _;
-    use std::io::Write as _;
-    writeln!(std::io::stdout(), "{text}").context("cannot write to standard output")
-}
-
-/// A progress line for logs, where the progress bar is hidden (not a terminal).
-fn note(line: &str) {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        eprintln!("{line}");
-    }
-}
-
-fn ctx_line(driver: &str, info: &str) -> String {
-    format!("{driver}, {info}")
-}
-
-/// The Vulkan context the command line asks for (device, validation).
-fn context(args: &Args) -> Result<Context> {
-    let options = ContextOptions {
-        validate: args.validate,
-        device_name: args.device.clone(),
-        gpu_assisted: false,
-    }
-    .validate_from_env();
-    Ok(Context::new(&options)?)
-}
-
-fn cpu_model() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into())
+fn parse_size(text: &str) -> std::result::Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once('x')
+        .ok_or_else(|| format!("{text:?}: write WIDTHxHEIGHT, e.g. 512x512"))?;
+    let parse = |v: &str| {
+        v.parse::<u32>()
+            .ok()
+            .filter(|&n| n > 0)
+            .ok_or_else(|| format!("{text:?}: sizes are positive integers"))
+    };
+    Ok((parse(w)?, parse(h)?))
 }
 
 impl Args {
-    /// The adaptive mode's tolerance for every case, in 8-bit steps.
-    fn adaptive_tolerance(&self) -> f64 {
-        self.adaptive_tolerance
-            .unwrap_or(vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE)
+    /// The flags that define a sweep, as every shard records them.
+    fn sweep_spec(&self) -> SweepSpec {
+        SweepSpec {
+            quick: self.quick,
+            frames: self.frames,
+            segments: self.segments.clone(),
+            torus: self.torus.clone(),
+            no_torus: self.no_torus,
+            lights: self.lights.clone(),
+            size: self.size.clone(),
+            no_meshes: self.no_meshes,
+            no_aa: self.no_aa,
+            no_depth_prepass: self.renderer.no_depth_prepass,
+            // The adaptive mode's tolerance for every case, in 8-bit steps.
+            adaptive_tolerance: self
+                .renderer
+                .adaptive_tolerance
+                .unwrap_or(vkshade::shading::DEFAULT_ADAPTIVE_TOLERANCE),
+        }
+    }
+}
+
+/// The run the flags ask for: one scene's steady state, the stability cases, the batch cost,
+/// the specialisation comparison, the adaptive comparison, or the sweep (whole, a share, or the
+/// merge of shares).
+pub fn run(args: &Args) -> Result<()> {
+    let context = args.renderer.context_options();
+    if let Some(scene) = &args.scene {
+        steady::run_steady(&steady::Options {
+            scene: scene.clone(),
+            frames: args.frames,
+            mode: args.mode,
+            no_cache: args.renderer.no_cache,
+            depth_prepass: args.renderer.depth_prepass(),
+            context,
+        })
+    } else if args.stability {
+        stability::run_report(&context)
+    } else if args.batch_cost {
+        batch_cost::run_batch_cost(&batch_cost::Options {
+            device: args.renderer.device.clone(),
+            images: args.images,
+            out: args.out.clone(),
+            report: args.report,
+        })
+    } else if args.specialization {
+        specialization::run_specialization(&args.sweep_spec(), &context, &args.out, args.report)
+    } else if args.adaptive {
+        adaptive::run_adaptive(&args.sweep_spec(), &context, &args.out, args.report)
+    } else if let Some(dirs) = &args.merge {
+        merge::merge(dirs, &args.out, args.report)
+    } else {
+        merge::run_sweep(
+            &context,
+            &args.sweep_spec(),
+            args.shard,
+            &args.out,
+            args.report,
+        )
     }
 }
