@@ -30,6 +30,7 @@ pub mod metrics;
 pub mod output;
 pub mod pass;
 pub mod plan;
+pub mod prepare;
 pub mod reference;
 pub mod shaders;
 pub mod text;

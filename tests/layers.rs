@@ -37,7 +37,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("plan", &["features", "plan", "shaders"]),
     ("gpu", &["gpu"]),
     ("truth and measures", &["reference", "metrics", "adaptive"]),
-    ("jobs", &["batch"]),
+    ("jobs", &["prepare", "batch"]),
     // The flags `render` and `bench` share (feature `cli`).
     ("binaries' flags", &["cli"]),
 ];

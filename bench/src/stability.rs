@@ -11,8 +11,9 @@ use glam::{DMat4, DVec3};
 use vkshade::error::Result;
 use vkshade::eye::EyeScene;
 use vkshade::frame::Frame;
-use vkshade::gpu::{Context, ContextOptions, Renderer};
+use vkshade::gpu::{Context, ContextOptions, RenderOptions};
 use vkshade::mesh::Mesh;
+use vkshade::prepare::Prepared;
 use vkshade::reference::agree;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
@@ -137,9 +138,7 @@ pub fn run_report(context: &ContextOptions) -> anyhow::Result<()> {
 }
 
 fn render(ctx: &Context, scene: &Scene, modes: &[ShadingMode]) -> Result<Vec<Frame>> {
-    let eye = EyeScene::new(scene);
-    let mut renderer = Renderer::new(ctx, &eye, modes)?;
-    modes.iter().map(|&m| renderer.render(m)).collect()
+    Prepared::of_modes(scene, modes, &RenderOptions::default()).render(ctx)
 }
 
 /// The largest channel difference over pixels both frames cover (silhouette pixels may flip

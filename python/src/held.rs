@@ -8,8 +8,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use renderer::eye::EyeScene;
-use renderer::gpu::{Program, RenderOptions, Renderer};
-use renderer::plan::RenderPlan;
+use renderer::gpu::{RenderOptions, Renderer};
+use renderer::prepare::Prepared;
 use renderer::scene::Scene;
 use renderer::shading::ShadingMode;
 
@@ -71,10 +71,9 @@ impl HeldRenderer {
         let modes = mode_list(modes, &scene)?;
         let renderer = py.detach(|| {
             with_device(|ctx| {
-                let eye = EyeScene::new(&scene);
-                let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
-                let plan = RenderPlan::new(&eye, &programs, &RenderOptions::default());
-                Renderer::with_plan(ctx, &eye, plan).map_err(error)
+                Prepared::of_modes(&scene, &modes, &RenderOptions::default())
+                    .renderer(ctx)
+                    .map_err(error)
             })
         })?;
         Ok(HeldRenderer {

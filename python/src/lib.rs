@@ -18,8 +18,8 @@ use pyo3::types::{PyDict, PyString};
 use renderer::encoding::Encoding;
 use renderer::eye::EyeScene;
 use renderer::frame::Frame;
-use renderer::gpu::{Context, ContextOptions, Program, RenderOptions, Renderer};
-use renderer::plan::RenderPlan;
+use renderer::gpu::{Context, ContextOptions, RenderOptions};
+use renderer::prepare::Prepared;
 use renderer::reference::{render_truth, Truth, TruthOptions};
 use renderer::scene::{self, Scene};
 use renderer::shading::ShadingMode;
@@ -155,10 +155,8 @@ fn render<'py>(
     let scene = load_scene(scene, width, height, mode)?;
     let frame = py.detach(|| {
         with_device(|ctx| {
-            let eye = EyeScene::new(&scene);
-            let programs = [Program::from(scene.mode)];
-            let plan = RenderPlan::new(&eye, &programs, &RenderOptions::default());
-            let mut r = Renderer::with_plan(ctx, &eye, plan).map_err(error)?;
+            let prepared = Prepared::of_modes(&scene, &[scene.mode], &RenderOptions::default());
+            let mut r = prepared.renderer(ctx).map_err(error)?;
             r.render(scene.mode).map_err(error)
         })
     })?;
@@ -300,10 +298,8 @@ fn explain<'py>(
     mode: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scene = load_scene(scene, None, None, mode)?;
-    let eye = EyeScene::new(&scene);
-    let programs = [Program::from(scene.mode)];
-    let plan = RenderPlan::new(&eye, &programs, &RenderOptions::default());
-    let f = &plan.features;
+    let prepared = Prepared::of_modes(&scene, &[scene.mode], &RenderOptions::default());
+    let f = &prepared.plan.features;
     let d = PyDict::new(py);
     d.set_item("mode", scene.mode.name())?;
     d.set_item("triangles", scene.triangle_count())?;

@@ -26,7 +26,8 @@ use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::{Context, ContextOptions, Renderer};
 use crate::output::{self, Existing, ImageFormat};
-use crate::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
+use crate::plan::{ColorTarget, Program, RenderOptions};
+use crate::prepare::Prepared;
 use crate::shading::ShadingMode;
 use writer::{Pending, Writer, Written};
 
@@ -214,8 +215,9 @@ fn render_images(
                     target: key.3,
                     ..options.render
                 };
-                let plan = RenderPlan::new(&eye, &programs, &render);
-                let renderer = Renderer::with_plan(ctx, &eye, plan).map_err(in_job)?;
+                let renderer = Prepared::from_eye(eye, &programs, &render)
+                    .renderer(ctx)
+                    .map_err(in_job)?;
                 summary.renderers += 1;
                 kept.push(Kept { key, renderer });
                 kept.len() - 1

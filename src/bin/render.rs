@@ -14,11 +14,12 @@ use vkshade::cli::RendererArgs;
 use vkshade::encoding::Encoding;
 use vkshade::eye::EyeScene;
 use vkshade::frame::{AnyFrame, Frame};
-use vkshade::gpu::{Context, Renderer};
+use vkshade::gpu::Context;
 use vkshade::input;
 use vkshade::mesh::MeshCache;
 use vkshade::output;
-use vkshade::plan::{ColorTarget, Program, RenderOptions, RenderPlan};
+use vkshade::plan::{ColorTarget, Program, RenderOptions};
+use vkshade::prepare::Prepared;
 use vkshade::scene::{self, Scene};
 use vkshade::shading::ShadingMode;
 use vkshade::values::MAX_IMAGE_SIDE;
@@ -387,8 +388,8 @@ fn run(args: &Args) -> Result<()> {
     }
     // Decided once: what the renderer will build, and what --explain says it builds.
     let programs: Vec<Program> = modes.iter().map(|&m| m.into()).collect();
-    let plan = RenderPlan::new(
-        &eye,
+    let prepared = Prepared::from_eye(
+        eye,
         &programs,
         &RenderOptions {
             generic: args.generic,
@@ -403,7 +404,7 @@ fn run(args: &Args) -> Result<()> {
         height: scene.height,
         supersample: scene.antialias.supersample,
         msaa: scene.antialias.msaa,
-        texel: plan.target.bytes_per_pixel(),
+        texel: prepared.plan.target.bytes_per_pixel(),
         images,
         output_texel: budget::output_texel(format.converted_bytes(), images),
     };
@@ -419,11 +420,14 @@ fn run(args: &Args) -> Result<()> {
          number of modes",
     )?;
     if args.explain {
-        say!("{}", plan.features.explain().trim_end_matches('\n'));
-        say!("{}", plan.explain_passes().trim_end_matches('\n'));
         say!(
             "{}",
-            explain_target(plan.target, format, &scene, args.generic)
+            prepared.plan.features.explain().trim_end_matches('\n')
+        );
+        say!("{}", prepared.plan.explain_passes().trim_end_matches('\n'));
+        say!(
+            "{}",
+            explain_target(prepared.plan.target, format, &scene, args.generic)
         );
         return Ok(());
     }
@@ -449,7 +453,9 @@ fn run(args: &Args) -> Result<()> {
         Some(path) => input::shown(path),
         None => "the default scene".into(),
     };
-    let mut renderer = Renderer::with_plan(&ctx, &eye, plan).with_context(|| scene_name.clone())?;
+    let mut renderer = prepared
+        .renderer(&ctx)
+        .with_context(|| scene_name.clone())?;
     say!(
         "upload    {:>9.1} ms  buffers and {} pipeline(s), {} color target",
         ms(t),
@@ -511,8 +517,13 @@ fn run(args: &Args) -> Result<()> {
         let i = modes.iter().position(|m| m.sorts());
         let frame = frames[i.expect("checked above")].to_frame();
         // Which triangle each pixel shows: the f64 reference's rays, at the pixel centers.
-        let reference = vkshade::reference::Reference::new(&eye);
-        let promoted = vkshade::adaptive::promoted_pixels(&reference, sort, eye.width, eye.height);
+        let reference = vkshade::reference::Reference::new(&prepared.eye);
+        let promoted = vkshade::adaptive::promoted_pixels(
+            &reference,
+            sort,
+            prepared.eye.width,
+            prepared.eye.height,
+        );
         let image = vkshade::adaptive::promotion_map(&frame, &promoted);
         files.push((
             "map",
