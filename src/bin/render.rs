@@ -71,7 +71,8 @@ struct Args {
     // `bench` takes them too.
     #[command(flatten)]
     renderer: RendererArgs,
-    /// Print what the scene needs (its Features) and what the pipelines leave out, then stop.
+    /// Print what the scene needs (its Features), what the pipelines leave out and each mode's
+    /// passes, then stop.
     #[arg(long)]
     explain: bool,
     /// Use the generic pipelines (every feature on, a runtime light loop) instead of ones
