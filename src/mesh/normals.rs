@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 
+use glam::DVec3;
 use serde::Deserialize;
 
 use super::Mesh;
@@ -163,7 +164,7 @@ pub fn generate_normals(
         .filter(|(_, t)| t.iter().all(|&i| (i as usize) < n))
         .flat_map(|(t, tri)| tri.iter().map(move |&i| (i, polygon_of(t))))
         .unzip();
-    let at = |c: usize| positions[indices[c] as usize].map(f64::from);
+    let at = |c: usize| DVec3::from(positions[indices[c] as usize].map(f64::from));
     let faces: Vec<Option<Face>> = (0..indices.len() / 3)
         .map(|t| Face::new([at(3 * t), at(3 * t + 1), at(3 * t + 2)]))
         .collect();
@@ -178,12 +179,8 @@ pub fn generate_normals(
         Some(deg) => crease_groups(&point, points, &faces, deg.to_radians().cos()),
     };
 
-    let mut sums = vec![[0.0f64; 3]; group_count];
-    let mut add = |g: u32, w: f64, n: [f64; 3]| {
-        for (sum, n) in sums[g as usize].iter_mut().zip(n) {
-            *sum += w * n;
-        }
-    };
+    let mut sums = vec![DVec3::ZERO; group_count];
+    let mut add = |g: u32, w: f64, n: DVec3| sums[g as usize] += w * n;
     // Triangles in polygons: runs of equal numbers (one corner of `polygon` per index).
     let triangles: Vec<usize> = (0..faces.len()).collect();
     for run in triangles.chunk_by(|&a, &b| polygon[3 * a] == polygon[3 * b]) {
@@ -194,16 +191,14 @@ pub fn generate_normals(
                     run.iter()
                         .filter_map(|&t| faces[t].as_ref().map(|f| (t, f)))
                 };
-                let mut area = [0.0f64; 3];
+                let mut area = DVec3::ZERO;
                 for (_, f) in usable() {
-                    for (a, u) in area.iter_mut().zip(f.unit) {
-                        *a += f.cross_len * u;
-                    }
+                    area += f.cross_len * f.unit;
                 }
-                let len = length(area);
+                let len = area.length();
                 let unit = match run {
                     [t] => faces[*t].as_ref().map(|f| f.unit),
-                    _ => (len > DEGENERATE_CROSS).then(|| area.map(|c| c / len)),
+                    _ => (len > DEGENERATE_CROSS).then(|| area / len),
                 };
                 let Some(unit) = unit else { continue };
                 let mut seen: Vec<u32> = Vec::new();
@@ -264,19 +259,19 @@ pub fn generate_normals(
 
 /// A usable triangle: its unit normal and the length of its cross product (twice its area).
 struct Face {
-    unit: [f64; 3],
+    unit: DVec3,
     cross_len: f64,
 }
 
 impl Face {
-    fn new(p: [[f64; 3]; 3]) -> Option<Face> {
-        let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-        let len = length(n);
+    fn new(p: [DVec3; 3]) -> Option<Face> {
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        let len = n.length();
         if !len.is_finite() || len <= DEGENERATE_CROSS {
             return None;
         }
         Some(Face {
-            unit: n.map(|c| c / len),
+            unit: n / len,
             cross_len: len,
         })
     }
@@ -284,9 +279,9 @@ impl Face {
 
 /// The angle at `p` of the triangle `p`, `q`, `r`, in radians. atan2 stays accurate near 0
 /// and π, where acos of the dot product does not.
-fn angle(p: [f64; 3], q: [f64; 3], r: [f64; 3]) -> f64 {
-    let (e1, e2) = (sub(q, p), sub(r, p));
-    length(cross(e1, e2)).atan2(dot(e1, e2))
+fn angle(p: DVec3, q: DVec3, r: DVec3) -> f64 {
+    let (e1, e2) = (q - p, r - p);
+    e1.cross(e2).length().atan2(e1.dot(e2))
 }
 
 /// One id per position, equal for positions with the same coordinates (−0 equals +0), and
@@ -348,7 +343,7 @@ fn crease_groups(
             for (i, &(_, a)) in run.iter().enumerate() {
                 for &(_, b) in &run[i + 1..] {
                     if let (Some(na), Some(nb)) = (unit(a), unit(b)) {
-                        if dot(na, nb) > cos_crease {
+                        if na.dot(nb) > cos_crease {
                             sets.union(a, b);
                         }
                     }
@@ -409,33 +404,13 @@ impl UnionFind {
     }
 }
 
-fn unit_or_fallback(s: [f64; 3]) -> [f32; 3] {
-    let len = length(s);
+fn unit_or_fallback(s: DVec3) -> [f32; 3] {
+    let len = s.length();
     if len > CANCELLED_SUM {
-        s.map(|c| (c / len) as f32)
+        (s / len).as_vec3().to_array()
     } else {
         FALLBACK
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn length(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 #[cfg(test)]
@@ -462,9 +437,9 @@ mod tests {
         (0..3).all(|i| (a[i] - b[i]).abs() < 1e-6)
     }
 
-    fn normalized(v: [f64; 3]) -> [f32; 3] {
-        let len = length(v);
-        v.map(|c| (c / len) as f32)
+    fn normalized(v: impl Into<DVec3>) -> [f32; 3] {
+        let v = v.into();
+        (v / v.length()).as_vec3().to_array()
     }
 
     /// A cube of 8 shared corners at ±1, each face two triangles, counter-clockwise outside.
@@ -490,8 +465,10 @@ mod tests {
 
     /// The unit normal of triangle `t` of `mesh`, from its positions.
     fn face_normal(mesh: &Mesh, t: usize) -> [f32; 3] {
-        let p = mesh.triangle(t).map(|i| mesh.positions[i].map(f64::from));
-        normalized(cross(sub(p[1], p[0]), sub(p[2], p[0])))
+        let p = mesh
+            .triangle(t)
+            .map(|i| DVec3::from(mesh.positions[i].map(f64::from)));
+        normalized((p[1] - p[0]).cross(p[2] - p[0]))
     }
 
     #[test]

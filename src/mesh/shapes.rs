@@ -215,22 +215,12 @@ pub fn cube(size: f64) -> Mesh {
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3;
+
     use super::*;
 
-    fn sub(a: [f32; 3], b: [f32; 3]) -> [f64; 3] {
-        [0, 1, 2].map(|k| f64::from(a[k]) - f64::from(b[k]))
-    }
-
-    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    }
-
     fn len(a: [f32; 3]) -> f32 {
-        a.iter().map(|c| c * c).sum::<f32>().sqrt()
+        Vec3::from(a).length()
     }
 
     /// Unit normals, valid indices, and every triangle wound the way its normals face.
@@ -243,12 +233,12 @@ mod tests {
         for t in 0..mesh.triangle_count() {
             let [a, b, c] = mesh.triangle(t);
             assert!(c < mesh.positions.len());
-            let p = &mesh.positions;
-            let face = cross(sub(p[b], p[a]), sub(p[c], p[a]));
-            let avg = [0, 1, 2]
-                .map(|k| f64::from(mesh.normals[a][k] + mesh.normals[b][k] + mesh.normals[c][k]));
-            let area2 = face.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let dot: f64 = (0..3).map(|k| face[k] * avg[k]).sum();
+            let p = |i: usize| Vec3::from(mesh.positions[i]).as_dvec3();
+            let n = |i: usize| Vec3::from(mesh.normals[i]);
+            let face = (p(b) - p(a)).cross(p(c) - p(a));
+            let avg = (n(a) + n(b) + n(c)).as_dvec3();
+            let area2 = face.length();
+            let dot = face.dot(avg);
             assert!(area2 > 1e-12, "triangle {t} is degenerate");
             // The face must lie well inside the hemisphere of its normals, not just barely.
             assert!(dot > 0.5 * area2, "triangle {t} winds against its normals");
@@ -288,7 +278,7 @@ mod tests {
             let core = [p[0] / r * major as f32, 0.0, p[2] / r * major as f32];
             let expect = [0, 1, 2].map(|k| core[k] + minor as f32 * n[k]);
             assert!(
-                len(sub(*p, expect).map(|c| c as f32)) < 1e-5,
+                (Vec3::from(*p) - Vec3::from(expect)).length() < 1e-5,
                 "{p:?} vs {expect:?}"
             );
         }
