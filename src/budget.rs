@@ -10,6 +10,7 @@
 //! encoded outputs.
 
 use crate::error::{Error, Result};
+use crate::size;
 
 /// The process, the Vulkan driver and shader compilation (about 90 MiB measured).
 pub const FIXED_BYTES: u64 = 128 << 20;
@@ -81,7 +82,7 @@ impl Budget {
             budget: self.bytes,
             message: format!(
                 "{what} needs about {} of memory ({}), over {}: {fix}, or raise --max-memory",
-                size(total),
+                size::format(total),
                 need.parts(),
                 self.describe()
             ),
@@ -95,7 +96,10 @@ impl Budget {
             Origin::Available => "90% of the memory available to this process",
             Origin::Unknown => "no limit",
         };
-        format!("the memory budget of {} ({origin})", size(self.bytes))
+        format!(
+            "the memory budget of {} ({origin})",
+            size::format(self.bytes)
+        )
     }
 }
 
@@ -131,7 +135,7 @@ impl Need {
         let parts: Vec<String> = named
             .iter()
             .filter(|(_, b)| *b > 0)
-            .map(|(n, b)| format!("{n} {}", size(*b)))
+            .map(|(n, b)| format!("{n} {}", size::format(*b)))
             .collect();
         parts.join(", ")
     }
@@ -198,48 +202,6 @@ pub fn render_need(pixels: &Pixels, geometry: u64, modes: usize) -> Need {
 pub fn output_texel(converted: u64, images: u64) -> u64 {
     let sheet = if images > 1 { 6 * images } else { 0 };
     converted * (images + 1) + sheet
-}
-
-/// `bytes` written short: "512 B", "3.2 MiB", "1.5 GiB".
-pub fn size(bytes: u64) -> String {
-    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
-    let mut value = bytes as f64;
-    let mut unit = 0;
-    while value >= 1024.0 && unit + 1 < UNITS.len() {
-        value /= 1024.0;
-        unit += 1;
-    }
-    if unit == 0 {
-        format!("{bytes} B")
-    } else {
-        format!("{value:.1} {}", UNITS[unit])
-    }
-}
-
-/// A size as `--max-memory` takes it: a number of bytes with an optional unit K, M, G or T
-/// (powers of 1024; "KiB", "MB", "gb" and the like mean the same), e.g. "8G", "512MiB", "1.5g".
-pub fn parse_size(text: &str) -> std::result::Result<u64, String> {
-    let t = text.trim();
-    let split = t
-        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .unwrap_or(t.len());
-    let (number, unit) = t.split_at(split);
-    let value: f64 = number
-        .parse()
-        .map_err(|_| format!("{text:?} is not a size: write e.g. 8G, 512M or 2000000000"))?;
-    let scale: u64 = match unit.trim().to_ascii_lowercase().as_str() {
-        "" | "b" => 1,
-        "k" | "kb" | "kib" => 1 << 10,
-        "m" | "mb" | "mib" => 1 << 20,
-        "g" | "gb" | "gib" => 1 << 30,
-        "t" | "tb" | "tib" => 1 << 40,
-        _ => return Err(format!("{text:?}: unknown unit: use K, M, G or T")),
-    };
-    let bytes = value * scale as f64;
-    if !(bytes.is_finite() && bytes >= 1.0) || bytes >= u64::MAX as f64 {
-        return Err(format!("{text:?} is out of range: give at least one byte"));
-    }
-    Ok(bytes as u64)
 }
 
 /// The memory available to start new work (Linux: MemAvailable in /proc/meminfo).
@@ -312,28 +274,6 @@ fn meminfo_field(text: &str, name: &str) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn sizes_parse_with_units() {
-        assert_eq!(parse_size("123"), Ok(123));
-        assert_eq!(parse_size("8G"), Ok(8 << 30));
-        assert_eq!(parse_size("512MiB"), Ok(512 << 20));
-        assert_eq!(parse_size("1.5g"), Ok(3 << 29));
-        assert_eq!(parse_size(" 2 kb "), Ok(2048));
-        assert!(parse_size("lots").is_err());
-        assert!(parse_size("0").is_err());
-        assert!(parse_size("3X").unwrap_err().contains("unit"));
-        assert!(parse_size("1KiBB").is_err() && parse_size("1Kiiib").is_err());
-        assert_eq!(parse_size("1gb"), Ok(1 << 30));
-        assert!(parse_size("1e30T").is_err());
-    }
-
-    #[test]
-    fn sizes_print_short() {
-        assert_eq!(size(512), "512 B");
-        assert_eq!(size(3 << 20), "3.0 MiB");
-        assert_eq!(size(3 << 29), "1.5 GiB");
-    }
 
     #[test]
     fn meminfo_lines_are_read() {

@@ -5,6 +5,7 @@ use std::io::Read;
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::size;
 
 /// Largest scene file: hand-written scenes are kilobytes; meshes belong in OBJ files.
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
@@ -16,21 +17,6 @@ pub const MAX_MTL_BYTES: u64 = 16 << 20;
 pub const MAX_OBJ_BYTES: u64 = 4 << 30;
 
 pub use crate::escape::{escaped, shown};
-
-/// `bytes` as a short size: `512 B`, `3.0 KiB`, `16.0 MiB`, `4.0 GiB`.
-pub fn size(bytes: u64) -> String {
-    const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];
-    if bytes < 1024 {
-        return format!("{bytes} B");
-    }
-    let mut value = bytes as f64 / 1024.0;
-    let mut unit = 0;
-    while value >= 1024.0 && unit + 1 < UNITS.len() {
-        value /= 1024.0;
-        unit += 1;
-    }
-    format!("{value:.1} {}", UNITS[unit])
-}
 
 /// Why `path` cannot be read as a file, or None for a regular file (links followed). Checked
 /// before opening: opening a FIFO waits for a writer, and a device never ends.
@@ -124,8 +110,8 @@ fn too_large(path: &Path, what: &str, limit: u64, fix: &str, bytes: u64) -> Erro
         path: path.to_path_buf(),
         message: format!(
             "is {} ({bytes} bytes), over the {} limit for {what}: {fix}",
-            size(bytes),
-            size(limit)
+            size::format(bytes),
+            size::format(limit)
         ),
     }
 }
@@ -187,13 +173,5 @@ mod tests {
         let name = Path::new("a\nb\u{1b}[31mc\td.toml");
         assert_eq!(shown(name), "a\\nb\\u{1b}[31mc\\td.toml");
         assert_eq!(shown(Path::new("plain/ü.obj")), "plain/ü.obj");
-    }
-
-    #[test]
-    fn sizes_read_short() {
-        assert_eq!(size(512), "512 B");
-        assert_eq!(size(16 << 20), "16.0 MiB");
-        assert_eq!(size(MAX_OBJ_BYTES), "4.0 GiB");
-        assert_eq!(size(3 << 10 | 512), "3.5 KiB");
     }
 }

@@ -32,5 +32,6 @@ pub mod pass;
 pub mod plan;
 pub mod reference;
 pub mod shaders;
+pub mod size;
 pub mod text;
 pub mod values;

@@ -22,6 +22,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "depth_cue",
             "encoding",
             "text",
+            "size",
             "color_target",
             "frame",
             "pass",

@@ -110,7 +110,7 @@ struct Args {
     png16: bool,
     /// Refuse a job whose estimated memory (geometry, render targets, frames, outputs) is
     /// above SIZE, e.g. 8G or 512M. Default: 90% of the memory available at start.
-    #[arg(long, value_name = "SIZE", value_parser = budget::parse_size)]
+    #[arg(long, value_name = "SIZE", value_parser = vkshade::size::parse)]
     max_memory: Option<u64>,
 }
 
@@ -547,8 +547,8 @@ fn run(args: &Args) -> Result<()> {
     if let Some(peak) = budget::peak_resident_bytes() {
         say!(
             "memory                  peak {}, estimate {}, {}",
-            budget::size(peak),
-            budget::size(need.total()),
+            vkshade::size::format(peak),
+            vkshade::size::format(need.total()),
             budget.describe()
         );
     }

@@ -17,6 +17,7 @@ use crate::interface::Kind;
 use crate::interface::FLAT_GROUP_SIZE;
 use crate::pass::{self, Per};
 use crate::plan::{ColorTarget, RenderPlan};
+use crate::size;
 
 /// Most lights the generic pipeline's array holds (the device's uniform range may lower it).
 const GENERIC_LIGHT_CAPACITY: u32 = 256;
@@ -112,8 +113,8 @@ impl Shape {
                      once ({}): lower image.width/height, image.msaa or image.supersample",
                     scene.width,
                     scene.height,
-                    size(largest),
-                    size(limits.memory_allocation_size)
+                    size::format(largest),
+                    size::format(limits.memory_allocation_size)
                 ),
             });
         }
@@ -121,13 +122,13 @@ impl Shape {
             return Err(Error::DeviceLimit {
                 setting: "image.width/height",
                 message: format!(
-                    "image {}×{} needs {} MiB of render targets, more than this device's largest \
-                     memory heap ({} MiB): lower image.width/height, image.msaa or \
+                    "image {}×{} needs {} of render targets, more than this device's largest \
+                     memory heap ({}): lower image.width/height, image.msaa or \
                      image.supersample",
                     scene.width,
                     scene.height,
-                    needed >> 20,
-                    heap >> 20
+                    size::format(needed),
+                    size::format(heap)
                 ),
             });
         }
@@ -206,8 +207,8 @@ impl Shape {
                         "the scene's {name} take {}, more than this device allocates at once \
                          ({}): use fewer or coarser objects (shape segments, rings, sides, \
                          divisions; a decimated mesh)",
-                        size(bytes),
-                        size(most)
+                        size::format(bytes),
+                        size::format(most)
                     ),
                 });
             }
@@ -224,15 +225,6 @@ impl Shape {
             });
         }
         Ok(())
-    }
-}
-
-/// A byte count for a message: MiB, or KiB below one MiB.
-fn size(bytes: u64) -> String {
-    if bytes >= 1 << 20 {
-        format!("{} MiB", bytes >> 20)
-    } else {
-        format!("{} KiB", bytes.div_ceil(1024))
     }
 }
 
