@@ -9,6 +9,8 @@
 //! eye space, upload, device buffers), the render targets, the frames read back, and the
 //! encoded outputs.
 
+use std::path::Path;
+
 use crate::error::{Error, Result};
 use crate::size;
 
@@ -212,26 +214,67 @@ pub fn available_memory() -> Option<u64> {
     )
 }
 
-/// Room left under this process's cgroup memory limit (v2 `memory.max`, or v1
-/// `memory.limit_in_bytes`), if it has one.
+/// Room left under this process's cgroup memory limits, if it has any: the least, over its own
+/// group and every group above it, of the limit less the usage (cgroup v2 `memory.max` and
+/// `memory.current`, else v1 `memory.limit_in_bytes` and `memory.usage_in_bytes`). A limit
+/// set above the process's own group counts too: Slurm sets a job's on the job's group, and
+/// its tasks run in groups below it.
 fn cgroup_room() -> Option<u64> {
-    let read = |p: &str| std::fs::read_to_string(p).ok();
-    let number = |t: Option<String>| t?.trim().parse::<u64>().ok();
-    // v2: the process's own group, named in /proc/self/cgroup as "0::/path".
-    let v2 = read("/proc/self/cgroup").and_then(|t| {
-        let path = t.lines().find_map(|l| l.strip_prefix("0::"))?.to_owned();
-        let dir = format!("/sys/fs/cgroup{}", path.trim_end_matches('/'));
-        let max = number(read(&format!("{dir}/memory.max")))?; // "max" parses as None
-        let used = number(read(&format!("{dir}/memory.current"))).unwrap_or(0);
-        Some(max.saturating_sub(used))
+    let own = std::fs::read_to_string("/proc/self/cgroup").ok()?;
+    let v2 = cgroup_path(&own, None).and_then(|path| {
+        group_room(
+            Path::new("/sys/fs/cgroup"),
+            path,
+            ["memory.max", "memory.current"],
+        )
     });
-    let v1 = || {
-        let max = number(read("/sys/fs/cgroup/memory/memory.limit_in_bytes"))?;
-        let used = number(read("/sys/fs/cgroup/memory/memory.usage_in_bytes")).unwrap_or(0);
-        // "Unlimited" is written as a number near 2^63.
-        (max < 1 << 60).then(|| max.saturating_sub(used))
+    v2.or_else(|| {
+        group_room(
+            Path::new("/sys/fs/cgroup/memory"),
+            cgroup_path(&own, Some("memory")).unwrap_or("/"),
+            ["memory.limit_in_bytes", "memory.usage_in_bytes"],
+        )
+    })
+}
+
+/// The process's group in the text of `/proc/self/cgroup`: the v2 line ("0::/path") where
+/// `controller` is None, else the v1 line whose controllers include it ("4:memory:/path").
+fn cgroup_path<'a>(text: &'a str, controller: Option<&str>) -> Option<&'a str> {
+    text.lines().find_map(|line| {
+        let mut fields = line.splitn(3, ':');
+        let (id, controllers, path) = (fields.next()?, fields.next()?, fields.next()?);
+        let wanted = match controller {
+            None => id == "0" && controllers.is_empty(),
+            Some(c) => controllers.split(',').any(|x| x == c),
+        };
+        wanted.then_some(path)
+    })
+}
+
+/// The least `limit` less `usage` (file names) over the group at `path` under `root` and each
+/// group above it up to `root`; None where none has a limit. A group that is not there is
+/// skipped: in a container `root` is often the container's own group, however deep the path
+/// the kernel gives. Unlimited is "max" (v2) or a number near 2^63 (v1).
+fn group_room(root: &Path, path: &str, [limit, usage]: [&str; 2]) -> Option<u64> {
+    let number = |dir: &Path, name: &str| -> Option<u64> {
+        std::fs::read_to_string(dir.join(name))
+            .ok()?
+            .trim()
+            .parse()
+            .ok()
     };
-    v2.or_else(v1)
+    let mut dir = root.join(path.trim_start_matches('/'));
+    let mut least: Option<u64> = None;
+    while dir.starts_with(root) {
+        if let Some(max) = number(&dir, limit).filter(|&max| max < 1 << 60) {
+            let room = max.saturating_sub(number(&dir, usage).unwrap_or(0));
+            least = Some(least.map_or(room, |l| l.min(room)));
+        }
+        if !dir.pop() {
+            break;
+        }
+    }
+    least
 }
 
 /// Room under the address-space limit (`ulimit -v`), less what the process and the Vulkan
@@ -240,15 +283,14 @@ fn cgroup_room() -> Option<u64> {
 fn address_space_room() -> Option<u64> {
     const DRIVER_ADDRESS_SPACE: u64 = 768 << 20;
     let limits = std::fs::read_to_string("/proc/self/limits").ok()?;
-    let line = limits
-        .lines()
-        .find(|l| l.starts_with("Max address space"))?;
-    let soft: u64 = line["Max address space".len()..]
-        .split_whitespace()
-        .next()?
-        .parse()
-        .ok()?; // "unlimited" parses as None
-    Some(soft.saturating_sub(DRIVER_ADDRESS_SPACE))
+    Some(soft_limit(&limits, "Max address space")?.saturating_sub(DRIVER_ADDRESS_SPACE))
+}
+
+/// The soft limit on the line of /proc/self/limits that starts with `name`; None for
+/// "unlimited".
+fn soft_limit(text: &str, name: &str) -> Option<u64> {
+    let line = text.lines().find(|l| l.starts_with(name))?;
+    line[name.len()..].split_whitespace().next()?.parse().ok()
 }
 
 /// This process's peak resident size so far (Linux: VmHWM in /proc/self/status).
@@ -285,6 +327,71 @@ mod tests {
         assert_eq!(meminfo_field(text, "VmHWM:"), None);
         assert!(available_memory().is_some_and(|b| b > 0));
         assert!(peak_resident_bytes().is_some_and(|b| b > 0));
+    }
+
+    #[test]
+    fn cgroup_lines_name_the_process_group() {
+        // cgroup v2 alone, and v1 beside a v2 line (a hybrid host).
+        let v2 = "0::/system.slice/slurmstepd.scope/job_7/step_0/user/task_0\n";
+        assert_eq!(
+            cgroup_path(v2, None),
+            Some("/system.slice/slurmstepd.scope/job_7/step_0/user/task_0")
+        );
+        assert_eq!(cgroup_path(v2, Some("memory")), None);
+        let hybrid = "5:devices:/\n4:memory:/batch/42\n2:cpu,cpuacct:/batch/42\n0::/\n";
+        assert_eq!(cgroup_path(hybrid, Some("memory")), Some("/batch/42"));
+        assert_eq!(cgroup_path(hybrid, Some("cpu")), Some("/batch/42"));
+        assert_eq!(cgroup_path(hybrid, None), Some("/"));
+    }
+
+    #[test]
+    fn the_least_room_over_the_group_and_its_parents_counts() {
+        let root = std::env::temp_dir().join(format!("vkshade-cgroup-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let write = |dir: &str, name: &str, text: &str| {
+            let dir = root.join(dir);
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join(name), text).unwrap();
+        };
+        let files = ["memory.max", "memory.current"];
+        // Slurm: the job's group holds the limit, the task's says "max".
+        write("job_7", "memory.max", "4294967296\n");
+        write("job_7", "memory.current", "1073741824\n");
+        write("job_7/step_0/task_0", "memory.max", "max\n");
+        write("job_7/step_0/task_0", "memory.current", "536870912\n");
+        assert_eq!(
+            group_room(&root, "/job_7/step_0/task_0", files),
+            Some(3 << 30)
+        );
+        // A tighter limit below wins; one without its usage file counts whole.
+        write("job_7/step_0", "memory.max", "2147483648\n");
+        assert_eq!(
+            group_room(&root, "/job_7/step_0/task_0", files),
+            Some(2 << 30)
+        );
+        // No limit anywhere, a group that is not there, v1's "unlimited".
+        assert_eq!(group_room(&root, "/elsewhere", files), None);
+        write("v1", "memory.limit_in_bytes", "9223372036854771712\n");
+        let v1 = ["memory.limit_in_bytes", "memory.usage_in_bytes"];
+        assert_eq!(group_room(&root, "/v1", v1), None);
+        // The root's own limit (a container's group mounted as the root) counts too.
+        write("", "memory.max", "1048576\n");
+        assert_eq!(group_room(&root, "/", files), Some(1 << 20));
+        assert_eq!(group_room(&root, "/no/such/group", files), Some(1 << 20));
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn address_space_limits_are_read() {
+        let text = "Limit                     Soft Limit           Hard Limit           Units     \n\
+                    Max stack size            8388608              unlimited            bytes     \n\
+                    Max address space         3072000000           unlimited            bytes     \n";
+        assert_eq!(soft_limit(text, "Max address space"), Some(3_072_000_000));
+        assert_eq!(soft_limit(text, "Max stack size"), Some(8_388_608));
+        let unlimited =
+            "Max address space         unlimited            unlimited            bytes\n";
+        assert_eq!(soft_limit(unlimited, "Max address space"), None);
+        assert_eq!(soft_limit("", "Max address space"), None);
     }
 
     #[test]
