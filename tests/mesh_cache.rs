@@ -132,8 +132,9 @@ fn a_corrupt_entry_is_found_and_rebuilt() {
         b[at] ^= 0x10;
         b
     };
-    // 52 header bytes, then the libraries, warnings and the first part's name: byte 1000 is
-    // inside its first vertices, where a flipped low bit is still a valid float.
+    // 52 header bytes, then the head (libraries, warnings, part names and materials, about
+    // 400 bytes): byte 1000 is inside the first part's vertices, where a flipped low bit is
+    // still a valid float.
     let mut vertex = whole.clone();
     vertex[1000] ^= 0x01;
     let corruptions: [(&str, Vec<u8>); 8] = [
@@ -158,6 +159,65 @@ fn a_corrupt_entry_is_found_and_rebuilt() {
         assert_eq!(std::fs::read(&entry).unwrap(), whole, "{what}");
         assert_eq!(load(&obj, &normals, &cache).1, Cached::Hit, "{what}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An entry that is not one of vkshade's: a well-formed header (the key its name says) over a
+/// head whose part claims 2^26 vertices, about 1.5 GiB of arrays the file does not hold; and a
+/// FIFO where the entry should be (opening it would wait for a writer). Each is a miss that is
+/// rebuilt, without the allocation and without waiting.
+#[test]
+fn a_foreign_entry_or_a_fifo_is_rebuilt_without_allocating_or_waiting() {
+    let dir = temp_dir("foreign");
+    let obj = write_grid(&dir);
+    let cache = MeshCache::In(dir.join("cache"));
+    let normals = NormalOptions::default();
+    let expected = parsed(&obj, &normals);
+    load(&obj, &normals, &cache);
+    let entry = cache_files(&dir.join("cache")).0.remove(0);
+    let whole = std::fs::read(&entry).unwrap();
+    let varint = |mut v: u64, out: &mut Vec<u8>| loop {
+        let byte = (v & 0x7f) as u8;
+        v >>= 7;
+        if v == 0 {
+            out.push(byte);
+            break;
+        }
+        out.push(byte | 0x80);
+    };
+    // No libraries, no warnings, one part "a" without a material, 2^26 vertices, 0 indices.
+    let mut head = vec![0, 0, 1, 1, b'a', 0];
+    varint(1 << 26, &mut head);
+    varint(0, &mut head);
+    let mut payload = (head.len() as u64).to_le_bytes().to_vec();
+    payload.extend(&head);
+    payload.extend([0; 4096]);
+    // The header as written (magic, format, key), with this payload's length and no checksum.
+    let mut foreign = whole[..28].to_vec();
+    foreign.extend((payload.len() as u64).to_le_bytes());
+    foreign.extend([0; 16]);
+    foreign.extend(&payload);
+    std::fs::write(&entry, &foreign).unwrap();
+    let (loaded, state) = load(&obj, &normals, &cache);
+    assert!(
+        matches!(&state, Cached::Rebuilt(why) if why.contains("arrays")),
+        "{state:?}"
+    );
+    assert_eq!(loaded, expected);
+    assert_eq!(std::fs::read(&entry).unwrap(), whole);
+
+    std::fs::remove_file(&entry).unwrap();
+    let made = Command::new("mkfifo").arg(&entry).status().unwrap();
+    assert!(made.success());
+    let (loaded, state) = load(&obj, &normals, &cache);
+    assert_eq!(state, Cached::Rebuilt("not a regular file".into()));
+    assert_eq!(loaded, expected);
+    assert_eq!(
+        std::fs::read(&entry).unwrap(),
+        whole,
+        "the FIFO is replaced"
+    );
+    assert_eq!(load(&obj, &normals, &cache).1, Cached::Hit);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -4,16 +4,20 @@
 //! again reads the result instead of parsing it.
 //!
 //! Entries are written whole to a temporary file in the cache folder and renamed into place, so
-//! concurrent writers each leave a complete entry (the last rename wins). Every read checks the
-//! magic, the format, the key, the length and a checksum of the payload, then the payload's own
-//! lengths and indices: a truncated or corrupt entry is a warning and is rebuilt, never a crash.
+//! concurrent writers each leave a complete entry (the last rename wins). An entry is a fixed
+//! header, then a head in postcard's format (the material libraries, the warnings, each part's
+//! name, material and counts), then each part's arrays as raw bytes. Every read checks the
+//! magic, the format, the key, the length and a checksum of the payload, then the head (it
+//! must decode whole, and its counts must account for every byte after it) and the arrays'
+//! indices: a truncated, corrupt or foreign entry is a warning and is rebuilt, never a crash
+//! or an allocation larger than the entry.
 //! No fsync: a torn entry after a power cut fails its checksum and is rebuilt like any other.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use glam::DVec3;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use xxhash_rust::xxh3::{xxh3_128, Xxh3};
 
 use super::obj::{self, Library};
@@ -38,7 +42,7 @@ pub enum MeshCache {
 pub const CACHED_FROM_BYTES: u64 = 1 << 20;
 
 /// The entry layout's version: change it whenever the payload's encoding changes.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 const MAGIC: [u8; 8] = *b"VKSHMESH";
 /// Magic, format, key, payload length, payload checksum (XXH3-128 of the payload).
 const HEADER_BYTES: usize = 8 + 4 + 16 + 8 + 16;
@@ -231,15 +235,20 @@ fn read_entry(
     entry: &Path,
     key: u128,
 ) -> std::result::Result<Option<(LoadedObj, Vec<Library>)>, String> {
-    let file = match std::fs::File::open(entry) {
-        Ok(f) => f,
+    // A regular file only, checked before opening (opening a FIFO waits for a writer) and
+    // again on the opened file.
+    match std::fs::metadata(entry) {
+        Ok(meta) if !meta.is_file() => return Err("not a regular file".into()),
+        Ok(_) => {}
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(format!("unreadable: {e}")),
-    };
-    let size = file
-        .metadata()
-        .map_err(|e| format!("unreadable: {e}"))?
-        .len();
+    }
+    let file = std::fs::File::open(entry).map_err(|e| format!("unreadable: {e}"))?;
+    let meta = file.metadata().map_err(|e| format!("unreadable: {e}"))?;
+    if !meta.is_file() {
+        return Err("not a regular file".into());
+    }
+    let size = meta.len();
     if size < HEADER_BYTES as u64 {
         return Err(format!("{size} bytes, shorter than its header"));
     }
@@ -273,73 +282,141 @@ fn read_entry(
         left: length,
     };
     let decoded = decode(&mut r)?;
-    if r.left != 0 {
-        return Err("bytes after its end".into());
-    }
     if r.hash.digest128() != checksum {
         return Err("checksum mismatch".into());
     }
     Ok(Some(decoded))
 }
 
-/// The payload, read straight into its vectors (no copy of the whole entry in between).
+/// The payload's head: all but the vertex and index arrays, in postcard's format (serde;
+/// documented and stable since postcard 1.0). Its length comes first, as 8 bytes, and the
+/// arrays follow it raw, part by part (positions, normals, indices), so a hit reads them
+/// straight into their vectors.
+#[derive(Serialize, Deserialize)]
+struct Head {
+    /// Each material library the OBJ read: its path (the bytes of the name) and its hash.
+    libraries: Vec<(Vec<u8>, Option<u64>)>,
+    warnings: Vec<String>,
+    parts: Vec<PartHead>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct PartHead {
+    name: String,
+    material: Option<MaterialHead>,
+    /// Positions, and as many normals.
+    vertices: u64,
+    indices: u64,
+}
+
+#[derive(Serialize, Deserialize)]
+struct MaterialHead {
+    ka: [f64; 3],
+    kd: [f64; 3],
+    ks: [f64; 3],
+    ke: [f64; 3],
+    shininess: f64,
+}
+
+impl Head {
+    fn of(obj: &LoadedObj, libraries: &[Library]) -> Head {
+        let material = |m: &Material| MaterialHead {
+            ka: m.ka.to_array(),
+            kd: m.kd.to_array(),
+            ks: m.ks.to_array(),
+            ke: m.ke.to_array(),
+            shininess: m.shininess,
+        };
+        Head {
+            libraries: libraries
+                .iter()
+                .map(|l| (path_bytes(&l.path), l.hash))
+                .collect(),
+            warnings: obj.warnings.clone(),
+            parts: obj
+                .parts
+                .iter()
+                .map(|p| PartHead {
+                    name: p.name.clone(),
+                    material: p.material.as_ref().map(material),
+                    vertices: p.mesh.positions.len() as u64,
+                    indices: p.mesh.indices.len() as u64,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Bytes of one position or normal.
+const VECTOR_BYTES: u64 = 12;
+
+/// The payload: the head, then the arrays read straight into their vectors (no copy of the
+/// whole entry in between). The head's counts must account for every byte after it, so none
+/// can ask for more memory than the entry holds.
 fn decode(r: &mut Reader) -> std::result::Result<(LoadedObj, Vec<Library>), String> {
-    let libraries = (0..r.u32()?)
-        .map(|_| {
-            let path = bytes_path(&r.bytes()?);
-            let hash = match r.u8()? {
-                0 => None,
-                _ => Some(r.u64()?),
-            };
-            Ok(Library { path, hash })
+    let head_bytes = u64::from_le_bytes(r.array()?);
+    let head = r.bytes(head_bytes)?;
+    let head: Head = match postcard::take_from_bytes(&head) {
+        Ok((head, [])) => head,
+        Ok(_) => return Err("bytes after its head".into()),
+        Err(e) => return Err(format!("its head does not decode ({e})")),
+    };
+    let arrays = head.parts.iter().try_fold(0u64, |sum, p| {
+        let vectors = p.vertices.checked_mul(2 * VECTOR_BYTES)?;
+        sum.checked_add(vectors)?
+            .checked_add(p.indices.checked_mul(4)?)
+    });
+    if arrays != Some(r.left) {
+        return Err(format!(
+            "its head counts arrays of {} bytes, and {} follow it",
+            arrays.map_or_else(|| "too many".into(), |n| n.to_string()),
+            r.left
+        ));
+    }
+    let libraries = head
+        .libraries
+        .into_iter()
+        .map(|(path, hash)| Library {
+            path: bytes_path(&path),
+            hash,
         })
-        .collect::<std::result::Result<Vec<_>, String>>()?;
-    let warnings = (0..r.u32()?)
-        .map(|_| r.string())
-        .collect::<std::result::Result<Vec<_>, String>>()?;
-    let parts = (0..r.u32()?)
-        .map(|_| {
-            let name = r.string()?;
-            let material = match r.u8()? {
-                0 => None,
-                _ => {
-                    let mut v = [0.0; 13];
-                    for x in &mut v {
-                        *x = f64::from_bits(r.u64()?);
-                    }
-                    let at = |i: usize| DVec3::new(v[i], v[i + 1], v[i + 2]);
-                    Some(Material {
-                        ka: at(0),
-                        kd: at(3),
-                        ks: at(6),
-                        ke: at(9),
-                        shininess: v[12],
-                    })
-                }
-            };
+        .collect();
+    let parts = head
+        .parts
+        .into_iter()
+        .map(|p| {
             let mesh = Mesh {
-                positions: r.pods()?,
-                normals: r.pods()?,
-                indices: r.pods()?,
+                positions: r.pods(p.vertices)?,
+                normals: r.pods(p.vertices)?,
+                indices: r.pods(p.indices)?,
             };
             let count = mesh.positions.len();
-            if mesh.normals.len() != count || !mesh.indices.len().is_multiple_of(3) {
-                return Err(format!("part `{name}` has inconsistent lengths"));
+            if !mesh.indices.len().is_multiple_of(3) {
+                return Err(format!("part `{}` ends in a partial triangle", p.name));
             }
             if mesh.indices.par_iter().any(|&i| i as usize >= count) {
-                return Err(format!("part `{name}` names a vertex it does not have"));
+                return Err(format!("part `{}` names a vertex it does not have", p.name));
             }
+            let material = p.material.map(|m| Material {
+                ka: m.ka.into(),
+                kd: m.kd.into(),
+                ks: m.ks.into(),
+                ke: m.ke.into(),
+                shininess: m.shininess,
+            });
             Ok(MeshPart {
-                name,
+                name: p.name,
                 mesh,
                 material,
             })
         })
         .collect::<std::result::Result<Vec<_>, String>>()?;
+    let warnings = head.warnings;
     Ok((LoadedObj { parts, warnings }, libraries))
 }
 
-/// Write the entry for `obj` under `entry`, through a temporary file beside it.
+/// Write the entry for `obj` under `entry`, through a temporary file beside it: the header,
+/// the head's length and the head, then each part's arrays from the mesh itself.
 fn write_entry(
     folder: &Path,
     entry: &Path,
@@ -348,89 +425,52 @@ fn write_entry(
     libraries: &[Library],
 ) -> std::io::Result<()> {
     use std::io::Write;
-    let payload = encode(obj, libraries);
+    if let Some(p) = obj
+        .parts
+        .iter()
+        .find(|p| p.mesh.normals.len() != p.mesh.positions.len())
+    {
+        return Err(std::io::Error::other(format!(
+            "part `{}` has {} normals for {} positions",
+            p.name,
+            p.mesh.normals.len(),
+            p.mesh.positions.len()
+        )));
+    }
+    let head = postcard::to_allocvec(&Head::of(obj, libraries)).map_err(std::io::Error::other)?;
+    let head_bytes = (head.len() as u64).to_le_bytes();
+    let mut pieces: Vec<&[u8]> = vec![&head_bytes, &head];
+    for p in &obj.parts {
+        // Little-endian, the only byte order vkshade runs on.
+        pieces.push(bytemuck::cast_slice(&p.mesh.positions));
+        pieces.push(bytemuck::cast_slice(&p.mesh.normals));
+        pieces.push(bytemuck::cast_slice(&p.mesh.indices));
+    }
+    let mut checksum = Xxh3::new();
+    pieces.iter().for_each(|piece| checksum.update(piece));
+    let length: u64 = pieces.iter().map(|piece| piece.len() as u64).sum();
     let mut header = Vec::with_capacity(HEADER_BYTES);
     header.extend(MAGIC);
     header.extend(FORMAT.to_le_bytes());
     header.extend(key.to_le_bytes());
-    header.extend((payload.len() as u64).to_le_bytes());
-    header.extend(xxh3_128(&payload).to_le_bytes());
+    header.extend(length.to_le_bytes());
+    header.extend(checksum.digest128().to_le_bytes());
     std::fs::create_dir_all(folder)?;
     let mut file = tempfile::Builder::new()
         .prefix(".")
         .suffix(".tmp")
         .tempfile_in(folder)?;
     file.write_all(&header)?;
-    file.write_all(&payload)?;
+    for piece in pieces {
+        file.write_all(piece)?;
+    }
     file.persist(entry).map_err(|e| e.error)?;
     Ok(())
 }
 
-fn encode(obj: &LoadedObj, libraries: &[Library]) -> Vec<u8> {
-    let size: usize = obj
-        .parts
-        .iter()
-        .map(|p| 24 * p.mesh.positions.len() + 4 * p.mesh.indices.len() + 256)
-        .sum();
-    let mut w = Writer(Vec::with_capacity(size));
-    w.u32(libraries.len() as u32);
-    for l in libraries {
-        w.bytes(&path_bytes(&l.path));
-        match l.hash {
-            None => w.0.push(0),
-            Some(h) => {
-                w.0.push(1);
-                w.u64(h);
-            }
-        }
-    }
-    w.u32(obj.warnings.len() as u32);
-    for warning in &obj.warnings {
-        w.bytes(warning.as_bytes());
-    }
-    w.u32(obj.parts.len() as u32);
-    for p in &obj.parts {
-        w.bytes(p.name.as_bytes());
-        match &p.material {
-            None => w.0.push(0),
-            Some(m) => {
-                w.0.push(1);
-                for x in [m.ka, m.kd, m.ks, m.ke].iter().flat_map(|v| v.to_array()) {
-                    w.u64(x.to_bits());
-                }
-                w.u64(m.shininess.to_bits());
-            }
-        }
-        w.pods(&p.mesh.positions);
-        w.pods(&p.mesh.normals);
-        w.pods(&p.mesh.indices);
-    }
-    w.0
-}
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u32(&mut self, v: u32) {
-        self.0.extend(v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend(v.to_le_bytes());
-    }
-    fn bytes(&mut self, b: &[u8]) {
-        self.u64(b.len() as u64);
-        self.0.extend_from_slice(b);
-    }
-    /// A count, then the values' bytes (little-endian: the only byte order vkshade runs on).
-    fn pods<T: bytemuck::Pod>(&mut self, values: &[T]) {
-        self.u64(values.len() as u64);
-        self.0.extend_from_slice(bytemuck::cast_slice(values));
-    }
-}
-
-/// Reads what [`Writer`] wrote from the entry file, hashing every byte it reads; every read
-/// is bounded by what the header says is left, so a corrupt payload is an error, and never a
-/// huge allocation.
+/// Reads the payload from the entry file, hashing every byte it reads; every read is bounded
+/// by what the header says is left, so a corrupt payload is an error and never a huge
+/// allocation, and an allocation that fails is an error too.
 struct Reader {
     file: std::io::BufReader<std::fs::File>,
     hash: Xxh3,
@@ -454,34 +494,22 @@ impl Reader {
         self.fill(&mut out)?;
         Ok(out)
     }
-    fn u8(&mut self) -> std::result::Result<u8, String> {
-        Ok(self.array::<1>()?[0])
+    fn bytes(&mut self, n: u64) -> std::result::Result<Vec<u8>, String> {
+        self.pods(n)
     }
-    fn u32(&mut self) -> std::result::Result<u32, String> {
-        self.array().map(u32::from_le_bytes)
-    }
-    fn u64(&mut self) -> std::result::Result<u64, String> {
-        self.array().map(u64::from_le_bytes)
-    }
-    fn bytes(&mut self) -> std::result::Result<Vec<u8>, String> {
-        let n = self.u64()?;
-        if n > self.left {
+    /// `count` values, read as their bytes.
+    fn pods<T: bytemuck::Pod + Default>(
+        &mut self,
+        count: u64,
+    ) -> std::result::Result<Vec<T>, String> {
+        let bytes = count.checked_mul(std::mem::size_of::<T>() as u64);
+        if bytes.is_none_or(|n| n > self.left) {
             return Err("a length runs past its end".into());
         }
-        let mut out = vec![0; n as usize];
-        self.fill(&mut out)?;
-        Ok(out)
-    }
-    fn string(&mut self) -> std::result::Result<String, String> {
-        String::from_utf8(self.bytes()?).map_err(|_| "a name is not UTF-8".into())
-    }
-    fn pods<T: bytemuck::Pod + Default + Clone>(&mut self) -> std::result::Result<Vec<T>, String> {
-        let count = self.u64()?;
-        let size = std::mem::size_of::<T>() as u64;
-        if count.checked_mul(size).is_none_or(|n| n > self.left) {
-            return Err("a length runs past its end".into());
-        }
-        let mut out = vec![T::default(); count as usize];
+        let mut out = Vec::new();
+        out.try_reserve_exact(count as usize)
+            .map_err(|_| format!("no memory for {count} values"))?;
+        out.resize(count as usize, T::default());
         self.fill(bytemuck::cast_slice_mut::<T, u8>(&mut out))?;
         Ok(out)
     }
