@@ -329,6 +329,60 @@ fn render(dir: &Path, cache: &Path, env: &[(&str, &str)], args: &[&str]) -> Vec<
     std::fs::read(out).unwrap()
 }
 
+/// The README's rule for the folder, without VKSHADE_CACHE_DIR: `$XDG_CACHE_HOME/vkshade`
+/// when XDG_CACHE_HOME is absolute, else `$HOME/.cache/vkshade`.
+#[test]
+fn the_cache_folder_follows_xdg_then_home() {
+    let dir = temp_dir("folder");
+    write_grid(&dir);
+    std::fs::write(
+        dir.join("grid.toml"),
+        "[camera]\neye = [0.5, 1.2, 1.6]\ntarget = [0.5, 0.0, 0.5]\n\
+         [[objects]]\nmesh = \"grid.obj\"\n[[lights]]\nkind = \"point\"\nposition = [1, 3, 2]\n",
+    )
+    .unwrap();
+    let path = |p: &str| dir.join(p).to_str().unwrap().to_owned();
+    let cases = [
+        (Some(path("xdg")), "home", "xdg/vkshade"),
+        (
+            Some("relative/cache".to_owned()),
+            "home",
+            "home/.cache/vkshade",
+        ),
+        (None, "home2", "home2/.cache/vkshade"),
+    ];
+    for (xdg, home, expected) in cases {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_render"));
+        command
+            .current_dir(&dir)
+            .args([
+                "grid.toml",
+                "-o",
+                "grid.png",
+                "--width",
+                "32",
+                "--height",
+                "24",
+            ])
+            .env_remove("VKSHADE_VALIDATE")
+            .env_remove("VKSHADE_NO_CACHE")
+            .env_remove("VKSHADE_CACHE_DIR")
+            .env_remove("XDG_CACHE_HOME")
+            .env("HOME", path(home));
+        if let Some(xdg) = &xdg {
+            command.env("XDG_CACHE_HOME", xdg);
+        }
+        common::assert_ok(&command.output().expect("run render"));
+        assert_eq!(
+            cache_files(&dir.join(expected)).0.len(),
+            1,
+            "XDG_CACHE_HOME={xdg:?}, HOME={home}: no entry in {expected}"
+        );
+    }
+    assert!(!dir.join("relative").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn no_cache_writes_nothing_and_a_hit_renders_the_same_image() {
     let dir = temp_dir("cli");

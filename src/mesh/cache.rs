@@ -64,8 +64,11 @@ pub enum Cached {
 
 impl MeshCache {
     /// The cache the environment asks for: none when `VKSHADE_NO_CACHE` is set (to anything
-    /// but `0`), else `VKSHADE_CACHE_DIR`, else `$XDG_CACHE_HOME/vkshade`, else
-    /// `~/.cache/vkshade`; none when neither HOME nor XDG_CACHE_HOME is set.
+    /// but `0`), else `VKSHADE_CACHE_DIR`, else `vkshade` in the user's cache folder as the
+    /// dirs crate finds it: on Linux `$XDG_CACHE_HOME` (when absolute, as the XDG rules ask),
+    /// else `~/.cache`, the home from HOME or, where HOME is unset or empty, the password
+    /// database; on macOS `~/Library/Caches`, on Windows the local application data. None
+    /// where there is no such folder.
     pub fn from_env() -> MeshCache {
         let var = |name| std::env::var_os(name).filter(|v| !v.is_empty());
         if var("VKSHADE_NO_CACHE").is_some_and(|v| v != "0") {
@@ -74,15 +77,7 @@ impl MeshCache {
         if let Some(dir) = var("VKSHADE_CACHE_DIR") {
             return MeshCache::In(dir.into());
         }
-        // The XDG base directory rules: a relative XDG_CACHE_HOME is to be ignored.
-        let xdg = var("XDG_CACHE_HOME").map(PathBuf::from);
-        if let Some(dir) = xdg.filter(|d| d.is_absolute()) {
-            return MeshCache::In(dir.join("vkshade"));
-        }
-        match var("HOME") {
-            Some(home) => MeshCache::In(Path::new(&home).join(".cache/vkshade")),
-            None => MeshCache::Off,
-        }
+        dirs::cache_dir().map_or(MeshCache::Off, |dir| MeshCache::In(dir.join("vkshade")))
     }
 
     /// As [`from_env`](Self::from_env), or off where the command line says `--no-cache`.
