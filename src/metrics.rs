@@ -195,7 +195,10 @@ impl Accumulator {
     }
 }
 
-/// The `q` quantile of sorted values, by linear interpolation between neighbours.
+/// The `q` quantile of sorted values, by linear interpolation between neighbours (Hyndman and
+/// Fan's type 7, NumPy's and R's default). Not statrs: its `quantile` is type 8, which moves
+/// every p99 in the benchmark's tables (0.99 of 0..=4 is 4 there, 3.96 here), and it works on
+/// its own copy of the data, which here is every pixel's error, already sorted.
 pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
