@@ -33,5 +33,6 @@ pub mod plan;
 pub mod prepare;
 pub mod reference;
 pub mod shaders;
+pub mod size;
 pub mod text;
 pub mod values;
