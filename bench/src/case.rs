@@ -346,12 +346,17 @@ pub fn run_case(
             last[i] = Some(frame);
         }
     }
-    let adaptive = Program::Shade(ShadingMode::Adaptive);
-    let sort = if programs.contains(&adaptive) {
-        renderer.render_program(adaptive)?;
-        Some(vkshade::adaptive::sort(&renderer.triangle_values()?))
-    } else {
-        None
+    // The mode that sorts its triangles (adaptive), drawn once more for its sort.
+    let sorting = programs
+        .iter()
+        .copied()
+        .find(|p| matches!(p, Program::Shade(m) if m.sorts()));
+    let sort = match sorting {
+        Some(program) => {
+            renderer.render_program(program)?;
+            Some(vkshade::adaptive::sort(&renderer.triangle_values()?))
+        }
+        None => None,
     };
     drop(renderer);
 
