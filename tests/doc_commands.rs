@@ -437,17 +437,15 @@ fn the_extractor_finds_blocks_spans_and_scripts() {
     );
 }
 
-/// The folder `scripts/run.sh` builds into for the copy: a target folder of the outer build's
-/// own, so the dependencies compile once and are reused by later runs of this test.
+/// The folder `scripts/run.sh` builds into for the copy: the outer build's own target folder,
+/// so the copy's release build reuses the release dependencies `.ci/run`'s
+/// `scripts/run.sh render` compiled (a folder of its own compiled them all a second time,
+/// about 3 minutes of a fresh CI run); only the copy's own crates compile again, under the
+/// copy's path. Cargo takes the folder's lock only while it builds, not while tests run.
 fn copy_target_dir() -> PathBuf {
     let render = Path::new(env!("CARGO_BIN_EXE_render"));
     // target/<profile>/render -> target/
-    render
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("doc-commands")
+    render.parent().unwrap().parent().unwrap().to_path_buf()
 }
 
 fn shell(copy: &Path, target: &Path, command: &str) -> std::process::Output {
