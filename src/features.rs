@@ -56,10 +56,8 @@ fn pulled_modes() -> String {
         .filter(|m| m.pulls_vertices())
         .map(|m| m.name)
         .collect();
-    match names.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} and {last} modes", rest.join(", ")),
-        _ => format!("{} mode", names.join("")),
-    }
+    let noun = if names.len() > 1 { "modes" } else { "mode" };
+    format!("{} {noun}", crate::shading::join_names(&names, "and"))
 }
 
 impl Features {

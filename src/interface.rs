@@ -74,15 +74,6 @@ const fn storage(number: u32, glsl: &'static str, buffer: Buffer) -> Binding {
     }
 }
 
-/// The binding that holds `holds`.
-pub fn binding_of(holds: Holds) -> &'static Binding {
-    BINDINGS
-        .iter()
-        .find(|b| b.holds == holds)
-        // Every `Holds` value has its row: `every_buffer_has_one_binding` proves it.
-        .unwrap_or_else(|| panic!("no binding holds {holds:?}"))
-}
-
 /// `Light.position.w`: what kind of light it is (the generic light loop branches on it).
 pub mod light_kind {
     pub const POINT: u32 = 0;

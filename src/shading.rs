@@ -297,6 +297,14 @@ impl ShadingMode {
     }
 }
 
+/// Names as a sentence lists them: "a, b or c" with `joint` "or", "a" alone.
+pub fn join_names(names: &[&str], joint: &str) -> String {
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} {joint} {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
+
 const fn lit_count() -> usize {
     let (mut i, mut n) = (0, 0);
     while i < MODES.len() {

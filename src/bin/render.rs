@@ -142,10 +142,7 @@ const STDOUT_CLOSED: ExitCode = ExitCode::SUCCESS;
 /// The command line, with the help texts that list modes read off the mode table.
 fn parse_args() -> std::result::Result<Args, clap::Error> {
     use clap::{CommandFactory, FromArgMatches};
-    let names = |modes: Vec<&str>| match modes.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
-        _ => modes.join(""),
-    };
+    let names = |modes: Vec<&str>, joint| vkshade::shading::join_names(&modes, joint);
     let all: Vec<&str> = ShadingMode::ALL.iter().map(|m| m.name()).collect();
     let with_prepass: Vec<&str> = vkshade::shading::MODES
         .iter()
@@ -162,14 +159,14 @@ fn parse_args() -> std::result::Result<Args, clap::Error> {
             a.help(format!(
                 "Shading mode: {} (default: the scene's); a comma-separated list (e.g. \
                  phong,quadratic) or all (every lit mode) renders each and a side-by-side sheet",
-                names(all)
+                names(all, "or")
             ))
         })
         .mut_arg("no_depth_prepass", |a| {
             a.help(format!(
                 "Shade the {} modes without the depth pre-pass (hidden surfaces are then \
                  shaded too)",
-                names(with_prepass).replace(" or ", " and ")
+                names(with_prepass, "and")
             ))
         });
     Args::from_arg_matches_mut(&mut command.try_get_matches()?)

@@ -124,10 +124,9 @@ unsafe extern "system" fn on_validation_message(
     data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
     user: *mut c_void,
 ) -> vk::Bool32 {
-    // SAFETY: `user` is `Arc::as_ptr` of the ValidationLog that `messenger_info` was given: the
-    // `log` local of `Context::new` while the instance is created (and destroyed on its error
-    // paths), then `Context::log`, which is dropped only after `Context::drop` has destroyed the
-    // messenger and the instance, so the layer cannot call this with a dangling pointer.
+    // The layer calls this only while the instance or messenger lives, and the ValidationLog
+    // (`Context::new`'s `log`, then `Context::log`) outlives both (`Context::drop`).
+    // SAFETY: `user` is `Arc::as_ptr` of that live ValidationLog (`messenger_info`).
     let log = unsafe { &*(user as *const ValidationLog) };
     // SAFETY: the layer passes callback data that is valid for the duration of this call, or
     // null (then `as_ref` gives None); the reference does not leave this function.
@@ -211,10 +210,9 @@ impl Context {
     }
 
     pub fn new(options: &ContextOptions) -> Result<Self> {
-        // SAFETY: loads the system's libvulkan and its entry points; `entry` keeps the library
-        // loaded and ends in `Context::_entry`, which drops after `Context::drop` has destroyed
-        // the instance and device made through it (on an error return it is the first local,
-        // so the last dropped).
+        // `entry` keeps libvulkan loaded: it ends in `Context::_entry`, dropped after the
+        // instance and device (on an error return it is the first local, so dropped last).
+        // SAFETY: loads the system's libvulkan and its entry points, kept alive as above.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| {
             Error::Setup(format!(
                 "cannot load the Vulkan loader ({e}): install it (Debian/Ubuntu: apt-get install \
@@ -255,29 +253,29 @@ impl Context {
                 .push_next(&mut features)
                 .push_next(&mut chained_messenger);
         }
-        // SAFETY: `info` points at `app`, `layers`, `extensions`, `features` and
-        // `chained_messenger`, locals that outlive the call; the chained messenger writes into
-        // `log`, which outlives the instance (see `on_validation_message`).
-        let instance =
-            unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
-                vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::Setup(
-                    "no Vulkan driver found: install one (Debian/Ubuntu: apt-get install \
+        // `info` points at `app`, `layers`, `extensions`, `features` and `chained_messenger`;
+        // the chained messenger writes into `log`, which outlives the instance.
+        // SAFETY: every pointer in `info` is a local that outlives the call.
+        let made = unsafe { entry.create_instance(&info, None) };
+        let instance = made.map_err(|result| match result {
+            vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::Setup(
+                "no Vulkan driver found: install one (Debian/Ubuntu: apt-get install \
                  mesa-vulkan-drivers, which provides the CPU driver lavapipe)"
-                        .into(),
-                ),
-                result => Error::Vulkan {
-                    call: "vkCreateInstance",
-                    result,
-                },
-            })?;
+                    .into(),
+            ),
+            result => Error::Vulkan {
+                call: "vkCreateInstance",
+                result,
+            },
+        })?;
 
         let debug = if validate {
             let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
-            // SAFETY: `instance` was created just above and is live; the create info is a
-            // temporary that outlives the call, and its user data `log` outlives the messenger,
-            // which `Context::drop` (or `Partial` on an error path) destroys before the instance.
-            let messenger =
-                unsafe { loader.create_debug_utils_messenger(&messenger_info(&log), None) };
+            // Its user data `log` outlives the messenger, which `Context::drop` (or `Partial` on
+            // an error path) destroys before the instance.
+            let info = messenger_info(&log);
+            // SAFETY: `instance` was created just above and is live; `info` outlives the call.
+            let messenger = unsafe { loader.create_debug_utils_messenger(&info, None) };
             match messenger {
                 Ok(m) => Some((loader, m)),
                 Err(e) => {
@@ -313,11 +311,11 @@ impl Context {
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
         let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info);
-        // SAFETY: `physical` was enumerated from the live `instance`; `device_info` points at
-        // `queue_info` and `priorities`, locals that outlive the call, and `queue_family` is one
-        // of `physical`'s graphics families (`pick_device`).
-        let device =
-            unsafe { instance.create_device(physical, &device_info, None) }.vk("vkCreateDevice")?;
+        // `physical` comes from the live `instance`, and `queue_family` is one of its graphics
+        // families (`pick_device`).
+        // SAFETY: `device_info` points at `queue_info` and `priorities`, which outlive the call.
+        let made = unsafe { instance.create_device(physical, &device_info, None) };
+        let device = made.vk("vkCreateDevice")?;
         // SAFETY: `device` was just created with one queue of `queue_family` (`queue_info`), so
         // queue 0 of that family exists; the handle is used only while `device` lives.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
@@ -484,10 +482,9 @@ impl Drop for Partial {
             unsafe { loader.destroy_debug_utils_messenger(messenger, None) };
         }
         if let Some(instance) = self.instance.take() {
-            // SAFETY: an error return of `Context::new`: its device, if one was created, was
-            // destroyed before this (allocator failure) or never made, and the messenger, if
-            // any, is destroyed above; the log the chained messenger writes into is a local
-            // declared before `partial`, so it is still alive.
+            // An error return of `Context::new`: the device was destroyed before this or never
+            // made; the chained messenger's log is a local declared before `partial`.
+            // SAFETY: nothing made from `instance` is left (the messenger went just above).
             unsafe { instance.destroy_instance(None) };
         }
     }

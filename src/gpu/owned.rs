@@ -65,10 +65,9 @@ impl<T: Destroy> Owned<'_, T> {
 
 impl<T: Destroy> Drop for Owned<'_, T> {
     fn drop(&mut self) {
-        // SAFETY: `handle` was created from `self.ctx.device` (by `Context::create` or handed
-        // to `Context::own`), and this `Owned` is its only owner, dropped once; the GPU is done
-        // with it: `Renderer::drop` waits for the device to be idle before its parts drop, and
-        // parts dropped by a `?` in `Renderer::with_plan` were never submitted.
+        // The GPU is done with it: `Renderer::drop` waits for the device to be idle before its
+        // parts drop, and parts dropped by a `?` in `Renderer::with_plan` were never submitted.
+        // SAFETY: `handle` came from `self.ctx.device`; this `Owned`, its only owner, drops once.
         unsafe { self.handle.destroy(&self.ctx.device) };
         self.ctx.steps.live.fetch_sub(1, Ordering::Relaxed);
     }
