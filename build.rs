@@ -2,11 +2,15 @@
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
 //! file:line message. A stage that tests one of `VARIANTS`' defines (itself or through an
 //! include) gets a variant compiled with it: screen-linear, two-sided, generic.
-//! `#include "interface.glsl"` is generated from src/interface.rs, the one place where the
-//! binding numbers, light-kind codes and specialization constants are written.
+//! `#include "interface.glsl"` is generated from src/interface.rs and src/blocks.rs, the one
+//! place where the binding numbers, light-kind codes, specialization constants and the uniform
+//! and push-constant blocks are written.
 
 use std::path::{Path, PathBuf};
 
+#[allow(dead_code)]
+#[path = "src/blocks.rs"]
+mod blocks;
 #[allow(dead_code)] // the renderer uses the rest of it
 #[path = "src/interface.rs"]
 mod interface;
@@ -46,6 +50,7 @@ fn main() {
     println!("cargo:rerun-if-changed=glsl");
     println!("cargo:rerun-if-changed=src/interface.rs");
     println!("cargo:rerun-if-changed=src/pass.rs");
+    println!("cargo:rerun-if-changed=src/blocks.rs");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let header = interface::glsl_header();
     // Written out too, for a person reading the shaders.
@@ -105,7 +110,7 @@ fn main() {
             options.set_include_callback(|name, _kind, _from, _depth| {
                 if name == "interface.glsl" {
                     return Ok(shaderc::ResolvedInclude {
-                        resolved_name: "interface.glsl (generated from src/interface.rs)".into(),
+                        resolved_name: "interface.glsl (generated from src/interface.rs, src/blocks.rs)".into(),
                         content: header.clone(),
                     });
                 }

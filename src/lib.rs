@@ -10,6 +10,7 @@ pub use error::{Error, Result};
 pub mod adaptive;
 pub mod antialias;
 pub mod batch;
+pub mod blocks;
 pub mod budget;
 #[cfg(feature = "cli")]
 pub mod cli;

@@ -26,6 +26,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "color_target",
             "frame",
             "pass",
+            "blocks",
             "interface",
             "shading",
             "antialias",

@@ -6,12 +6,13 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
+use crate::blocks::{GpuDraw, GpuLight, GpuPush};
 use crate::error::{Error, Result};
 use crate::gpu::context::Context;
 use crate::gpu::memory::Buffer;
 use crate::gpu::owned::Owned;
 use crate::gpu::slices::{self, Slice, Window, WindowSizes};
-use crate::gpu::upload::{GpuDraw, GpuLight, GpuPush, Packed};
+use crate::gpu::upload::Packed;
 use crate::interface::{Binding, Holds, Kind, BINDINGS};
 use crate::pass::{self, Per};
 use crate::plan::RenderPlan;

@@ -7,12 +7,13 @@ use ash::vk;
 
 use super::bindings::{self, element_count, UniformLayout};
 use super::DEPTH_FORMAT;
+use crate::blocks::{GpuDraw, GpuFrame, GpuLight, GpuPush};
 use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::context::Context;
 use crate::gpu::limits::DeviceLimits;
 use crate::gpu::slices::{SliceLimits, WindowSize, WindowSizes};
-use crate::gpu::upload::{GpuDraw, GpuFrame, GpuLight, GpuPush, GpuVertex, Packed};
+use crate::gpu::upload::{GpuVertex, Packed};
 use crate::interface::Kind;
 use crate::interface::FLAT_GROUP_SIZE;
 use crate::pass::{self, Per};

@@ -6,11 +6,11 @@ use ash::vk;
 
 use super::bindings::push_stages;
 use super::Renderer;
+use crate::blocks::GpuPush;
 use crate::error::{Error, Result, VkContext};
 use crate::gpu::context::Context;
 use crate::gpu::owned::Owned;
 use crate::gpu::slices::Slice;
-use crate::gpu::upload::GpuPush;
 use crate::interface::{Holds, FLAT_GROUP_SIZE};
 use crate::pass::{self, Fetch, Pass, Triangles};
 use crate::plan::Program;
