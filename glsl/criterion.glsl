@@ -306,6 +306,29 @@ bool add_light(Light light, uint kind, vec3 p[3], vec3 face, vec3 n[3], Material
     return true;
 }
 
+// The `count` lights of one kind from lights[first], each added while every light so far is
+// covered and the bound is within `stop`. Unrolled up to UNROLLED_LIGHTS of a kind, a loop with
+// a constant trip count beyond (lighting.glsl's add_lights says why).
+void add_light_bounds(uint kind, uint first, uint count, vec3 p[3], vec3 face, vec3 n[3],
+                      Material m, vec2 size, vec2 wn, float n2, vec2 wv, vec3 view[3],
+                      float stop, inout bool covered, inout float error, inout vec2 brightest) {
+    if (count <= UNROLLED_LIGHTS) {
+        [[unroll]] for (uint i = 0u; i < count; ++i) {
+            if (covered && error <= stop) {
+                covered = add_light(lights[first + i], kind, p, face, n, m, size, wn, n2, wv,
+                                    view, error, brightest);
+            }
+        }
+    } else {
+        [[dont_unroll]] for (uint i = 0u; i < count; ++i) {
+            if (covered && error <= stop) {
+                covered = add_light(lights[first + i], kind, p, face, n, m, size, wn, n2, wv,
+                                    view, error, brightest);
+            }
+        }
+    }
+}
+
 // The bound, in [0, 1] color units, on |Gouraud − Phong| over the triangle with eye-space
 // corners p and unit normals n (reversed for a back face under two-sided lighting). Once it
 // passes the tolerance, the lights not yet added are left out: the value is then only known to
@@ -353,31 +376,15 @@ float gouraud_error_bound(vec3 p[3], vec3 n[3], Material m) {
         return UNBOUNDED;
 #endif
     } else {
-        [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
-            if (covered && error <= stop) {
-                covered = add_light(lights[i], LIGHT_POINT, p, face, n, m, size, wn, n2, wv,
-                                    view, error, brightest);
-            }
-        }
-        [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
-            if (covered && error <= stop) {
-                covered = add_light(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, p, face, n, m,
-                                    size, wn, n2, wv, view, error, brightest);
-            }
-        }
-        [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
-            if (covered && error <= stop) {
-                covered = add_light(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, p,
-                                    face, n, m, size, wn, n2, wv, view, error, brightest);
-            }
-        }
-        [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
-            uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
-            if (covered && error <= stop) {
-                covered = add_light(lights[first + i], LIGHT_WARN, p, face, n, m, size, wn, n2,
-                                    wv, view, error, brightest);
-            }
-        }
+        add_light_bounds(LIGHT_POINT, 0u, POINT_LIGHTS, p, face, n, m, size, wn, n2, wv, view,
+                         stop, covered, error, brightest);
+        add_light_bounds(LIGHT_DIRECTIONAL, POINT_LIGHTS, DIRECTIONAL_LIGHTS, p, face, n, m,
+                         size, wn, n2, wv, view, stop, covered, error, brightest);
+        add_light_bounds(LIGHT_SPOT, POINT_LIGHTS + DIRECTIONAL_LIGHTS, SPOT_LIGHTS, p, face, n,
+                         m, size, wn, n2, wv, view, stop, covered, error, brightest);
+        add_light_bounds(LIGHT_WARN, POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS,
+                         WARN_LIGHTS, p, face, n, m, size, wn, n2, wv, view, stop, covered,
+                         error, brightest);
     }
     if (!covered) return UNBOUNDED;
     bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;

@@ -130,6 +130,24 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     return f_att * spot * (ambient + term);
 }
 
+// The `count` lights of one kind from lights[first], added to `color` in order. Every argument
+// is a specialization constant, so one branch folds away: up to UNROLLED_LIGHTS of a kind the
+// loop is unrolled (no loop overhead per frame); beyond, it stays a loop with a constant trip
+// count, since unrolling 64 lights took 4 to 20 s to compile cold, against under 1 s as a loop
+// (BENCHMARKS.md, "light loops").
+void add_lights(inout vec3 color, uint kind, uint first, uint count, vec3 P, vec3 N, vec3 V,
+                Material m) {
+    if (count <= UNROLLED_LIGHTS) {
+        [[unroll]] for (uint i = 0u; i < count; ++i) {
+            color += light_term(lights[first + i], kind, P, N, V, m);
+        }
+    } else {
+        [[dont_unroll]] for (uint i = 0u; i < count; ++i) {
+            color += light_term(lights[first + i], kind, P, N, V, m);
+        }
+    }
+}
+
 // P: eye-space point, N: unit normal, V: unit vector from P to the eye.
 vec3 illuminate(vec3 P, vec3 N, vec3 V, Material m) {
     vec3 color = vec3(0.0);
@@ -145,20 +163,12 @@ vec3 illuminate(vec3 P, vec3 N, vec3 V, Material m) {
             color += light_term(lights[i], uint(lights[i].position.w), P, N, V, m);
         }
     } else {
-        // Lights are uploaded sorted by kind: points, then directional, then spots.
-        [[unroll]] for (uint i = 0u; i < POINT_LIGHTS; ++i) {
-            color += light_term(lights[i], LIGHT_POINT, P, N, V, m);
-        }
-        [[unroll]] for (uint i = 0u; i < DIRECTIONAL_LIGHTS; ++i) {
-            color += light_term(lights[POINT_LIGHTS + i], LIGHT_DIRECTIONAL, P, N, V, m);
-        }
-        [[unroll]] for (uint i = 0u; i < SPOT_LIGHTS; ++i) {
-            color += light_term(lights[POINT_LIGHTS + DIRECTIONAL_LIGHTS + i], LIGHT_SPOT, P, N, V, m);
-        }
-        [[unroll]] for (uint i = 0u; i < WARN_LIGHTS; ++i) {
-            uint first = POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS;
-            color += light_term(lights[first + i], LIGHT_WARN, P, N, V, m);
-        }
+        // Lights are uploaded sorted by kind: points, then directional, spots, Warn.
+        add_lights(color, LIGHT_POINT, 0u, POINT_LIGHTS, P, N, V, m);
+        add_lights(color, LIGHT_DIRECTIONAL, POINT_LIGHTS, DIRECTIONAL_LIGHTS, P, N, V, m);
+        add_lights(color, LIGHT_SPOT, POINT_LIGHTS + DIRECTIONAL_LIGHTS, SPOT_LIGHTS, P, N, V, m);
+        add_lights(color, LIGHT_WARN, POINT_LIGHTS + DIRECTIONAL_LIGHTS + SPOT_LIGHTS,
+                   WARN_LIGHTS, P, N, V, m);
     }
     bool scales = GENERIC ? frame.params.w == OVERFLOW_SCALE : OVERFLOW_SCALES;
     if (scales) {

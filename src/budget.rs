@@ -24,10 +24,11 @@ pub const VERTEX_BYTES: u64 = 112;
 /// What parsing an OBJ file holds at once, per byte of the file (2.7 measured on a 127 MB
 /// file with normals and texture coordinates).
 pub const OBJ_PARSE_BYTES_PER_BYTE: u64 = 3;
-/// Compiling each mode's pipelines beyond the first (FIXED_BYTES holds one): lavapipe's LLVM
-/// holds about 5 MiB more per mode, measured cold (an empty shader cache) with flat, Gouraud,
-/// Phong, quadratic and adaptive against Phong alone (112 against 93 MiB peak).
-pub const MODE_BYTES: u64 = 8 << 20;
+/// Compiling each pipeline beyond the first (FIXED_BYTES holds one): lavapipe's LLVM holds
+/// about 2.7 MiB more per pipeline, measured cold (an empty shader cache) with the nine
+/// pipelines of flat, Gouraud, Phong, quadratic and adaptive against Phong's two (its draw and
+/// the depth pre-pass): 112 against 93 MiB peak.
+pub const PIPELINE_BYTES: u64 = 4 << 20;
 /// A float RGBA frame as read back, per pixel.
 const FRAME_TEXEL: u64 = 16;
 
@@ -108,9 +109,11 @@ impl Budget {
 /// What a job needs, by part, in bytes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Need {
-    /// Shader compilation beyond the fixed part's one mode.
+    /// Shader compilation beyond the fixed part's one pipeline.
     pub pipelines: u64,
     pub geometry: u64,
+    /// The buffers the passes write (per-triangle values, triangle lists), beyond the mesh's.
+    pub pass_buffers: u64,
     pub targets: u64,
     pub frames: u64,
     pub outputs: u64,
@@ -121,6 +124,7 @@ impl Need {
         FIXED_BYTES
             .saturating_add(self.pipelines)
             .saturating_add(self.geometry)
+            .saturating_add(self.pass_buffers)
             .saturating_add(self.targets)
             .saturating_add(self.frames)
             .saturating_add(self.outputs)
@@ -130,6 +134,7 @@ impl Need {
         let named = [
             ("pipelines", self.pipelines),
             ("geometry", self.geometry),
+            ("pass buffers", self.pass_buffers),
             ("render targets", self.targets),
             ("frames", self.frames),
             ("encoded outputs", self.outputs),
@@ -181,6 +186,7 @@ impl Pixels {
         Need {
             pipelines: 0,
             geometry,
+            pass_buffers: 0,
             targets,
             frames,
             outputs: pixels.saturating_mul(self.output_texel),
@@ -188,11 +194,13 @@ impl Pixels {
     }
 }
 
-/// What rendering `modes` modes of `pixels` over `geometry` bytes of geometry needs: the
-/// pipelines beyond the first mode's, and `pixels`' needs.
-pub fn render_need(pixels: &Pixels, geometry: u64, modes: usize) -> Need {
+/// What rendering `pixels` over `geometry` bytes of geometry needs with `pipelines` pipelines
+/// (`RenderPlan::pipeline_count`) whose passes write `pass_buffers` bytes of buffers
+/// (`RenderPlan::pass_buffer_bytes`): the pipelines beyond the first, and `pixels`' needs.
+pub fn render_need(pixels: &Pixels, geometry: u64, pipelines: usize, pass_buffers: u64) -> Need {
     Need {
-        pipelines: (modes.max(1) as u64 - 1).saturating_mul(MODE_BYTES),
+        pipelines: (pipelines.max(1) as u64 - 1).saturating_mul(PIPELINE_BYTES),
+        pass_buffers,
         ..pixels.need(geometry)
     }
 }

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use glam::DVec3;
 
 use crate::eye::EyeScene;
-use crate::interface::{constant, CONSTANTS, CONSTANT_COUNT};
+use crate::interface::{constant, CONSTANTS, CONSTANT_COUNT, UNROLLED_LIGHTS};
 use crate::scene::{Attenuation, LightKind};
 use crate::shading::{
     Cull, Evaluation, Interpolation, LightAmbient, Overflow, ShadingMode, SpecularModel, Viewer,
@@ -232,6 +232,49 @@ impl Features {
             );
         }
         s
+    }
+
+    /// How the pipelines loop over the lights, and why (`render --explain`): a specialised
+    /// pipeline unrolls each kind's loop up to `UNROLLED_LIGHTS` lights of that kind and keeps
+    /// a loop with a constant trip count beyond (glsl/lighting.glsl, `add_lights`).
+    pub fn explain_light_loops(&self, generic: bool) -> String {
+        if generic {
+            return "light loops:  one runtime loop over the frame's lights, branching on each \
+                    light's kind (--generic)"
+                .to_string();
+        }
+        let kinds = [
+            ("point", self.point_lights),
+            ("directional", self.directional_lights),
+            ("spot", self.spot_lights),
+            ("Warn", self.warn_lights),
+        ];
+        let listed = |looped: bool| -> Vec<String> {
+            kinds
+                .iter()
+                .filter(|(_, n)| *n > 0 && (*n > UNROLLED_LIGHTS) == looped)
+                .map(|(kind, n)| format!("{n} {kind}"))
+                .collect()
+        };
+        let (unrolled, looped) = (listed(false), listed(true));
+        let mut parts = Vec::new();
+        if !unrolled.is_empty() {
+            parts.push(format!(
+                "unrolled: {} (at most {UNROLLED_LIGHTS} of a kind: no loop overhead per frame)",
+                unrolled.join(", ")
+            ));
+        }
+        if !looped.is_empty() {
+            parts.push(format!(
+                "a loop of constant length: {} (over {UNROLLED_LIGHTS} of a kind: unrolled, the \
+                 first image would take seconds more to compile)",
+                looped.join(", ")
+            ));
+        }
+        if parts.is_empty() {
+            parts.push("none (no lights)".to_string());
+        }
+        format!("light loops:  {}", parts.join("; "))
     }
 
     /// The features and what the pipelines leave out, in plain words (`render --explain`).

@@ -236,6 +236,46 @@ impl Pass {
     }
 }
 
+/// The pipelines a renderer builds for `passes` (gpu/renderer/pipelines.rs): one per compute
+/// pass and per draw, and one depth-only pipeline that every pre-pass shares.
+pub fn pipeline_count(passes: &[Pass]) -> usize {
+    let per_pass = passes
+        .iter()
+        .filter(|p| matches!(p, Pass::Compute(_) | Pass::Draw(_)))
+        .count();
+    let prepass = passes.iter().any(|p| matches!(p, Pass::DepthPrepass(_)));
+    per_pass + usize::from(prepass)
+}
+
+/// Bytes of the buffers `passes`' compute passes write, for `vertices` vertices and
+/// `triangles` triangles, with a host copy of each that is read back. The mesh's own buffers,
+/// which no pass writes, are counted with its geometry (`budget::geometry_bytes`).
+pub fn written_buffer_bytes(passes: &[Pass], vertices: u64, triangles: u64) -> u64 {
+    let written = |b: Buffer| {
+        passes
+            .iter()
+            .any(|p| matches!(p, Pass::Compute(c) if c.writes.contains(&b)))
+    };
+    Buffer::ALL
+        .into_iter()
+        .filter(|&b| written(b))
+        .map(|b| {
+            let (bytes, per) = b.element();
+            let count = match per {
+                Per::Vertex => vertices,
+                Per::Index => triangles.saturating_mul(3),
+                Per::Triangle => triangles,
+            };
+            let copies = if passes.contains(&Pass::Readback(b)) {
+                2
+            } else {
+                1
+            };
+            bytes.saturating_mul(count).saturating_mul(copies)
+        })
+        .fold(0, u64::saturating_add)
+}
+
 /// A mode's passes as a plan runs them: without the depth pre-pass where it is not wanted,
 /// its draws then testing and writing depth themselves.
 pub fn resolve(passes: &[Pass], depth_prepass: bool) -> Vec<Pass> {

@@ -189,6 +189,17 @@ impl RenderPlan {
         u
     }
 
+    /// The pipelines a renderer builds for this plan (`pass::pipeline_count`).
+    pub fn pipeline_count(&self) -> usize {
+        pass::pipeline_count(&self.all_passes().copied().collect::<Vec<_>>())
+    }
+
+    /// Bytes of the buffers the plan's compute passes write (`pass::written_buffer_bytes`).
+    pub fn pass_buffer_bytes(&self, vertices: u64, triangles: u64) -> u64 {
+        let passes: Vec<Pass> = self.all_passes().copied().collect();
+        pass::written_buffer_bytes(&passes, vertices, triangles)
+    }
+
     /// Some pass reads vertex attributes through an index buffer (a draw that does not pull,
     /// or the depth pre-pass).
     pub fn reads_attributes(&self) -> bool {

@@ -432,6 +432,25 @@ pub enum Interpolation {
 mod tests {
     use super::*;
 
+    /// The memory estimate's counts, read off the passes (budget::render_need): Phong's draw
+    /// and its pre-pass, flat's per-triangle colors, adaptive's bounds (read back) and lists.
+    #[test]
+    fn the_estimate_counts_what_the_passes_declare() {
+        let passes = |m: ShadingMode| crate::pass::resolve(m.spec().passes, true);
+        let count = |m| crate::pass::pipeline_count(&passes(m));
+        let bytes = |m| crate::pass::written_buffer_bytes(&passes(m), 500, 1000);
+        assert_eq!(
+            (count(ShadingMode::Phong), bytes(ShadingMode::Phong)),
+            (2, 0)
+        );
+        assert_eq!(
+            (count(ShadingMode::Gouraud), bytes(ShadingMode::Gouraud)),
+            (1, 0)
+        );
+        assert_eq!(bytes(ShadingMode::Flat), 16 * 1000);
+        assert_eq!(bytes(ShadingMode::Adaptive), (2 * 16 + 2 * 12) * 1000);
+    }
+
     #[test]
     fn the_table_is_in_mode_order() {
         for (i, mode) in ShadingMode::ALL.into_iter().enumerate() {

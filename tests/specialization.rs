@@ -218,6 +218,25 @@ fn features_describe_the_scene() {
     assert!(text.contains("interpolation: screen-linear"), "{text}");
 }
 
+/// `--explain` says which light loops are unrolled and which stay loops, and why: a kind's
+/// loop is unrolled up to `UNROLLED_LIGHTS` lights of it.
+#[test]
+fn the_explanation_says_which_light_loops_are_unrolled() {
+    let limit = vkshade::interface::UNROLLED_LIGHTS as usize;
+    let point = "[[lights]]\nkind = \"point\"\nposition = [2.0, 3.0, 4.0]\n";
+    let directional = "[[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n";
+    let lights = format!("{}{}", point.repeat(limit + 1), directional.repeat(limit));
+    let scene = common::scene_from(&scene_text(&lights, MATERIALS[0].1, "phong"), None);
+    let f = Features::of(&EyeScene::new(&scene), &[ShadingMode::Phong]);
+    let text = f.explain_light_loops(false);
+    assert!(
+        text.contains(&format!("unrolled: {limit} directional"))
+            && text.contains(&format!("a loop of constant length: {} point", limit + 1)),
+        "{text}"
+    );
+    assert!(f.explain_light_loops(true).contains("one runtime loop"));
+}
+
 #[test]
 fn every_single_mode_renderer_is_validation_clean() {
     // Building pipelines for one mode leaves out the other modes' buffers and bindings.

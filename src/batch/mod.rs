@@ -26,6 +26,7 @@ use crate::error::{Error, Result};
 use crate::eye::EyeScene;
 use crate::gpu::{Context, ContextOptions, Renderer};
 use crate::output::{self, Existing, ImageFormat};
+use crate::pass;
 use crate::plan::{ColorTarget, Program, RenderOptions};
 use crate::prepare::Prepared;
 use crate::shading::ShadingMode;
@@ -130,7 +131,7 @@ pub fn run(
         let image = &batch.images[k];
         let job = &batch.jobs[image.job];
         let scene = &batch.scenes[job.scene];
-        let need = budget::Pixels {
+        let pixels = budget::Pixels {
             width: job.width,
             height: job.height,
             supersample: scene.antialias.supersample,
@@ -138,8 +139,19 @@ pub fn run(
             texel: 16,
             images: 1,
             output_texel: budget::output_texel(image.format.converted_bytes(), 1),
-        }
-        .need(geometry[job.scene]);
+        };
+        // Its mode's passes, as a renderer for it would run them.
+        let passes = pass::resolve(
+            Program::from(job.mode).passes(),
+            options.render.depth_prepass,
+        );
+        let (vertices, triangles) = (scene.vertex_count() as u64, scene.triangle_count() as u64);
+        let need = budget::render_need(
+            &pixels,
+            geometry[job.scene],
+            pass::pipeline_count(&passes),
+            pass::written_buffer_bytes(&passes, vertices, triangles),
+        );
         let what = crate::input::shown(&image.output);
         budget
             .check(

@@ -406,7 +406,14 @@ fn run(args: &Args) -> Result<()> {
         images,
         output_texel: budget::output_texel(format.converted_bytes(), images),
     };
-    let need = budget::render_need(&pixels, scene.geometry_bytes(), modes.len());
+    let plan = &prepared.plan;
+    let (vertices, triangles) = (scene.vertex_count() as u64, scene.triangle_count() as u64);
+    let need = budget::render_need(
+        &pixels,
+        scene.geometry_bytes(),
+        plan.pipeline_count(),
+        plan.pass_buffer_bytes(vertices, triangles),
+    );
     let what = match &args.scene {
         Some(path) => format!("{} in {} mode(s)", input::shown(path), modes.len()),
         None => format!("the default scene in {} mode(s)", modes.len()),
@@ -421,6 +428,10 @@ fn run(args: &Args) -> Result<()> {
         say!(
             "{}",
             prepared.plan.features.explain().trim_end_matches('\n')
+        );
+        say!(
+            "{}",
+            prepared.plan.features.explain_light_loops(args.generic)
         );
         say!("{}", prepared.plan.explain_passes().trim_end_matches('\n'));
         say!(

@@ -99,6 +99,8 @@ impl<'c> Renderer<'c> {
             descriptors.pipeline_layout.raw(),
             targets.render_pass.raw(),
         )?;
+        // The memory estimate counts pipelines from the plan (budget::render_need).
+        debug_assert_eq!(pipelines.count(), plan.pipeline_count());
         let commands = Commands::new(ctx)?;
         let bg = scene.background.as_vec3();
         Ok(Renderer {

@@ -61,6 +61,14 @@ impl Scene {
             .map(|p| p.mesh.triangle_count())
             .sum()
     }
+
+    pub fn vertex_count(&self) -> usize {
+        self.objects
+            .iter()
+            .flat_map(|o| &o.parts)
+            .map(|p| p.mesh.positions.len())
+            .sum()
+    }
 }
 
 /// One placed object: one or more meshes (an OBJ may hold several), each with its material.
@@ -102,13 +110,7 @@ impl Scene {
     /// The memory its geometry takes in all its copies (`budget::geometry_bytes`), or what
     /// loading it held, if more.
     pub fn geometry_bytes(&self) -> u64 {
-        let parts = self.objects.iter().flat_map(|o| &o.parts);
-        let (vertices, triangles) = parts.fold((0, 0), |(v, t), p| {
-            (
-                v + p.mesh.positions.len() as u64,
-                t + p.mesh.triangle_count() as u64,
-            )
-        });
+        let (vertices, triangles) = (self.vertex_count() as u64, self.triangle_count() as u64);
         crate::budget::geometry_bytes(vertices, triangles).max(self.loading_bytes)
     }
 }

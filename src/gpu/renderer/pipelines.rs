@@ -109,6 +109,12 @@ impl<'c> Pipelines<'c> {
         })
     }
 
+    /// How many were built.
+    pub fn count(&self) -> usize {
+        let per_pass = self.programs.iter().flat_map(|(_, p)| p).flatten().count();
+        per_pass + usize::from(self.depth_prepass.is_some())
+    }
+
     /// The pipelines built for `program`'s passes, if it was asked for.
     pub fn of(&self, program: Program) -> Option<&[Option<Owned<'c, vk::Pipeline>>]> {
         self.programs
