@@ -247,6 +247,10 @@ pub const MODES: [ModeSpec; 6] = [
 
 impl ShadingMode {
     /// Every mode, in the table's order.
+    /// The mode of a scene file that names none (`[shading] mode`): per-fragment lighting,
+    /// the model as the lecture notes define it.
+    pub const DEFAULT: ShadingMode = ShadingMode::Phong;
+
     pub const ALL: [ShadingMode; MODES.len()] = {
         let mut all = [ShadingMode::Flat; MODES.len()];
         let mut i = 0;

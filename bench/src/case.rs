@@ -207,7 +207,7 @@ pub fn scene(case: &Case) -> Scene {
             far: 10.0,
             projection: Projection::Perspective,
         },
-        mode: ShadingMode::Phong,
+        mode: ShadingMode::DEFAULT,
         model: ModelChoices {
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,

@@ -165,7 +165,7 @@ pub(super) struct ShadingFile {
 impl Default for ShadingFile {
     fn default() -> Self {
         ShadingFile {
-            mode: ShadingMode::Phong,
+            mode: ShadingMode::DEFAULT,
             specular: SpecularModel::Phong,
             flat_method: FlatMethod::Centroid,
             interpolation: Interpolation::Perspective,
