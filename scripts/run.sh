@@ -62,7 +62,33 @@ case "$cmd" in
   render) exec cargo run --release --quiet --bin render -- "$@" ;;
   test)
     python_module
-    exec cargo test "$@"
+    # With options, exactly `cargo test` with them. Without, the same targets in two lanes at
+    # once: on 2 cores one lane alone left a core idle for about a third of the run (shader
+    # compilation, a process starting, Slurm scheduling), and the lanes keep the suite under
+    # 10 minutes. Lane 1 is the documentation test and the fuzzers; lane 2 everything else.
+    [ $# -gt 0 ] && exec cargo test "$@"
+    cargo test --no-run --quiet
+    lane1=(doc_commands fuzz_obj fuzz_scene fuzz_gltf shipped_scenes)
+    lane2=()
+    for t in tests/*.rs; do
+      t=$(basename "$t" .rs)
+      [[ " ${lane1[*]} " == *" $t "* ]] || lane2+=("$t")
+    done
+    logs="${CARGO_TARGET_DIR:-$root/target}/test-lanes"
+    mkdir -p "$logs"
+    (cargo test -p vkshade $(printf -- '--test %s ' "${lane1[@]}") >"$logs/lane-1.log" 2>&1) &
+    first=$!
+    (cargo test -p vkshade --lib --bins $(printf -- '--test %s ' "${lane2[@]}") &&
+      cargo test -p vkshade-bench) >"$logs/lane-2.log" 2>&1 &
+    second=$!
+    status=0
+    wait "$first" || status=1
+    cat "$logs/lane-1.log"
+    wait "$second" || status=1
+    cat "$logs/lane-2.log"
+    [ "$status" -eq 0 ] && echo "all tests passed (two lanes; logs in $logs)" >&2 ||
+      echo "error: a test failed: see the output above (logs in $logs)" >&2
+    exit "$status"
     ;;
   python) python_module ;;
   bench) exec cargo run --release --quiet --bin bench -- "$@" ;;

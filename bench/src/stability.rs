@@ -1,7 +1,8 @@
 //! Stiff and extreme cases (numerical stability): each a scene rendered in every shading mode,
 //! checked for NaN and Inf anywhere in the float target and against the f64 reference.
-//! `tests/stability.rs` asserts the bounds; `bench --stability` (`run_report`) writes
-//! STABILITY.md from the same cases.
+//! `bench --stability` (`run_report`) writes STABILITY.md from them and fails where a result
+//! is not finite, exceeds the bound or compares no pixel; the test suite runs it
+//! (tests/doc_commands.rs), under the validation layer.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -96,8 +97,12 @@ pub fn run(ctx: &Context, case: &Case) -> Result<Vec<ModeOutcome>> {
         .collect())
 }
 
+/// How many cases there are at least (a case lost from `cases` fails the run).
+const MIN_CASES: usize = 40;
+
 /// `bench --stability`: every case in every mode against the f64 reference, written to
-/// STABILITY.md; fails where a result exceeds the bound or is not finite.
+/// STABILITY.md; fails where a result exceeds the bound, is not finite or compares no pixel
+/// of an image at least 8 pixels on a side.
 pub fn run_report(context: &ContextOptions) -> anyhow::Result<()> {
     use anyhow::bail;
     let ctx = Context::new(context)?;
@@ -105,10 +110,28 @@ pub fn run_report(context: &ContextOptions) -> anyhow::Result<()> {
     let device = format!("{} ({driver}, {driver_info})", ctx.device_name());
     let cases = cases();
     eprintln!("device: {device}; {} stability cases", cases.len());
+    if cases.len() < MIN_CASES {
+        bail!(
+            "{} stability cases, fewer than the {MIN_CASES} STABILITY.md lists",
+            cases.len()
+        );
+    }
     let mut results = Vec::new();
     let mut failed = 0;
     for case in cases {
         let outcomes = run(&ctx, &case)?;
+        // A case must look at something. Images under 8 pixels on a side are the exception:
+        // there the ±0.5-pixel interior test rejects every pixel of some modes.
+        if case.scene.width.min(case.scene.height) >= 8 {
+            for o in outcomes.iter().filter(|o| o.compared == 0) {
+                failed += 1;
+                eprintln!(
+                    "FAIL {:<60} {:>8} no pixel compared",
+                    case.name,
+                    o.mode.name()
+                );
+            }
+        }
         for o in &outcomes {
             let pass = o.passes(BOUND);
             failed += usize::from(!pass);
@@ -132,7 +155,10 @@ pub fn run_report(context: &ContextOptions) -> anyhow::Result<()> {
     vkshade::output::write_atomically(&path, text.as_bytes())?;
     eprintln!("wrote {}", path.display());
     if failed > 0 {
-        bail!("{failed} case/mode results exceed the bound or are not finite (see STABILITY.md)");
+        bail!(
+            "{failed} case/mode results exceed the bound, are not finite or compare no pixel \
+             (see STABILITY.md and the FAIL lines above)"
+        );
     }
     Ok(())
 }
