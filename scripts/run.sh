@@ -76,10 +76,15 @@ case "$cmd" in
     done
     logs="${CARGO_TARGET_DIR:-$root/target}/test-lanes"
     mkdir -p "$logs"
-    (cargo test -p vkshade $(printf -- '--test %s ' "${lane1[@]}") >"$logs/lane-1.log" 2>&1) &
+    # --no-fail-fast: a failure in one target does not hide the others' results.
+    cargo test -p vkshade --no-fail-fast $(printf -- '--test %s ' "${lane1[@]}") \
+      >"$logs/lane-1.log" 2>&1 &
     first=$!
-    (cargo test -p vkshade --lib --bins $(printf -- '--test %s ' "${lane2[@]}") &&
-      cargo test -p vkshade-bench) >"$logs/lane-2.log" 2>&1 &
+    for t in bench/tests/*.rs; do lane2+=("$(basename "$t" .rs)"); done
+    # Both packages in one run, as `cargo test` builds them (the harness alone would build
+    # the library again with its own features).
+    cargo test -p vkshade -p vkshade-bench --no-fail-fast --lib --bins $(printf -- '--test %s ' "${lane2[@]}") \
+      >"$logs/lane-2.log" 2>&1 &
     second=$!
     status=0
     wait "$first" || status=1

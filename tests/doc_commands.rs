@@ -234,6 +234,10 @@ const EXAMPLES: &[Example] = &[
         "the synopsis of `bench --merge s0 s1 s2 --out merged`, which runs above",
     ),
     run("scripts/run.sh bench --stability", &["STABILITY.md"]),
+    elsewhere(
+        "bench --stability",
+        "`scripts/run.sh bench --stability` runs this binary with this flag",
+    ),
     instead(
         "scripts/run.sh bench --scene assets/scenes/teapot.toml --frames 20",
         "scripts/run.sh bench --scene assets/scenes/teapot.toml --frames 2 | grep -q '\"frame_readback_ms_median\":'",
