@@ -1,7 +1,7 @@
 //! Compiles every shader stage in glsl/ to SPIR-V in OUT_DIR with shaderc (glslang).
 //! `#include "x.glsl"` resolves against glsl/; a GLSL error fails the build with glslang's
 //! file:line message. A stage that tests one of `VARIANTS`' defines (itself or through an
-//! include) gets a variant compiled with it: screen-linear, two-sided, generic.
+//! include) gets a variant compiled with it: screen-linear, two-sided, generic, looped.
 //! `#include "interface.glsl"` is generated from src/interface.rs and src/blocks.rs, the one
 //! place where the binding numbers, light-kind codes, specialization constants and the uniform
 //! and push-constant blocks are written.
@@ -22,11 +22,14 @@ mod pass;
 /// noperspective interpolation (interpolation.glsl), the varyings of two-sided lighting
 /// (Gouraud's back colors, which cost a one-sided frame 3 to 7 % on lavapipe), and a runtime
 /// light loop for the generic path only (criterion.glsl: GPU-assisted validation's
-/// instrumentation of it is refused by lavapipe, so the specialised variant goes without).
-const VARIANTS: [(&str, &str); 3] = [
+/// instrumentation of it is refused by lavapipe, so the specialised variant goes without), and
+/// light loops kept as loops for scenes with more than `UNROLLED_LIGHTS` of a kind
+/// (lighting.glsl).
+const VARIANTS: [(&str, &str); 4] = [
     ("SCREEN_LINEAR", "-screen-linear"),
     ("TWO_SIDED_VARYINGS", "-two-sided"),
     ("GENERIC_LIGHT_LOOP", "-generic"),
+    ("LOOPED_LIGHTS", "-looped"),
 ];
 
 /// `source` with the files it includes from glsl/ (recursively) appended, to find the defines

@@ -307,24 +307,14 @@ bool add_light(Light light, uint kind, vec3 p[3], vec3 face, vec3 n[3], Material
 }
 
 // The `count` lights of one kind from lights[first], each added while every light so far is
-// covered and the bound is within `stop`. Unrolled up to UNROLLED_LIGHTS of a kind, a loop with
-// a constant trip count beyond (lighting.glsl's add_lights says why).
+// covered and the bound is within `stop`; LIGHT_LOOP (lighting.glsl) unrolls the loop or not.
 void add_light_bounds(uint kind, uint first, uint count, vec3 p[3], vec3 face, vec3 n[3],
                       Material m, vec2 size, vec2 wn, float n2, vec2 wv, vec3 view[3],
                       float stop, inout bool covered, inout float error, inout vec2 brightest) {
-    if (count <= UNROLLED_LIGHTS) {
-        [[unroll]] for (uint i = 0u; i < count; ++i) {
-            if (covered && error <= stop) {
-                covered = add_light(lights[first + i], kind, p, face, n, m, size, wn, n2, wv,
-                                    view, error, brightest);
-            }
-        }
-    } else {
-        [[dont_unroll]] for (uint i = 0u; i < count; ++i) {
-            if (covered && error <= stop) {
-                covered = add_light(lights[first + i], kind, p, face, n, m, size, wn, n2, wv,
-                                    view, error, brightest);
-            }
+    LIGHT_LOOP for (uint i = 0u; i < count; ++i) {
+        if (covered && error <= stop) {
+            covered = add_light(lights[first + i], kind, p, face, n, m, size, wn, n2, wv, view,
+                                error, brightest);
         }
     }
 }

@@ -130,21 +130,22 @@ vec3 light_term(Light light, uint kind, vec3 P, vec3 N, vec3 V, Material m) {
     return f_att * spot * (ambient + term);
 }
 
-// The `count` lights of one kind from lights[first], added to `color` in order. Every argument
-// is a specialization constant, so one branch folds away: up to UNROLLED_LIGHTS of a kind the
-// loop is unrolled (no loop overhead per frame); beyond, it stays a loop with a constant trip
-// count, since unrolling 64 lights took 4 to 20 s to compile cold, against under 1 s as a loop
-// (BENCHMARKS.md, "light loops").
+// How a specialised pipeline loops over each kind's lights (a constant trip count either way):
+// unrolled, with no loop overhead per frame, unless the scene has more than UNROLLED_LIGHTS of a
+// kind; then build.rs's `-looped` variant keeps the loops, since unrolling 64 lights took 4 to
+// 20 s to compile cold, against under 1 s as a loop (BENCHMARKS.md, "light loops"). A compile-
+// time choice, not a branch on a constant, so neither variant carries the other's code.
+#ifdef LOOPED_LIGHTS
+#define LIGHT_LOOP [[dont_unroll]]
+#else
+#define LIGHT_LOOP [[unroll]]
+#endif
+
+// The `count` lights of one kind from lights[first], added to `color` in order.
 void add_lights(inout vec3 color, uint kind, uint first, uint count, vec3 P, vec3 N, vec3 V,
                 Material m) {
-    if (count <= UNROLLED_LIGHTS) {
-        [[unroll]] for (uint i = 0u; i < count; ++i) {
-            color += light_term(lights[first + i], kind, P, N, V, m);
-        }
-    } else {
-        [[dont_unroll]] for (uint i = 0u; i < count; ++i) {
-            color += light_term(lights[first + i], kind, P, N, V, m);
-        }
+    LIGHT_LOOP for (uint i = 0u; i < count; ++i) {
+        color += light_term(lights[first + i], kind, P, N, V, m);
     }
 }
 

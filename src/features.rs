@@ -234,47 +234,37 @@ impl Features {
         s
     }
 
-    /// How the pipelines loop over the lights, and why (`render --explain`): a specialised
-    /// pipeline unrolls each kind's loop up to `UNROLLED_LIGHTS` lights of that kind and keeps
-    /// a loop with a constant trip count beyond (glsl/lighting.glsl, `add_lights`).
+    /// Some kind has more lights than a specialised pipeline's loops unroll
+    /// (`UNROLLED_LIGHTS`): its pipelines are the `-looped` variants (glsl/lighting.glsl).
+    pub fn loops_lights(&self) -> bool {
+        [
+            self.point_lights,
+            self.directional_lights,
+            self.spot_lights,
+            self.warn_lights,
+        ]
+        .into_iter()
+        .any(|n| n > UNROLLED_LIGHTS)
+    }
+
+    /// How the pipelines loop over the lights, and why (`render --explain`).
     pub fn explain_light_loops(&self, generic: bool) -> String {
         if generic {
             return "light loops:  one runtime loop over the frame's lights, branching on each \
                     light's kind (--generic)"
                 .to_string();
         }
-        let kinds = [
-            ("point", self.point_lights),
-            ("directional", self.directional_lights),
-            ("spot", self.spot_lights),
-            ("Warn", self.warn_lights),
-        ];
-        let listed = |looped: bool| -> Vec<String> {
-            kinds
-                .iter()
-                .filter(|(_, n)| *n > 0 && (*n > UNROLLED_LIGHTS) == looped)
-                .map(|(kind, n)| format!("{n} {kind}"))
-                .collect()
-        };
-        let (unrolled, looped) = (listed(false), listed(true));
-        let mut parts = Vec::new();
-        if !unrolled.is_empty() {
-            parts.push(format!(
-                "unrolled: {} (at most {UNROLLED_LIGHTS} of a kind: no loop overhead per frame)",
-                unrolled.join(", ")
-            ));
+        if self.loops_lights() {
+            format!(
+                "light loops:  loops of constant length (more than {UNROLLED_LIGHTS} lights of \
+                 a kind: unrolled, the first image would take seconds more to compile)"
+            )
+        } else {
+            format!(
+                "light loops:  unrolled (at most {UNROLLED_LIGHTS} lights of each kind: no loop \
+                 overhead per frame)"
+            )
         }
-        if !looped.is_empty() {
-            parts.push(format!(
-                "a loop of constant length: {} (over {UNROLLED_LIGHTS} of a kind: unrolled, the \
-                 first image would take seconds more to compile)",
-                looped.join(", ")
-            ));
-        }
-        if parts.is_empty() {
-            parts.push("none (no lights)".to_string());
-        }
-        format!("light loops:  {}", parts.join("; "))
     }
 
     /// The features and what the pipelines leave out, in plain words (`render --explain`).

@@ -96,10 +96,11 @@ pub mod params {
 /// `local_size_x` of every compute pass (glsl/*.comp): triangles per workgroup.
 pub const FLAT_GROUP_SIZE: u32 = 64;
 
-/// The most lights of one kind whose loop a specialised pipeline unrolls; above it the loop
-/// stays a loop (glsl/lighting.glsl, `add_lights`). Unrolled, the first image's cold shader
-/// compilation grows much faster than the light count; as a loop, a frame is up to a third
-/// slower at 64 lights (BENCHMARKS.md, "light loops").
+/// The most lights of one kind a specialised pipeline's loops are unrolled for; a scene with
+/// more of some kind gets build.rs's `-looped` variants, which keep them as loops
+/// (glsl/lighting.glsl, `LIGHT_LOOP`). Unrolled, the first image's cold shader compilation
+/// grows much faster than the light count; as a loop, a frame is up to a third slower at 64
+/// lights (BENCHMARKS.md, "light loops").
 pub const UNROLLED_LIGHTS: u32 = 8;
 
 /// One specialization constant: its GLSL type and the generic path's default (every feature on,
@@ -164,7 +165,6 @@ pub fn glsl_header() -> String {
         define(&format!("BINDING_{}", b.glsl), b.number);
     }
     define("FLAT_GROUP_SIZE", FLAT_GROUP_SIZE);
-    define("UNROLLED_LIGHTS", UNROLLED_LIGHTS);
     s.push('\n');
     let mut uint = |name: &str, value: u32| s.push_str(&format!("const uint {name} = {value}u;\n"));
     uint("LIGHT_POINT", light_kind::POINT);

@@ -218,23 +218,27 @@ fn features_describe_the_scene() {
     assert!(text.contains("interpolation: screen-linear"), "{text}");
 }
 
-/// `--explain` says which light loops are unrolled and which stay loops, and why: a kind's
-/// loop is unrolled up to `UNROLLED_LIGHTS` lights of it.
+/// `--explain` says whether the light loops are unrolled, and why: up to `UNROLLED_LIGHTS`
+/// lights of every kind they are; one kind over it keeps them all as loops.
 #[test]
-fn the_explanation_says_which_light_loops_are_unrolled() {
+fn the_explanation_says_whether_the_light_loops_are_unrolled() {
     let limit = vkshade::interface::UNROLLED_LIGHTS as usize;
     let point = "[[lights]]\nkind = \"point\"\nposition = [2.0, 3.0, 4.0]\n";
     let directional = "[[lights]]\nkind = \"directional\"\ndirection = [0.0, -1.0, 0.0]\n";
-    let lights = format!("{}{}", point.repeat(limit + 1), directional.repeat(limit));
-    let scene = common::scene_from(&scene_text(&lights, MATERIALS[0].1, "phong"), None);
-    let f = Features::of(&EyeScene::new(&scene), &[ShadingMode::Phong]);
-    let text = f.explain_light_loops(false);
-    assert!(
-        text.contains(&format!("unrolled: {limit} directional"))
-            && text.contains(&format!("a loop of constant length: {} point", limit + 1)),
-        "{text}"
-    );
-    assert!(f.explain_light_loops(true).contains("one runtime loop"));
+    let features = |points: usize| {
+        let lights = format!("{}{}", point.repeat(points), directional.repeat(limit));
+        let scene = common::scene_from(&scene_text(&lights, MATERIALS[0].1, "phong"), None);
+        Features::of(&EyeScene::new(&scene), &[ShadingMode::Phong])
+    };
+    let at_limit = features(limit);
+    assert!(!at_limit.loops_lights());
+    let text = at_limit.explain_light_loops(false);
+    assert!(text.contains("light loops:  unrolled"), "{text}");
+    let over = features(limit + 1);
+    assert!(over.loops_lights());
+    let text = over.explain_light_loops(false);
+    assert!(text.contains("loops of constant length"), "{text}");
+    assert!(over.explain_light_loops(true).contains("one runtime loop"));
 }
 
 #[test]

@@ -73,6 +73,8 @@ impl<'c> Pipelines<'c> {
             .transpose()?;
         // The generic path decides two-sided lighting at run time: it needs the varyings.
         let two_sided = plan.generic || plan.features.two_sided;
+        // More lights of a kind than a loop unrolls: the variants that keep the loops.
+        let looped = !plan.generic && plan.features.loops_lights();
         let mut programs = Vec::with_capacity(plan.programs.len());
         for (&program, passes) in plan.programs.iter().zip(&plan.passes) {
             let mut pipelines = Vec::with_capacity(passes.len());
@@ -80,13 +82,13 @@ impl<'c> Pipelines<'c> {
                 pipelines.push(match pass {
                     Pass::Compute(c) => Some(create_compute_pipeline(
                         ctx,
-                        shaders::compute(c, plan.generic),
+                        shaders::compute(c, plan.generic, looped),
                         layout,
                         &constants,
                     )?),
                     Pass::Draw(d) => {
                         let (vertex, fragment) =
-                            shaders::stages(d, plan.features.interpolation, two_sided);
+                            shaders::stages(d, plan.features.interpolation, two_sided, looped);
                         let depth = match d.depth {
                             Depth::Write => DepthUse::TestAndWrite,
                             Depth::AfterPrepass => DepthUse::AfterPrepass,
