@@ -53,12 +53,31 @@ pub fn compare_prepared(frame: &Frame, truth: &Truth, truth_frame: &Frame) -> Im
         "frame and truth differ in size"
     );
     let (interior, silhouette) = pixel_errors(frame, truth);
+    if non_finite_pixels(frame) > 0 {
+        // Not a measure of shading: every figure says so (SSIM and the steps of 8-bit
+        // conversions would read a NaN as some color).
+        return ImageErrors {
+            interior,
+            silhouette,
+            ssim: f64::NAN,
+            false_steps: f64::NAN,
+        };
+    }
     ImageErrors {
         interior,
         silhouette,
         ssim: ssim(frame, truth_frame),
         false_steps: false_steps(frame, truth),
     }
+}
+
+/// Pixels of `frame` with a NaN or infinite channel, alpha included.
+pub fn non_finite_pixels(frame: &Frame) -> usize {
+    frame
+        .pixels
+        .iter()
+        .filter(|p| p.iter().any(|v| !v.is_finite()))
+        .count()
 }
 
 /// The frame covers the whole pixel. Without anti-aliasing alpha is 0 or 1; with it, a pixel
@@ -68,13 +87,16 @@ fn fully_covered(pixel: &[f32; 4]) -> bool {
     pixel[3] >= 0.999
 }
 
-/// The interior and silhouette statistics of `compare` alone (no SSIM, no steps).
+/// The interior and silhouette statistics of `compare` alone (no SSIM, no steps). A frame
+/// with a NaN or infinite value anywhere (`non_finite_pixels`) has every measure NaN, the
+/// pixel counts kept: where it is, the shading is undefined, never exact.
 pub fn pixel_errors(frame: &Frame, truth: &Truth) -> (ErrorStats, ErrorStats) {
     assert_eq!(
         (frame.width, frame.height),
         (truth.width, truth.height),
         "frame and truth differ in size"
     );
+    let poisoned = non_finite_pixels(frame) > 0;
     let mut interior = Accumulator::default();
     let mut silhouette = Accumulator::default();
     for (i, (got, want)) in frame.pixels.iter().zip(&truth.color).enumerate() {
@@ -88,7 +110,26 @@ pub fn pixel_errors(frame: &Frame, truth: &Truth) -> (ErrorStats, ErrorStats) {
         };
         class.add(std::array::from_fn(|c| got[c] as f64 - want[c]));
     }
-    (interior.stats(), silhouette.stats())
+    let (interior, silhouette) = (interior.stats(), silhouette.stats());
+    if poisoned {
+        return (interior.undefined(), silhouette.undefined());
+    }
+    (interior, silhouette)
+}
+
+impl ErrorStats {
+    /// Every measure NaN, the pixel count kept.
+    fn undefined(self) -> ErrorStats {
+        ErrorStats {
+            pixels: self.pixels,
+            rmse: f64::NAN,
+            max_abs: f64::NAN,
+            p99: f64::NAN,
+            psnr_db: f64::NAN,
+            over_1_255: f64::NAN,
+            over_8_255: f64::NAN,
+        }
+    }
 }
 
 /// The frame as an 8-bit linear PNG holds it (clamped, rounded to k/255), alpha kept: compared
@@ -171,8 +212,15 @@ struct Accumulator {
 impl Accumulator {
     fn add(&mut self, diff: [f64; 3]) {
         self.squared_sum += diff.iter().map(|d| d * d).sum::<f64>();
-        self.pixel_errors
-            .push(diff.iter().map(|d| d.abs()).fold(0.0, f64::max));
+        // f64::max would drop a NaN and call the pixel exact.
+        let worst = diff.iter().map(|d| d.abs()).fold(0.0, |m: f64, d| {
+            if m.is_nan() || d.is_nan() {
+                f64::NAN
+            } else {
+                m.max(d)
+            }
+        });
+        self.pixel_errors.push(worst);
     }
 
     fn stats(mut self) -> ErrorStats {
@@ -218,6 +266,71 @@ mod tests {
         assert_eq!(percentile(&v, 0.5), 2.0);
         assert_eq!(percentile(&v, 0.25), 1.0);
         assert!((percentile(&v, 0.99) - 3.96).abs() < 1e-12);
+    }
+
+    /// A 2×2 frame of `pixel` against a truth that covers every pixel with gray.
+    fn against_gray(pixel: [f32; 4]) -> ImageErrors {
+        let frame = Frame {
+            width: 2,
+            height: 2,
+            pixels: vec![pixel; 4],
+            timings: Default::default(),
+        };
+        let truth = Truth {
+            width: 2,
+            height: 2,
+            color: vec![[0.5; 3]; 4],
+            coverage: vec![1.0; 4],
+        };
+        compare(&frame, &truth)
+    }
+
+    fn every_measure(e: &ImageErrors) -> Vec<f64> {
+        let mut all = vec![e.ssim, e.false_steps];
+        for s in [e.interior, e.silhouette] {
+            all.extend([
+                s.rmse,
+                s.max_abs,
+                s.p99,
+                s.psnr_db,
+                s.over_1_255,
+                s.over_8_255,
+            ]);
+        }
+        all
+    }
+
+    /// NaN or infinity anywhere in the frame makes every measure NaN, never 0 (which reads as
+    /// exact): all-NaN pixels, NaN colors with real coverage, an infinite channel.
+    #[test]
+    fn a_non_finite_frame_has_no_measure() {
+        for pixel in [
+            [f32::NAN; 4],
+            [f32::NAN, f32::NAN, f32::NAN, 1.0],
+            [0.5, f32::INFINITY, 0.5, 1.0],
+            [0.5, 0.5, 0.5, f32::NAN],
+        ] {
+            let e = against_gray(pixel);
+            assert!(
+                every_measure(&e).iter().all(|m| m.is_nan()),
+                "{pixel:?}: {e:?}"
+            );
+            assert_eq!(e.interior.pixels + e.silhouette.pixels, 4, "{pixel:?}");
+        }
+        // The control: the same frame with a finite color is measured.
+        let e = against_gray([0.5, 0.5, 0.5, 1.0]);
+        assert_eq!((e.interior.pixels, e.interior.max_abs), (4, 0.0));
+    }
+
+    /// One NaN channel in a pixel is that pixel's error, not 0.
+    #[test]
+    fn a_nan_channel_is_the_pixels_error() {
+        let mut a = Accumulator::default();
+        a.add([0.1, f64::NAN, 0.0]);
+        assert!(a.pixel_errors[0].is_nan());
+        let mut b = Accumulator::default();
+        b.add([f64::NAN, 0.1, 0.0]);
+        assert!(b.pixel_errors[0].is_nan());
     }
 
     #[test]

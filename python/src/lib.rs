@@ -257,7 +257,8 @@ fn rgba(array: &Bound<'_, PyAny>, what: &str) -> PyResult<(u32, u32, Vec<[f64; 4
 
 /// The benchmark's error measures of `image` against `truth` (both (height, width, 4) float
 /// arrays, as render() and truth() return): RMSE, max, p99, PSNR and the shares of pixels off
-/// by more than 1/255 and 8/255, for interior and silhouette pixels apart, and SSIM.
+/// by more than 1/255 and 8/255, for interior and silhouette pixels apart, and SSIM. An image
+/// with NaN or infinite values is refused (vkshade.Error, naming how many pixels).
 #[pyfunction]
 fn compare<'py>(
     py: Python<'py>,
@@ -283,6 +284,15 @@ fn compare<'py>(
         color: truth_pixels.iter().map(|p| [p[0], p[1], p[2]]).collect(),
         coverage: truth_pixels.iter().map(|p| p[3] as f32).collect(),
     };
+    // The library makes every measure NaN here, which JSON would turn into None: say why.
+    let bad = renderer::metrics::non_finite_pixels(&frame);
+    if bad > 0 {
+        return Err(error(format!(
+            "image: {bad} of its {} pixels hold NaN or infinity, so its error measures are \
+             undefined: render it again, or compare a finite image",
+            frame.pixels.len()
+        )));
+    }
     let errors = py.detach(|| renderer::metrics::compare(&frame, &truth));
     let json = serde_json::to_string(&errors).map_err(error)?;
     py.import("json")?.call_method1("loads", (json,))

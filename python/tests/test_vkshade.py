@@ -120,6 +120,11 @@ def test_errors_name_the_file_field_and_fix():
     assert "dtype" in error_of(lambda: vkshade.render(sphere(), dtype="int16"))
     assert "4" in error_of(lambda: vkshade.compare(np.zeros((4, 4, 3)), np.zeros((4, 4, 4))))
     assert "size" in error_of(lambda: vkshade.compare(np.zeros((4, 4, 4)), np.zeros((5, 4, 4))))
+    # NaN or infinity is never measured as exact: the call names the pixels instead.
+    truth = np.ones((4, 4, 4)) * 0.5
+    for bad in (np.full((4, 4, 4), np.nan), np.where(np.arange(64).reshape(4, 4, 4) == 5, np.inf, 0.5)):
+        message = error_of(lambda: vkshade.compare(bad, truth))
+        assert "NaN or infinity" in message and "of its 16 pixels" in message, message
     assert "scene" in error_of(lambda: vkshade.render(42))
 
 
