@@ -176,3 +176,30 @@ fn a_merge_refuses_other_machines_sweeps_and_missing_or_repeated_shards() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("below the count"));
 }
+
+/// A FIFO where a merge reads a shard's record is refused by name, not waited on for ever
+/// (the run is bounded by `timeout`, whose exit 124 would mean it hung).
+#[test]
+fn a_merge_refuses_a_fifo_for_a_record() {
+    let temp = common::temp_folder("bench-merge-fifo");
+    let shard = temp.path().join("s0");
+    std::fs::create_dir_all(&shard).unwrap();
+    let made = Command::new("mkfifo")
+        .arg(shard.join("shard.toml"))
+        .status();
+    assert!(made.expect("mkfifo").success());
+    let o = Command::new("timeout")
+        .arg("60")
+        .arg(common::bench_binary())
+        .args(["--merge", "s0", "--out", "merged"])
+        .current_dir(temp.path())
+        .output()
+        .expect("run the bench binary under timeout");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("FIFO") && stderr.contains("shard.toml"),
+        "{stderr}"
+    );
+    assert!(!temp.path().join("merged").exists(), "{stderr}");
+}

@@ -13,6 +13,9 @@ use vkshade::gpu::ContextOptions;
 use vkshade::output;
 
 use crate::case::CaseResult;
+
+/// The largest heat map a merge copies from a shard (they are small PNGs).
+const MAX_FIGURE_BYTES: u64 = 64 << 20;
 use crate::console;
 use crate::figures::{antialias_plot, error_plot};
 use crate::report::write_report;
@@ -220,8 +223,14 @@ pub fn write_outputs(
         for name in &record.figures {
             let (from, to) = (dir.join(name), out.join(name));
             if from != to {
-                let bytes = std::fs::read(&from)
-                    .with_context(|| format!("cannot read {}", from.display()))?;
+                // Regular files of bounded size only, as every input (a FIFO would hang).
+                let bytes = vkshade::input::read_bytes(
+                    &from,
+                    "a shard's heat map",
+                    MAX_FIGURE_BYTES,
+                    "run that shard again",
+                )
+                .with_context(|| format!("cannot read {}", from.display()))?;
                 output::write_atomically(&to, &bytes)?;
             }
         }

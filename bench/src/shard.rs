@@ -333,10 +333,20 @@ pub fn write_record(dir: &Path, record: &ShardRecord) -> Result<()> {
     Ok(())
 }
 
+/// The largest shard record a merge reads (the full sweep's is a few MB).
+pub const MAX_RECORD_BYTES: u64 = 256 << 20;
+
 /// A shard's record from its folder, with a fix in the error where it is missing or foreign.
 pub fn read_record(dir: &Path) -> Result<(PathBuf, ShardRecord)> {
     let path = dir.join(RECORD);
-    let text = std::fs::read_to_string(&path).with_context(|| {
+    // A regular file of bounded size only: a FIFO there would wait for a writer for ever.
+    let text = vkshade::input::read_text(
+        &path,
+        "a shard record",
+        MAX_RECORD_BYTES,
+        "a record of a sweep is far smaller: give the --out folder of a `bench --shard I/N` run",
+    )
+    .with_context(|| {
         format!(
             "{}: cannot read it: give the --out folder of a `bench --shard I/N` run",
             path.display()
